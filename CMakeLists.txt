@@ -1,0 +1,116 @@
+cmake_minimum_required(VERSION 3.25)
+project(facet VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(FACET_SANITIZE)
+  add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g)
+  add_link_options(-fsanitize=${FACET_SANITIZE})
+endif()
+
+# --- dependencies: Debian 12 packages, installed by tools/install-deps.sh -------------
+macro(facet_require pkg debian)
+  find_package(${pkg} ${ARGN} QUIET)
+  if(NOT ${pkg}_FOUND)
+    message(FATAL_ERROR "facet needs ${pkg} (Debian package ${debian}); run tools/install-deps.sh")
+  endif()
+endmacro()
+
+facet_require(xtl xtl-dev)  # Debian's xsimd target links `xtl` without finding it
+facet_require(xsimd libxsimd-dev)
+facet_require(TBB libtbb-dev)
+facet_require(glm libglm-dev)
+facet_require(nlohmann_json nlohmann-json3-dev)
+facet_require(CLI11 libcli11-dev)
+facet_require(doctest doctest-dev)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(TINYOBJ QUIET IMPORTED_TARGET tinyobjloader)
+if(NOT TINYOBJ_FOUND)
+  message(FATAL_ERROR "facet needs tinyobjloader (Debian package libtinyobjloader-dev); run tools/install-deps.sh")
+endif()
+find_path(STB_INCLUDE_DIR stb/stb_image_write.h)
+if(NOT STB_INCLUDE_DIR)
+  message(FATAL_ERROR "facet needs stb_image_write.h (Debian package libstb-dev); run tools/install-deps.sh")
+endif()
+
+# --- the core library: one folder per pipeline stage, no I/O dependencies ------------
+set(FACET_STAGES scene reference raytrace compare geometry binning tile resolve renderer)
+set(FACET_SOURCES)
+foreach(stage ${FACET_STAGES})
+  file(GLOB stage_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/${stage}/*.cpp)
+  list(APPEND FACET_SOURCES ${stage_sources})
+endforeach()
+add_library(facet STATIC ${FACET_SOURCES})
+target_include_directories(facet PUBLIC include PRIVATE lib)
+target_link_libraries(facet PUBLIC TBB::tbb PRIVATE xsimd glm::glm)
+
+# Kernels are written once and compiled per ISA: a file named *_sse4_2.cpp, *_avx2.cpp
+# or *_avx512.cpp gets that architecture's flags; the rest stays baseline x86-64.
+foreach(src ${FACET_SOURCES})
+  if(src MATCHES "_avx512\\.cpp$")
+    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS
+      "-mavx512f;-mavx512bw;-mavx512dq;-mavx512vl;-mavx512cd;-mfma;-mavx2;-mbmi;-mbmi2;-mlzcnt;-mf16c")
+  elseif(src MATCHES "_avx2\\.cpp$")
+    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mbmi;-mbmi2;-mlzcnt;-mf16c")
+  elseif(src MATCHES "_sse4_2\\.cpp$")
+    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "-msse4.2;-mpopcnt")
+  endif()
+endforeach()
+
+# --- facet_io: scene files, OBJ, PNG -------------------------------------------------
+file(GLOB FACET_IO_SOURCES CONFIGURE_DEPENDS lib/io/*.cpp)
+add_library(facet_io STATIC ${FACET_IO_SOURCES})
+target_include_directories(facet_io PUBLIC include PRIVATE lib ${STB_INCLUDE_DIR})
+target_link_libraries(facet_io PUBLIC facet PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ)
+
+# --- the command-line program --------------------------------------------------------
+file(GLOB FACET_CLI_SOURCES CONFIGURE_DEPENDS tools/facet/*.cpp)
+add_executable(facet_cli ${FACET_CLI_SOURCES})
+set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
+target_include_directories(facet_cli PRIVATE lib)
+target_link_libraries(facet_cli PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+# --- tests: each tests/test_*.cpp is one doctest program, run by ctest ---------------
+enable_testing()
+add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
+target_link_libraries(facet_test_main PUBLIC doctest::doctest)
+file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
+file(GLOB FACET_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
+list(FILTER FACET_TEST_SUPPORT EXCLUDE REGEX "doctest_main\\.cpp$")
+foreach(test_src ${FACET_TESTS})
+  get_filename_component(test_name ${test_src} NAME_WE)
+  add_executable(${test_name} ${test_src} ${FACET_TEST_SUPPORT})
+  target_include_directories(${test_name} PRIVATE lib tests)
+  target_link_libraries(${test_name} PRIVATE facet_test_main facet facet_io xsimd glm::glm
+                        nlohmann_json::nlohmann_json)
+  target_compile_definitions(${test_name} PRIVATE
+    FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FACET_CLI="$<TARGET_FILE:facet_cli>")
+  add_dependencies(${test_name} facet_cli)
+  add_test(NAME ${test_name} COMMAND ${test_name})
+endforeach()
+
+# --- benchmarks ----------------------------------------------------------------------
+if(FACET_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(NOT benchmark_FOUND)
+    message(FATAL_ERROR "facet's benchmarks need Google Benchmark (Debian package libbenchmark-dev); "
+                        "run tools/install-deps.sh or configure with -DFACET_BUILD_BENCHMARKS=OFF")
+  endif()
+  file(GLOB FACET_BENCHES CONFIGURE_DEPENDS bench/bench_*.cpp)
+  foreach(bench_src ${FACET_BENCHES})
+    get_filename_component(bench_name ${bench_src} NAME_WE)
+    add_executable(${bench_name} ${bench_src})
+    target_include_directories(${bench_name} PRIVATE lib)
+    target_link_libraries(${bench_name} PRIVATE facet benchmark::benchmark xsimd glm::glm)
+  endforeach()
+endif()

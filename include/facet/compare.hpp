@@ -1,0 +1,35 @@
+// facet: image error metrics (design.md section 5).
+#pragma once
+
+#include <cstdint>
+
+#include "facet/framebuffer.hpp"
+
+namespace facet {
+
+struct ImageView {  // read-only RGBA8 image with an optional object-id plane
+  const std::uint8_t* pixels = nullptr;
+  int width = 0, height = 0;
+  std::ptrdiff_t pitch_bytes = 0;
+  const std::uint32_t* ids = nullptr;  // nullptr: use alpha (0 = background)
+  std::ptrdiff_t id_pitch = 0;
+};
+
+struct ImageMetrics {
+  std::uint64_t pixels_compared = 0;   // covered in both (and interior, if asked)
+  std::uint64_t covered_a = 0, covered_b = 0;
+  std::uint64_t coverage_mismatch = 0; // covered in exactly one of the two
+  double rmse = 0;                     // over RGB channels, 8-bit levels
+  double psnr_db = 0;                  // 20 log10(255 / rmse); +inf when identical
+  int max_abs_error = 0;
+  double share_over_1 = 0;             // share of compared pixels off by > 1 level
+  double share_over_8 = 0;             // ... by > 8 levels (any channel)
+};
+
+// Compares B against the reference A over pixels covered in both. With interior_k > 0,
+// pixels within interior_k pixels (Chebyshev distance) of an object boundary of A (a
+// change of object id between 4-neighbours, coverage edges included) are left out.
+// A and B must have the same size (else the metrics are empty: pixels_compared == 0).
+ImageMetrics compare_images(const ImageView& a, const ImageView& b, int interior_k = 0);
+
+}  // namespace facet

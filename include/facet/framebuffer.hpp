@@ -1,0 +1,43 @@
+// facet: caller-owned framebuffer views. facet never allocates or owns pixels.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace facet {
+
+// RGBA8 pixels, row 0 at the top. `pitch_bytes` >= 4 * width. Alpha is 255 where a
+// triangle covers the pixel and 0 where the background shows.
+struct ColorView {
+  std::uint8_t* pixels = nullptr;
+  int width = 0, height = 0;
+  std::ptrdiff_t pitch_bytes = 0;
+
+  std::uint8_t* row(int y) const { return pixels + y * pitch_bytes; }
+};
+
+// Float 1/z per pixel (larger is closer; 0 = nothing drawn). Optional wherever taken.
+struct DepthView {
+  float* inv_z = nullptr;
+  int width = 0, height = 0;
+  std::ptrdiff_t pitch_floats = 0;
+
+  float* row(int y) const { return inv_z + y * pitch_floats; }
+};
+
+// Per-pixel instance index + 1 of the visible surface, 0 for background. Optional; the
+// references fill it so that `compare` can find object boundaries (design.md 5).
+struct IdView {
+  std::uint32_t* ids = nullptr;
+  int width = 0, height = 0;
+  std::ptrdiff_t pitch = 0;  // in elements
+
+  std::uint32_t* row(int y) const { return ids + y * pitch; }
+};
+
+// A ColorView is usable for a width x height canvas.
+inline bool fits(const ColorView& v) {
+  return v.pixels && v.width > 0 && v.height > 0 && v.pitch_bytes >= 4 * std::ptrdiff_t(v.width);
+}
+
+}  // namespace facet

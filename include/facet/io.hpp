@@ -1,0 +1,39 @@
+// facet_io: scene files, OBJ models and PNG images. Not part of the core library.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "facet/scene.hpp"
+
+namespace facet::io {
+
+// Loads a JSON scene (format: docs/scene-format.md). Relative OBJ paths resolve against
+// the scene file's folder. `divs_override` > 0 replaces every sphere primitive's divs.
+// A parse or validation error names the file, line and column and what was expected:
+//   "scenes/bad.json:12:7: expected a number for 'intensity'"
+// (status parse_error, invalid_scene or io_error). `out` is untouched on error.
+Status load_scene_file(const std::string& path, Scene& out, int divs_override = 0);
+
+enum class ObjNormals { from_file, flat, smooth };
+
+// Loads an OBJ file as one model. OBJ is right-handed with the viewer on +z; facet's
+// camera space is left-handed, so z is negated and each face's winding reversed, which
+// keeps faces that point at an OBJ viewer pointing at a facet camera. Faces with more
+// than 3 corners are triangulated as fans. Normals: from the file (faces without them
+// get flat normals), or computed flat or smooth (area-weighted per position).
+Status load_obj(const std::string& path, ObjNormals normals, Color8 color, Model& out);
+
+// RGBA8 image in memory, rows top to bottom, tightly packed.
+struct Image {
+  int width = 0, height = 0;
+  std::vector<std::uint8_t> rgba;
+};
+
+// Writes `image` as PNG: to `path`.tmp.<pid> first, then renamed over `path`, so the file
+// is written completely or not at all.
+Status write_png(const std::string& path, const Image& image);
+Status read_png(const std::string& path, Image& out);
+
+}  // namespace facet::io

@@ -1,0 +1,81 @@
+// facet: the fast renderer.
+//
+// Pipeline: geometry (transform, cull instances and back faces, clip at the near plane,
+// project, snap to fixed point, triangle setup) -> binning into screen tiles -> tile
+// stage on the renderer's own oneTBB arena (integer half-space coverage with a top-left
+// fill rule, 1/z depth and shading in SIMD lanes) -> resolve into the caller's view.
+//
+// Memory: every buffer is sized by create() or reserve(); render() makes no heap
+// allocation after the first frame. A frame whose triangles overflow the bin budget is
+// flushed in parts (same pixels, bounded memory). Output is bit-identical for any thread
+// count, any bin budget and on every run.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+
+#include "facet/framebuffer.hpp"
+#include "facet/scene.hpp"
+#include "facet/shading.hpp"
+
+namespace facet {
+
+// Instruction sets the tile kernels are built for. `automatic` picks the best the CPU has.
+enum class Isa { automatic, scalar, sse4_2, avx2, avx512 };
+const char* to_string(Isa isa);
+bool isa_supported(Isa isa);  // by this CPU (scalar and automatic: always)
+
+struct RendererSettings {
+  int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)
+  int max_height = 1080;
+  int threads = 0;        // 0 = all cores; 1 = no worker threads at all
+  // Memory for triangle setup data and bins together. A frame needing more is flushed.
+  std::size_t bin_budget_bytes = std::size_t(64) << 20;
+  Isa isa = Isa::automatic;
+};
+
+// The largest supported framebuffer side (limited by the fixed-point range).
+constexpr int kMaxFramebufferSize = 8192;
+
+struct FrameStats {
+  std::uint64_t instances_culled = 0;    // whole instances outside the view frustum
+  std::uint64_t triangles_in = 0;        // of the instances not culled
+  std::uint64_t triangles_culled = 0;    // back-facing, zero-area or off-screen
+  std::uint64_t triangles_clipped = 0;   // that crossed the near plane
+  std::uint64_t triangles_binned = 0;
+  std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)
+  std::uint64_t fragments_shaded = 0;    // pixels shaded (visible after depth)
+  std::uint32_t flushes = 0;             // tile-stage passes beyond the first
+  double geometry_ms = 0, binning_ms = 0, tile_ms = 0, resolve_ms = 0;
+};
+
+class Renderer {
+ public:
+  // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
+  // one triangle per tile), unsupported (a forced ISA this CPU lacks).
+  static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
+  ~Renderer();
+
+  // Re-sizes the buffers between frames (allocates). Same errors as create().
+  Status reserve(const RendererSettings& settings);
+
+  // Renders `scene` into `color` (and 1/z into `depth`, instance index + 1 into `ids`,
+  // when given; same size as color). Errors: capacity_exceeded when the view is larger
+  // than max_width x max_height, invalid_argument for a malformed view. The scene must
+  // have passed validate(). Cost: O(triangles + covered pixels) / threads.
+  Status render(const Scene& scene, Shading shading, const ColorView& color,
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+
+  const RendererSettings& settings() const;
+  Isa isa() const;                    // the kernels in use
+  std::size_t memory_bytes() const;   // everything the renderer holds
+
+  struct Impl;
+
+ private:
+  explicit Renderer(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace facet

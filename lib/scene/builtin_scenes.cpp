@@ -1,0 +1,146 @@
+// The book's reference scenes, exactly as design.md section 3 gives them.
+#include <array>
+#include <string>
+
+#include "facet/builtin_scenes.hpp"
+
+namespace facet {
+namespace {
+
+constexpr Color8 kRed{255, 0, 0}, kGreen{0, 255, 0}, kBlue{0, 0, 255}, kYellow{255, 255, 0};
+
+std::uint32_t add_model(Scene& s, Model m) {
+  s.models.push_back(std::move(m));
+  return std::uint32_t(s.models.size() - 1);
+}
+
+Instance sphere_instance(std::uint32_t model, Vec3 at, float scale, float specular,
+                         float reflective) {
+  Instance i;
+  i.model = model;
+  i.position = at;
+  i.scale = scale;
+  i.specular = specular;
+  i.reflective = reflective;
+  i.analytic_sphere = true;
+  return i;
+}
+
+// The raytracer's lights (book chapter 3), shared by `spheres` and `raytracer`.
+void add_book_lights(Scene& s) {
+  s.lights = {{LightType::ambient, 0.2f, {}},
+              {LightType::point, 0.6f, {2, 1, 0}},
+              {LightType::directional, 0.2f, {1, 4, 4}}};
+}
+
+Scene spheres(int divs) {
+  Scene s;
+  s.name = "spheres";
+  const auto red = add_model(s, make_sphere(divs, kRed));
+  const auto green = add_model(s, make_sphere(divs, kGreen));
+  const auto blue = add_model(s, make_sphere(divs, kBlue));
+  Model floor;
+  floor.name = "floor";
+  floor.positions = {{-49, 0, 50}, {49, 0, 50}, {0.999f, 0, 1.01f}, {-0.999f, 0, 1.01f}};
+  floor.normals = {{0, 1, 0}};
+  floor.triangles = {{{0, 1, 2}, {0, 0, 0}, kYellow}, {{0, 2, 3}, {0, 0, 0}, kYellow}};
+  compute_bounds(floor);
+  const auto floor_id = add_model(s, std::move(floor));
+
+  // Reflectivities are the book's (chapter 4); only the ray tracer uses them.
+  s.instances.push_back(sphere_instance(red, {0, -1, 3}, 1, 500, 0.2f));
+  Instance g = sphere_instance(green, {-2, 0, 4}, 1, 10, 0.4f);
+  g.orientation = rotation_y(180);
+  s.instances.push_back(g);
+  s.instances.push_back(sphere_instance(blue, {2, 0, 4}, 1, 500, 0.3f));
+  Instance f;
+  f.model = floor_id;
+  f.position = {0, -1, 0};
+  f.specular = 50;
+  f.reflective = 0.5f;
+  s.instances.push_back(f);
+  add_book_lights(s);
+  return s;
+}
+
+Scene shading(int divs) {
+  Scene s;
+  s.name = "shading";
+  s.camera.position = {-3, 1, 2};
+  s.camera.orientation = rotation_y(-30);
+  const auto cube = add_model(s, make_cube());
+  const auto sphere = add_model(s, make_sphere(divs, kGreen));
+  Instance a;
+  a.model = cube;
+  a.position = {-1.5f, 0, 7};
+  a.scale = 0.75f;
+  a.specular = 50;
+  Instance b;
+  b.model = cube;
+  b.position = {1.25f, 2.5f, 7.5f};
+  b.orientation = rotation_y(195);
+  b.specular = 50;
+  s.instances = {a, b, sphere_instance(sphere, {1.75f, -0.5f, 7}, 1.5f, 50, 0)};
+  s.lights = {{LightType::ambient, 0.2f, {}},
+              {LightType::directional, 0.2f, {-1, 0, 1}},
+              {LightType::point, 0.6f, {-3, 2, -10}}};
+  return s;
+}
+
+Scene close_light(int divs) {
+  Scene s;
+  s.name = "close-light";
+  Model face = make_cube();
+  face.name = "cube-green-face";
+  face.triangles = {face.triangles[2], face.triangles[3]};  // [4,0,3] [4,3,7], normal +x
+  compute_bounds(face);
+  const auto face_id = add_model(s, std::move(face));
+  const auto sphere = add_model(s, make_sphere(divs, kYellow));
+  Instance f;
+  f.model = face_id;
+  f.position = {-2, 0, 5};
+  f.orientation = rotation_y(-30);
+  f.specular = 50;
+  s.instances = {f, sphere_instance(sphere, {2.25f, 0, 5}, 0.1f, 50, 0)};
+  s.lights = {{LightType::ambient, 0.2f, {}}, {LightType::point, 0.6f, {2.25f, 0, 5}}};
+  return s;
+}
+
+Scene raytracer(int divs) {
+  Scene s;
+  s.name = "raytracer";
+  const auto red = add_model(s, make_sphere(divs, kRed));
+  const auto green = add_model(s, make_sphere(divs, kGreen));
+  const auto blue = add_model(s, make_sphere(divs, kBlue));
+  const auto yellow = add_model(s, make_sphere(divs, kYellow));
+  s.instances = {sphere_instance(red, {0, -1, 3}, 1, 500, 0.2f),
+                 sphere_instance(blue, {2, 0, 4}, 1, 500, 0.3f),
+                 sphere_instance(green, {-2, 0, 4}, 1, 10, 0.4f),
+                 sphere_instance(yellow, {0, -5001, 0}, 5000, 1000, 0.5f)};
+  add_book_lights(s);
+  return s;
+}
+
+constexpr std::array<std::string_view, 4> kNames = {"spheres", "shading", "close-light",
+                                                    "raytracer"};
+
+}  // namespace
+
+std::span<const std::string_view> builtin_scene_names() { return kNames; }
+
+Status make_builtin_scene(std::string_view name, int divs, Scene& out) {
+  if (divs < 3 || divs > 4096)
+    return Status::error(StatusCode::invalid_argument,
+                         "divs must be in [3, 4096], got " + std::to_string(divs));
+  if (name == "spheres") out = spheres(divs);
+  else if (name == "shading") out = shading(divs);
+  else if (name == "close-light") out = close_light(divs);
+  else if (name == "raytracer") out = raytracer(divs);
+  else
+    return Status::error(StatusCode::invalid_argument,
+                         "unknown scene '" + std::string(name) +
+                             "' (built-in scenes: spheres, shading, close-light, raytracer)");
+  return Status::success();
+}
+
+}  // namespace facet

@@ -1,0 +1,87 @@
+// Scene validation: every renderer may assume a scene that passed it.
+#include <cmath>
+#include <string>
+
+#include "facet/scene.hpp"
+
+namespace facet {
+namespace {
+
+bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const Mat3& m) { return finite(m.row[0]) && finite(m.row[1]) && finite(m.row[2]); }
+
+std::string model_label(std::size_t i, const Model& m) {
+  return "model " + std::to_string(i) + " '" + m.name + "'";
+}
+
+Status fail(std::string msg) { return Status::error(StatusCode::invalid_scene, std::move(msg)); }
+
+Status validate_model(std::size_t mi, const Model& m) {
+  for (std::size_t i = 0; i < m.positions.size(); ++i)
+    if (!finite(m.positions[i]))
+      return fail(model_label(mi, m) + ": position " + std::to_string(i) + " is not finite");
+  for (std::size_t i = 0; i < m.normals.size(); ++i) {
+    const Vec3& n = m.normals[i];
+    if (!finite(n))
+      return fail(model_label(mi, m) + ": normal " + std::to_string(i) + " is not finite");
+    if (n.x == 0 && n.y == 0 && n.z == 0)
+      return fail(model_label(mi, m) + ": normal " + std::to_string(i) + " is zero");
+  }
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    const Triangle& tri = m.triangles[t];
+    for (int c = 0; c < 3; ++c) {
+      if (tri.position[c] >= m.positions.size())
+        return fail(model_label(mi, m) + ": triangle " + std::to_string(t) + ": position index " +
+                    std::to_string(tri.position[c]) + " out of range (model has " +
+                    std::to_string(m.positions.size()) + " positions)");
+      if (tri.normal[c] >= m.normals.size())
+        return fail(model_label(mi, m) + ": triangle " + std::to_string(t) + ": normal index " +
+                    std::to_string(tri.normal[c]) + " out of range (model has " +
+                    std::to_string(m.normals.size()) + " normals)");
+    }
+  }
+  if (!finite(m.bounds_center) || !std::isfinite(m.bounds_radius) || m.bounds_radius < 0)
+    return fail(model_label(mi, m) + ": bounding sphere is invalid (call compute_bounds)");
+  return Status::success();
+}
+
+}  // namespace
+
+Status validate(const Scene& s) {
+  if (s.width <= 0 || s.height <= 0)
+    return fail("canvas size " + std::to_string(s.width) + "x" + std::to_string(s.height) +
+                " is not positive");
+  for (std::size_t i = 0; i < s.models.size(); ++i)
+    if (Status st = validate_model(i, s.models[i]); !st.ok()) return st;
+  for (std::size_t i = 0; i < s.instances.size(); ++i) {
+    const Instance& in = s.instances[i];
+    const std::string label = "instance " + std::to_string(i);
+    if (in.model >= s.models.size())
+      return fail(label + ": model index " + std::to_string(in.model) + " out of range (scene has " +
+                  std::to_string(s.models.size()) + " models)");
+    if (!finite(in.position) || !finite(in.orientation))
+      return fail(label + ": position or orientation is not finite");
+    if (!std::isfinite(in.scale) || !(in.scale > 0))
+      return fail(label + ": scale must be positive, got " + std::to_string(in.scale));
+    if (!std::isfinite(in.specular) || !(in.specular == kMatte || in.specular >= 0))
+      return fail(label + ": specular must be -1 (matte) or >= 0, got " + std::to_string(in.specular));
+    if (!std::isfinite(in.reflective) || in.reflective < 0 || in.reflective > 1)
+      return fail(label + ": reflective must be in [0, 1], got " + std::to_string(in.reflective));
+  }
+  if (!finite(s.camera.position) || !finite(s.camera.orientation))
+    return fail("camera: position or orientation is not finite");
+  for (std::size_t i = 0; i < s.lights.size(); ++i) {
+    const Light& l = s.lights[i];
+    const std::string label = "light " + std::to_string(i);
+    if (l.type != LightType::ambient && l.type != LightType::point && l.type != LightType::directional)
+      return fail(label + ": unknown light type");
+    if (!std::isfinite(l.intensity) || l.intensity < 0)
+      return fail(label + ": intensity must be finite and >= 0");
+    if (!finite(l.vector)) return fail(label + ": position/direction is not finite");
+    if (l.type == LightType::directional && l.vector.x == 0 && l.vector.y == 0 && l.vector.z == 0)
+      return fail(label + ": directional light has a zero direction");
+  }
+  return Status::success();
+}
+
+}  // namespace facet
