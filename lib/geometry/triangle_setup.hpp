@@ -1,0 +1,39 @@
+// The geometry stage's output and the binning and tile stages' input: one record per
+// visible, projected, snapped triangle. Plain data in structure-of-arrays form, so the
+// tile stage can gather per-lane triangle data by index.
+//
+// Fixed point: screen coordinates are snapped to 1/256 pixel (kSubpixelBits = 8, as
+// llvmpipe). Pixel (px, py) is sampled at its center, subpixel coordinates
+// (px * 256 + 128, py * 256 + 128). Snapped vertex coordinates lie within the guard band
+// [-kGuardBandPixels, kGuardBandPixels) pixels on both axes; the geometry stage clips
+// whatever extends beyond it. That bounds edge coefficients to |a|, |b| < 2^23, so that
+//   E(x, y) = a * x + b * y + c        (x, y in subpixels; int64 c, int32 a, b)
+// is exact in 64 bits, and the per-pixel form inside a tile (see tile stage) fits 32.
+//
+// Edge convention: a pixel center is covered when E_k >= 0 for all three edges. The
+// top-left fill rule is already folded into c (c is decremented by one for edges that
+// are not top or left), so the test is a plain sign test and shared edges are covered
+// exactly once.
+#pragma once
+
+#include <cstdint>
+
+namespace facet::pipeline {
+
+constexpr int kSubpixelBits = 8;
+constexpr int kSubpixelScale = 1 << kSubpixelBits;
+constexpr int kGuardBandPixels = 1 << 14;  // +-16384 px: 2^22 subpixels each way
+
+struct EdgeSetup {
+  std::int64_t c;
+  std::int32_t a, b;
+};
+
+// A float plane over pixel-center coordinates: value(X, Y) = c + dx * X + dy * Y, where
+// X = px + 0.5 and Y = py + 0.5 relative to the triangle's own reference point
+// (ref_x, ref_y) of the TriangleSetup, so magnitudes stay small.
+struct Plane {
+  float c, dx, dy;
+};
+
+}  // namespace facet::pipeline
