@@ -1,0 +1,2 @@
+// placeholder, replaced by facet_io work
+namespace facet::io {}
