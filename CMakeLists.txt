@@ -97,6 +97,10 @@ foreach(test_src ${FACET_TESTS})
     FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FACET_CLI="$<TARGET_FILE:facet_cli>")
   add_dependencies(${test_name} facet_cli)
   add_test(NAME ${test_name} COMMAND ${test_name})
+  # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
+  if(test_name MATCHES "^test_(fast_|raytrace|cli)")
+    set_tests_properties(${test_name} PROPERTIES LABELS threads)
+  endif()
 endforeach()
 
 # --- benchmarks ----------------------------------------------------------------------
