@@ -1,0 +1,183 @@
+// The reference rasterizer's frame: validation, clearing, and per triangle in submission
+// order: camera-space transform, back-face cull, lighting setup, near clip, projection,
+// coverage, depth test, shading. Written for clarity; see reference.hpp for the rules.
+#include "facet/reference.hpp"
+
+#include <string>
+#include <vector>
+
+#include "reference/camera_vertex.hpp"
+#include "reference/clip_near.hpp"
+#include "reference/illumination.hpp"
+#include "reference/projection.hpp"
+#include "reference/raster_triangle.hpp"
+#include "reference/shade.hpp"
+
+namespace facet {
+namespace {
+
+using namespace reference;
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+Status check_views(const ColorView& color, const DepthView& depth, const IdView& ids) {
+  if (!color.pixels) return Status::error(StatusCode::invalid_argument, "color view has no pixels");
+  if (color.width <= 0 || color.height <= 0)
+    return Status::error(StatusCode::invalid_argument,
+                         "color view size must be positive, got " + size_text(color.width, color.height));
+  if (color.pitch_bytes < 4 * std::ptrdiff_t(color.width))
+    return Status::error(StatusCode::invalid_argument,
+                         "color view pitch " + std::to_string(color.pitch_bytes) +
+                             " bytes is less than 4 * width = " + std::to_string(4 * std::ptrdiff_t(color.width)));
+  if (depth.inv_z) {
+    if (depth.width != color.width || depth.height != color.height)
+      return Status::error(StatusCode::invalid_argument,
+                           "depth view is " + size_text(depth.width, depth.height) + ", color view is " +
+                               size_text(color.width, color.height));
+    if (depth.pitch_floats < depth.width)
+      return Status::error(StatusCode::invalid_argument,
+                           "depth view pitch " + std::to_string(depth.pitch_floats) +
+                               " floats is less than its width " + std::to_string(depth.width));
+  }
+  if (ids.ids) {
+    if (ids.width != color.width || ids.height != color.height)
+      return Status::error(StatusCode::invalid_argument,
+                           "id view is " + size_text(ids.width, ids.height) + ", color view is " +
+                               size_text(color.width, color.height));
+    if (ids.pitch < ids.width)
+      return Status::error(StatusCode::invalid_argument,
+                           "id view pitch " + std::to_string(ids.pitch) + " elements is less than its width " +
+                               std::to_string(ids.width));
+  }
+  return Status::success();
+}
+
+void clear(const Scene& scene, const ColorView& color, const IdView& ids) {
+  for (int y = 0; y < color.height; ++y) {
+    std::uint8_t* row = color.row(y);
+    for (int x = 0; x < color.width; ++x) {
+      row[4 * x + 0] = scene.background.r;
+      row[4 * x + 1] = scene.background.g;
+      row[4 * x + 2] = scene.background.b;
+      row[4 * x + 3] = 0;
+    }
+    if (ids.ids)
+      for (int x = 0; x < ids.width; ++x) ids.row(y)[x] = 0;
+  }
+}
+
+// One instance's positions and unit normals in camera space.
+struct CameraSpaceModel {
+  std::vector<glm::dvec3> positions, normals;
+};
+
+void transform_instance(const Scene& scene, const Instance& instance, CameraSpaceModel& out) {
+  const Model& model = scene.models[instance.model];
+  const glm::dmat4 world_to_cam = world_to_camera(scene.camera);
+  const glm::dmat4 to_camera = world_to_cam * instance_to_world(instance);
+  const glm::dmat3 normal_to_camera = glm::dmat3(world_to_cam) * normal_to_world(instance);
+  out.positions.resize(model.positions.size());
+  out.normals.resize(model.normals.size());
+  for (std::size_t i = 0; i < model.positions.size(); ++i)
+    out.positions[i] = glm::dvec3(to_camera * glm::dvec4(to_dvec3(model.positions[i]), 1.0));
+  // Corner normals are made unit here, so that interpolation (Phong) and the flat mean
+  // weight every corner equally whatever length the model stored.
+  for (std::size_t i = 0; i < model.normals.size(); ++i)
+    out.normals[i] = glm::normalize(normal_to_camera * to_dvec3(model.normals[i]));
+}
+
+// Back faces and zero-area triangles: the triangle faces along n = cross(v1 - v0, v2 - v0)
+// and the viewer sits at the origin, so it is visible only if <n, v0 - 0> < 0. Exact
+// degenerates (the sphere's pole triangles) give n = 0 and are rejected here too.
+bool faces_away_or_degenerate(const CameraTriangle& t) {
+  const glm::dvec3 n = glm::cross(t[1].position - t[0].position, t[2].position - t[0].position);
+  return glm::dot(n, t[0].position) >= 0;
+}
+
+// Per-pixel state of a frame: the double 1/z buffer the depth test runs on, and the views.
+struct Target {
+  const ColorView& color;
+  const IdView& ids;
+  std::vector<double> inv_z;
+};
+
+}  // namespace
+
+Status render_reference(const Scene& scene, Shading shading, const ColorView& color,
+                        const DepthView& depth, const IdView& ids, ReferenceStats* stats_out) {
+  if (Status s = validate(scene); !s.ok()) return s;
+  if (Status s = check_views(color, depth, ids); !s.ok()) return s;
+
+  const int width = color.width, height = color.height;
+  clear(scene, color, ids);
+  Target target{color, ids, std::vector<double>(std::size_t(width) * std::size_t(height), 0.0)};
+  const CameraSpaceLights lights = lights_in_camera_space(scene);
+  ReferenceStats stats;
+  CameraSpaceModel camera_model;
+
+  for (std::size_t instance_index = 0; instance_index < scene.instances.size(); ++instance_index) {
+    const Instance& instance = scene.instances[instance_index];
+    const Model& model = scene.models[instance.model];
+    const std::uint32_t id = std::uint32_t(instance_index + 1);
+    const double specular = instance.specular;
+    transform_instance(scene, instance, camera_model);
+
+    for (const Triangle& triangle : model.triangles) {
+      ++stats.triangles_in;
+      CameraTriangle corners;
+      for (int i = 0; i < 3; ++i)
+        corners[i] = {camera_model.positions[triangle.position[i]], camera_model.normals[triangle.normal[i]], 0.0};
+      if (faces_away_or_degenerate(corners)) {
+        ++stats.triangles_culled;
+        continue;
+      }
+      double flat = 0;
+      if (shading == Shading::flat) flat = flat_illumination(lights, corners, specular);
+      if (shading == Shading::gouraud) light_corners(lights, corners, specular);
+
+      std::array<CameraTriangle, 2> pieces;
+      const int piece_count = clip_near(corners, pieces);
+      const bool crosses_near = corners[0].position.z < kNearZ || corners[1].position.z < kNearZ ||
+                                corners[2].position.z < kNearZ;
+      if (crosses_near && piece_count > 0) ++stats.triangles_clipped;
+
+      for (int k = 0; k < piece_count; ++k) {
+        const CameraTriangle& piece = pieces[k];
+        ++stats.triangles_rasterized;
+        const double inv_z_corner[3] = {1.0 / piece[0].position.z, 1.0 / piece[1].position.z,
+                                        1.0 / piece[2].position.z};
+        rasterize_triangle(project(piece, width, height), width, height,
+                           [&](int px, int py, const Barycentric& b) {
+          // 1/z is linear in screen space; attributes a interpolate as (sum l_i a_i / z_i) / (1/z).
+          const double w[3] = {b.l[0] * inv_z_corner[0], b.l[1] * inv_z_corner[1], b.l[2] * inv_z_corner[2]};
+          const double inv_z = w[0] + w[1] + w[2];
+          double& stored = target.inv_z[std::size_t(py) * width + px];
+          if (!(inv_z > stored)) return;  // strictly closer: the first of equals wins
+          stored = inv_z;
+          ++stats.fragments_shaded;
+
+          double illumination = flat;
+          if (shading == Shading::gouraud) {
+            illumination = (w[0] * piece[0].illumination + w[1] * piece[1].illumination +
+                            w[2] * piece[2].illumination) / inv_z;
+          } else if (shading == Shading::phong) {
+            const glm::dvec3 normal = (w[0] * piece[0].normal + w[1] * piece[1].normal + w[2] * piece[2].normal) / inv_z;
+            illumination = phong_illumination(lights, point_at_pixel(px, py, inv_z, width, height), normal, specular);
+          }
+          const auto rgb = modulate(triangle.color, illumination);
+          std::uint8_t* pixel = target.color.row(py) + 4 * px;
+          pixel[0] = rgb[0], pixel[1] = rgb[1], pixel[2] = rgb[2], pixel[3] = 255;
+          if (target.ids.ids) target.ids.row(py)[px] = id;
+        });
+      }
+    }
+  }
+
+  if (depth.inv_z)
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) depth.row(y)[x] = float(target.inv_z[std::size_t(y) * width + x]);
+  if (stats_out) *stats_out = stats;
+  return Status::success();
+}
+
+}  // namespace facet
