@@ -98,7 +98,7 @@ foreach(test_src ${FACET_TESTS})
   add_dependencies(${test_name} facet_cli)
   add_test(NAME ${test_name} COMMAND ${test_name})
   # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
-  if(test_name MATCHES "^test_(fast_|raytrace|cli)")
+  if(test_name MATCHES "^test_(fast_|raytrace|cli|worker_pool)")
     set_tests_properties(${test_name} PROPERTIES LABELS threads)
   endif()
 endforeach()

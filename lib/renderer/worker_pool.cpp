@@ -1,0 +1,79 @@
+#include "renderer/worker_pool.hpp"
+
+#include <algorithm>
+#include <thread>
+
+namespace facet::pipeline {
+
+namespace {
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
+}  // namespace
+
+#if !FACET_TSAN
+
+WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
+  if (threads_ > 1) {
+    arena_ = std::make_unique<tbb::task_arena>(threads_);
+    arena_->initialize();
+  }
+}
+
+WorkerPool::~WorkerPool() = default;
+
+#else
+
+WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
+  // The caller takes part in every loop, so threads - 1 workers.
+  for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { worker_loop(); });
+}
+
+WorkerPool::~WorkerPool() {
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;
+  }
+  wake_.notify_all();
+  for (std::thread& w : workers_) w.join();
+}
+
+// Every worker takes part in every generation (it copies the loop under the lock and
+// reports back), so no worker from an old loop can touch the next one's state.
+void WorkerPool::worker_loop() {
+  std::uint64_t seen = 0;
+  for (;;) {
+    std::unique_lock lock(mutex_);
+    wake_.wait(lock, [&] { return stopping_ || generation_ != seen; });
+    if (stopping_) return;
+    seen = generation_;
+    const ErasedBody fn = fn_;
+    const void* body = body_;
+    const int count = count_;
+    lock.unlock();
+    for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i);
+    lock.lock();
+    if (++finished_ == int(workers_.size())) done_.notify_all();
+  }
+}
+
+void WorkerPool::run_erased(int count, ErasedBody fn, const void* body) {
+  {
+    std::lock_guard lock(mutex_);
+    fn_ = fn;
+    body_ = body;
+    count_ = count;
+    finished_ = 0;
+    next_.store(0);
+    ++generation_;
+  }
+  wake_.notify_all();
+  for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i);
+  std::unique_lock lock(mutex_);
+  done_.wait(lock, [&] { return finished_ == int(workers_.size()); });
+}
+
+#endif
+
+}  // namespace facet::pipeline

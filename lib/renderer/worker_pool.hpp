@@ -1,0 +1,87 @@
+// The renderer's thread pool: a oneTBB task_arena of a fixed size, owned by the renderer.
+//
+// threads == 1 runs every loop inline on the caller: no worker threads exist at all.
+// Under ThreadSanitizer (FACET_TSAN, from the compiler's __SANITIZE_THREAD__) the
+// loops run on a small std::thread pool instead: Debian's oneTBB is not instrumented, so
+// TSan cannot see its synchronization and reports its task hand-offs as races. The
+// fallback's mutex and condition variable are visible to TSan, so what TSan checks is
+// facet's own data sharing: which loop iteration writes which memory.
+// Neither path allocates per call once constructed (oneTBB's parallel_for inside a
+// long-lived arena is allocation-free when warm: design.md section 7).
+#pragma once
+
+#if defined(__SANITIZE_THREAD__)  // GCC defines it under -fsanitize=thread
+#define FACET_TSAN 1
+#else
+#define FACET_TSAN 0
+#endif
+
+#include <atomic>
+#include <memory>
+
+#if FACET_TSAN
+#include <condition_variable>
+#include <mutex>
+#include <thread>
+#include <vector>
+#else
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+#endif
+
+namespace facet::pipeline {
+
+class WorkerPool {
+ public:
+  // threads <= 0: all cores.
+  explicit WorkerPool(int threads);
+  ~WorkerPool();
+  WorkerPool(const WorkerPool&) = delete;
+  WorkerPool& operator=(const WorkerPool&) = delete;
+
+  int threads() const { return threads_; }
+
+  // Calls body(i) for every i in [0, count), in any order and on any pool thread, and
+  // returns when all calls are done. Iterations must not depend on each other.
+  template <class Body>
+  void for_each(int count, const Body& body) {
+    if (threads_ == 1 || count <= 1) {
+      for (int i = 0; i < count; ++i) body(i);
+      return;
+    }
+#if FACET_TSAN
+    run_erased(count, [](const void* b, int i) { (*static_cast<const Body*>(b))(i); }, &body);
+#else
+    arena_->execute([&] {
+      tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
+                        [&](const tbb::blocked_range<int>& r) {
+                          for (int i = r.begin(); i != r.end(); ++i) body(i);
+                        },
+                        tbb::simple_partitioner());
+    });
+#endif
+  }
+
+ private:
+  int threads_;
+#if FACET_TSAN
+  using ErasedBody = void (*)(const void*, int);
+  void run_erased(int count, ErasedBody fn, const void* body);
+  void worker_loop();
+  std::vector<std::thread> workers_;
+  std::mutex mutex_;
+  std::condition_variable wake_, done_;
+  std::uint64_t generation_ = 0;
+  int finished_ = 0;  // workers done with the current generation
+  bool stopping_ = false;
+  ErasedBody fn_ = nullptr;
+  const void* body_ = nullptr;
+  int count_ = 0;
+  std::atomic<int> next_{0};
+#else
+  std::unique_ptr<tbb::task_arena> arena_;
+#endif
+};
+
+}  // namespace facet::pipeline
