@@ -1,0 +1,325 @@
+// The fast path makes no heap allocation after its first frame (issue 3, "Memory"), and its
+// memory stays fixed whatever the scene.
+//
+// This program replaces malloc and friends and every operator new/delete, forwarding to
+// glibc's __libc_* entry points, and counts calls while `counting` is on (from any thread,
+// TBB's workers included). Limit: oneTBB routes its own internal allocations through
+// libtbbmalloc's scalable_malloc when that library is installed (it is on Debian 12), and
+// libtbb.so calls it through a pointer obtained with dlsym, which no definition here can
+// intercept; those are invisible to this count. Sanitizer builds own malloc: the counting
+// test is skipped there and the replacements are not compiled.
+#include <doctest/doctest.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdint>
+#include <cstdlib>
+#include <memory>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "facet/renderer.hpp"
+#include "support/build_flavor.hpp"
+#include "support/describe.hpp"
+#include "support/frame_buffers.hpp"
+#include "support/scene_cache.hpp"
+
+#if !FACET_TEST_SANITIZED
+#include <malloc.h>
+#endif
+
+using namespace facet;
+using facet::test::describe;
+using facet::test::FrameBuffers;
+using facet::test::name;
+
+namespace {
+std::atomic<bool> counting{false};
+std::atomic<std::uint64_t> allocations{0};
+std::atomic<std::uint64_t> deallocations{0};
+
+inline void note_allocation() {
+  if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
+}
+inline void note_deallocation(void* p) {
+  if (p && counting.load(std::memory_order_relaxed)) deallocations.fetch_add(1, std::memory_order_relaxed);
+}
+}  // namespace
+
+#if !FACET_TEST_SANITIZED
+// glibc's own allocator entry points (exported by libc.so.6, not declared in its headers).
+extern "C" {
+void* __libc_malloc(std::size_t);
+void __libc_free(void*);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* __libc_memalign(std::size_t, std::size_t);
+void* __libc_valloc(std::size_t);
+void* __libc_pvalloc(std::size_t);
+
+void* malloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_malloc(n);
+}
+void free(void* p) noexcept {
+  note_deallocation(p);
+  __libc_free(p);
+}
+void* calloc(std::size_t count, std::size_t size) noexcept {
+  note_allocation();
+  return __libc_calloc(count, size);
+}
+void* realloc(void* p, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_realloc(p, n);
+}
+void* memalign(std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_memalign(alignment, n);
+}
+void* aligned_alloc(std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  return __libc_memalign(alignment, n);
+}
+void* valloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_valloc(n);
+}
+void* pvalloc(std::size_t n) noexcept {
+  note_allocation();
+  return __libc_pvalloc(n);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
+  note_allocation();
+  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return EINVAL;
+  void* p = __libc_memalign(alignment, n);
+  if (!p) return ENOMEM;
+  *out = p;
+  return 0;
+}
+}  // extern "C"
+
+namespace {
+void* counted_new(std::size_t n) {
+  note_allocation();
+  if (void* p = __libc_malloc(n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void* counted_new_aligned(std::size_t n, std::align_val_t al) {
+  note_allocation();
+  if (void* p = __libc_memalign(static_cast<std::size_t>(al), n ? n : 1)) return p;
+  throw std::bad_alloc();
+}
+void counted_delete(void* p) noexcept {
+  note_deallocation(p);
+  __libc_free(p);
+}
+}  // namespace
+
+void* operator new(std::size_t n) { return counted_new(n); }
+void* operator new[](std::size_t n) { return counted_new(n); }
+void* operator new(std::size_t n, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return __libc_malloc(n ? n : 1);
+}
+void* operator new[](std::size_t n, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return __libc_malloc(n ? n : 1);
+}
+void* operator new(std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
+void* operator new[](std::size_t n, std::align_val_t al) { return counted_new_aligned(n, al); }
+void* operator new(std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return __libc_memalign(static_cast<std::size_t>(al), n ? n : 1);
+}
+void* operator new[](std::size_t n, std::align_val_t al, const std::nothrow_t&) noexcept {
+  note_allocation();
+  return __libc_memalign(static_cast<std::size_t>(al), n ? n : 1);
+}
+void operator delete(void* p) noexcept { counted_delete(p); }
+void operator delete[](void* p) noexcept { counted_delete(p); }
+void operator delete(void* p, std::size_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::size_t) noexcept { counted_delete(p); }
+void operator delete(void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
+void operator delete[](void* p, const std::nothrow_t&) noexcept { counted_delete(p); }
+void operator delete(void* p, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { counted_delete(p); }
+void operator delete(void* p, std::align_val_t, const std::nothrow_t&) noexcept { counted_delete(p); }
+void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcept { counted_delete(p); }
+#endif  // !FACET_TEST_SANITIZED
+
+namespace {
+
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+
+struct Counts {
+  std::uint64_t allocations = 0, deallocations = 0;
+};
+
+// Counts allocations made while `body` runs. The caller must not touch doctest inside it.
+template <class Body>
+Counts count_during(Body&& body) {
+  allocations.store(0);
+  deallocations.store(0);
+  counting.store(true);
+  body();
+  counting.store(false);
+  return {allocations.load(), deallocations.load()};
+}
+
+std::unique_ptr<Renderer> make_renderer(int max_width, int max_height, int threads,
+                                        std::size_t budget = RendererSettings{}.bin_budget_bytes) {
+  RendererSettings s;
+  s.max_width = max_width;
+  s.max_height = max_height;
+  s.threads = threads;
+  s.bin_budget_bytes = budget;
+  std::unique_ptr<Renderer> r;
+  const Status st = Renderer::create(s, r);
+  REQUIRE_MESSAGE(st.ok(), "Renderer::create: ", describe(st));
+  REQUIRE(r != nullptr);
+  return r;
+}
+
+struct Frame {
+  const Scene* scene;
+  Shading mode;
+};
+
+struct Measured {
+  Counts first, rest;
+  int failed_frames = 0;
+  std::uint32_t max_flushes = 0;
+};
+
+// Frame 1 (counted on its own, for the record), then frames 2..N, all with color, depth
+// and ids into the same caller-owned buffers.
+Measured measure_frames(Renderer& r, const std::vector<Frame>& frames, FrameBuffers& fb) {
+  Measured m;
+  const ColorView color = fb.color_view();
+  const DepthView depth = fb.depth_view();
+  const IdView ids = fb.id_view();
+  FrameStats stats;
+  int failed = 0;
+  std::uint32_t max_flushes = 0;
+  m.first = count_during([&] {
+    failed += r.render(*frames[0].scene, frames[0].mode, color, depth, ids, &stats).ok() ? 0 : 1;
+  });
+  m.rest = count_during([&] {
+    for (std::size_t i = 1; i < frames.size(); ++i) {
+      failed += r.render(*frames[i].scene, frames[i].mode, color, depth, ids, &stats).ok() ? 0 : 1;
+      max_flushes = stats.flushes > max_flushes ? stats.flushes : max_flushes;
+    }
+  });
+  m.failed_frames = failed;
+  m.max_flushes = max_flushes;
+  return m;
+}
+
+}  // namespace
+
+TEST_CASE("frames 2..N make no heap allocation") {
+  if (facet::test::kSanitized) {
+    MESSAGE("sanitizer build: the sanitizer owns malloc, allocation counting skipped");
+    return;
+  }
+  {  // The counter itself must see allocations, or a zero below would prove nothing.
+    const Counts probe = count_during([] {
+      std::unique_ptr<std::vector<int>> v(new std::vector<int>(100));
+      void* p = std::malloc(64);
+      std::free(p);
+    });
+    REQUIRE(probe.allocations >= 3);
+    REQUIRE(probe.deallocations >= 3);
+  }
+
+  constexpr int kFrames = 20;
+  std::string report;
+  auto record = [&](const std::string& label, const Measured& m) {
+    report += label + ": frame 1: " + std::to_string(m.first.allocations) + " allocations, " +
+              std::to_string(m.first.deallocations) + " frees; frames 2.." + std::to_string(kFrames) +
+              ": " + std::to_string(m.rest.allocations) + " allocations, " +
+              std::to_string(m.rest.deallocations) + " frees; max flushes " + std::to_string(m.max_flushes) +
+              "\n";
+    INFO(label);
+    CHECK(m.failed_frames == 0);
+    CHECK(m.rest.allocations == 0);
+    CHECK(m.rest.deallocations == 0);
+  };
+
+  // One scene and mode per renderer, threads 2.
+  for (std::string_view scene_name : facet::test::kFastPathScenes)
+    for (Shading mode : kModes) {
+      const Scene& scene = facet::test::builtin_scene(scene_name, 15);
+      auto r = make_renderer(600, 600, 2);
+      FrameBuffers fb(600, 600);
+      const std::vector<Frame> frames(kFrames, Frame{&scene, mode});
+      record(std::string(scene_name) + " divs 15 " + name(mode) + " 600x600 threads 2",
+             measure_frames(*r, frames, fb));
+    }
+
+  // One renderer switching scenes, modes and triangle counts from frame to frame: a warm
+  // renderer must not grow for a different (bigger) scene either.
+  {
+    auto r = make_renderer(1920, 1080, 2);
+    FrameBuffers fb(1920, 1080);
+    std::vector<Frame> frames;
+    frames.push_back({&facet::test::builtin_scene("close-light", 15), Shading::flat});
+    while (frames.size() < std::size_t(kFrames))
+      for (std::string_view scene_name : facet::test::kFastPathScenes)
+        for (int divs : {15, 150})
+          for (Shading mode : kModes) frames.push_back({&facet::test::builtin_scene(scene_name, divs), mode});
+    record("mixed scenes, divs 15 and 150, all modes, 1920x1080 threads 2 (" + std::to_string(frames.size()) +
+               " frames)",
+           measure_frames(*r, frames, fb));
+  }
+
+  // threads 1: no worker threads at all.
+  {
+    auto r = make_renderer(600, 600, 1);
+    FrameBuffers fb(600, 600);
+    const std::vector<Frame> frames(kFrames, Frame{&facet::test::builtin_scene("spheres", 150), Shading::phong});
+    record("spheres divs 150 phong 600x600 threads 1", measure_frames(*r, frames, fb));
+  }
+
+  // A frame far over the bin budget: every flush must reuse the same memory.
+  {
+    auto r = make_renderer(600, 600, 2, std::size_t(1) << 20);
+    FrameBuffers fb(600, 600);
+    const std::vector<Frame> frames(4, Frame{&facet::test::builtin_scene("spheres", 700), Shading::phong});
+    const Measured m = measure_frames(*r, frames, fb);
+    CHECK(m.max_flushes > 10);
+    record("spheres divs 700 phong 600x600 threads 2, 1 MiB bin budget (4 frames)", m);
+  }
+  MESSAGE("heap allocations counted by malloc/operator new replacement:\n", report);
+}
+
+TEST_CASE("memory_bytes() does not change when a huge scene is flushed through a small budget") {
+  const int divs = facet::test::kSanitized ? 150 : 700;
+  const std::size_t budget = facet::test::kSanitized ? (std::size_t(64) << 10) : (std::size_t(1) << 20);
+  auto r = make_renderer(600, 600, 2, budget);
+  const std::size_t before = r->memory_bytes();
+  CHECK(before > 0);
+  FrameBuffers fb(600, 600);
+  FrameStats stats;
+  const Status st = r->render(facet::test::builtin_scene("spheres", divs), Shading::phong, fb.color_view(),
+                              fb.depth_view(), fb.id_view(), &stats);
+  REQUIRE_MESSAGE(st.ok(), describe(st));
+  CHECK(stats.flushes > 0);
+  const std::size_t after = r->memory_bytes();
+  CHECK(after == before);
+  MESSAGE("spheres divs ", divs, ", bin budget ", budget, " B: memory_bytes ", before, " before, ", after,
+          " after, ", stats.flushes, " flushes, ", stats.triangles_binned, " triangles binned");
+
+  // For the record (issue 3's closing evidence): memory at each size of the matrix, default budget.
+  std::string sizes;
+  for (auto [w, h] : {std::pair{600, 600}, std::pair{1920, 1080}, std::pair{3840, 2160}}) {
+    auto sized = make_renderer(w, h, 2);
+    sizes += std::to_string(w) + "x" + std::to_string(h) + ": " + std::to_string(sized->memory_bytes()) + " B\n";
+  }
+  MESSAGE("memory_bytes with the default bin budget (", RendererSettings{}.bin_budget_bytes, " B), threads 2:\n",
+          sizes);
+}

@@ -1,0 +1,229 @@
+// The fast path's determinism and limits (issue 3, "Determinism" and "Memory"):
+//   - color, 1/z and ids are bit-identical for 1, 2, 3 and 8 threads, on every run, and for
+//     any bin budget (a budget that forces many flushes on sphere(700) against a big one);
+//   - a view larger than the renderer's capacity is refused and nothing is written;
+//   - framebuffers above kMaxFramebufferSize are refused at create();
+//   - a forced ISA the CPU lacks is refused; every supported ISA is deterministic too;
+//   - reserve() between frames changes the capacity.
+#include <doctest/doctest.h>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "facet/renderer.hpp"
+#include "support/build_flavor.hpp"
+#include "support/describe.hpp"
+#include "support/frame_buffers.hpp"
+#include "support/scene_cache.hpp"
+
+using namespace facet;
+using facet::test::describe;
+using facet::test::FrameBuffers;
+using facet::test::name;
+
+namespace {
+
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+
+RendererSettings settings_for(int max_width, int max_height, int threads) {
+  RendererSettings s;
+  s.max_width = max_width;
+  s.max_height = max_height;
+  s.threads = threads;
+  return s;
+}
+
+std::unique_ptr<Renderer> make_renderer(const RendererSettings& settings) {
+  std::unique_ptr<Renderer> r;
+  const Status st = Renderer::create(settings, r);
+  REQUIRE_MESSAGE(st.ok(), "Renderer::create(", settings.max_width, "x", settings.max_height, ", threads ",
+                  settings.threads, ", budget ", settings.bin_budget_bytes, ", isa ", name(settings.isa),
+                  "): ", describe(st));
+  REQUIRE(r != nullptr);
+  return r;
+}
+
+// Renders color, 1/z and ids into buffers pre-filled with a pattern, so that a pixel the
+// renderer forgets to write cannot pass for a cleared one.
+FrameBuffers render_frame(Renderer& r, const Scene& scene, Shading mode, int width, int height,
+                          FrameStats* stats = nullptr) {
+  FrameBuffers fb(width, height);
+  fb.fill(0x5A, -7.0f, 0xDEADBEEF);
+  const Status st = r.render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view(), stats);
+  REQUIRE_MESSAGE(st.ok(), "render(", scene.name, ", ", name(mode), ", ", width, "x", height, "): ", describe(st));
+  return fb;
+}
+
+}  // namespace
+
+TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") {
+  const int threads_list[] = {1, 2, 3, 8};
+  std::vector<std::unique_ptr<Renderer>> renderers;
+  for (int t : threads_list) renderers.push_back(make_renderer(settings_for(600, 600, t)));
+
+  for (std::string_view scene_name : facet::test::kFastPathScenes) {
+    const Scene& scene = facet::test::builtin_scene(scene_name, 15);
+    for (Shading mode : kModes) {
+      INFO(std::string(scene_name), " ", name(mode));
+      const FrameBuffers first = render_frame(*renderers[0], scene, mode, 600, 600);
+      std::size_t covered = 0;
+      for (std::size_t i = 0; i < first.ids.size(); ++i) covered += first.ids[i] != 0;
+      CHECK(covered > 0);  // identical blank images would prove nothing
+      for (std::size_t k = 0; k < renderers.size(); ++k) {
+        INFO("threads ", threads_list[k]);
+        // Two runs per renderer: the second frame reuses warm buffers and must not differ.
+        for (int run = 0; run < 2; ++run) {
+          INFO("run ", run);
+          const FrameBuffers again = render_frame(*renderers[k], scene, mode, 600, 600);
+          CHECK_MESSAGE(again.identical(first), again.differing_pixels(first), " pixels differ from threads 1");
+        }
+      }
+    }
+  }
+}
+
+TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a big budget") {
+  // Release: sphere(700), 2.9M triangles, as issue 3 asks. Sanitizer builds (3-10x slower):
+  // sphere(150) with a budget small enough to still flush many times.
+  const int divs = facet::test::kSanitized ? 150 : 700;
+  const std::size_t small_budget = facet::test::kSanitized ? (std::size_t(64) << 10) : (std::size_t(1) << 20);
+  const std::size_t big_budget = facet::test::kSanitized ? (std::size_t(64) << 20) : (std::size_t(1) << 30);
+  if (facet::test::kSanitized) MESSAGE("sanitizer build: sphere(150) instead of sphere(700)");
+  const Scene& scene = facet::test::builtin_scene("spheres", divs);
+
+  RendererSettings small = settings_for(600, 600, 2);
+  small.bin_budget_bytes = small_budget;
+  RendererSettings big = settings_for(600, 600, 2);
+  big.bin_budget_bytes = big_budget;
+  auto small_r = make_renderer(small);
+  auto big_r = make_renderer(big);
+
+  for (Shading mode : {Shading::flat, Shading::phong}) {
+    INFO("spheres divs ", divs, " ", name(mode));
+    FrameStats small_stats, big_stats;
+    const FrameBuffers a = render_frame(*small_r, scene, mode, 600, 600, &small_stats);
+    const FrameBuffers b = render_frame(*big_r, scene, mode, 600, 600, &big_stats);
+    MESSAGE("spheres divs ", divs, " ", name(mode), ": budget ", small_budget, " B -> ", small_stats.flushes,
+            " flushes, budget ", big_budget, " B -> ", big_stats.flushes, " flushes; triangles binned ",
+            small_stats.triangles_binned, " / ", big_stats.triangles_binned);
+    CHECK(small_stats.flushes > 10);
+    CHECK(small_stats.flushes > big_stats.flushes);
+    CHECK(small_stats.triangles_binned == big_stats.triangles_binned);
+    CHECK(small_stats.fragments_shaded == big_stats.fragments_shaded);
+    CHECK_MESSAGE(a.identical(b), a.differing_pixels(b), " pixels differ");
+  }
+}
+
+TEST_CASE("a view larger than the capacity is refused and nothing is written") {
+  auto r = make_renderer(settings_for(600, 400, 2));
+  const Scene& scene = facet::test::builtin_scene("spheres", 15);
+  for (auto [w, h] : {std::pair{601, 400}, std::pair{600, 401}, std::pair{1920, 1080}}) {
+    INFO(w, "x", h, " into a 600x400 renderer");
+    FrameBuffers fb(w, h);
+    fb.fill(0x5A, -7.0f, 0xDEADBEEF);
+    const FrameBuffers before = fb;
+    const Status st = r->render(scene, Shading::phong, fb.color_view(), fb.depth_view(), fb.id_view());
+    CHECK(st.code == StatusCode::capacity_exceeded);
+    INFO("message: ", st.message);
+    // The message names the capacity the view exceeded.
+    CHECK((st.message.find("600") != std::string::npos && st.message.find("400") != std::string::npos));
+    CHECK(fb.identical(before));
+  }
+  // The renderer is still usable after a refused frame.
+  const FrameBuffers ok = render_frame(*r, scene, Shading::phong, 600, 400);
+  CHECK(ok.ids != std::vector<std::uint32_t>(ok.ids.size(), 0xDEADBEEF));
+}
+
+TEST_CASE("framebuffers above kMaxFramebufferSize are refused at create()") {
+  for (auto [w, h] : {std::pair{kMaxFramebufferSize + 1, 600}, std::pair{600, kMaxFramebufferSize + 1},
+                      std::pair{0, 600}, std::pair{600, -1}}) {
+    INFO(w, "x", h);
+    std::unique_ptr<Renderer> r;
+    const Status st = Renderer::create(settings_for(w, h, 1), r);
+    CHECK(st.code == StatusCode::invalid_argument);
+    CHECK(!st.message.empty());
+    CHECK(r == nullptr);
+  }
+  // And at reserve(), which leaves the renderer as it was.
+  auto r = make_renderer(settings_for(600, 600, 1));
+  CHECK(r->reserve(settings_for(kMaxFramebufferSize + 1, 600, 1)).code == StatusCode::invalid_argument);
+  CHECK(r->settings().max_width == 600);
+  const FrameBuffers fb = render_frame(*r, facet::test::builtin_scene("spheres", 15), Shading::flat, 600, 600);
+  CHECK(fb.ids != std::vector<std::uint32_t>(fb.ids.size(), 0xDEADBEEF));
+}
+
+TEST_CASE("ISA: automatic and scalar always exist; a forced ISA the CPU lacks is unsupported") {
+  CHECK(isa_supported(Isa::automatic));
+  CHECK(isa_supported(Isa::scalar));
+  int lacking = 0;
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+    RendererSettings s = settings_for(600, 600, 1);
+    s.isa = isa;
+    std::unique_ptr<Renderer> r;
+    const Status st = Renderer::create(s, r);
+    INFO("isa ", name(isa), ": ", describe(st));
+    if (isa_supported(isa)) {
+      CHECK(st.ok());
+      if (r) CHECK(r->isa() == isa);
+    } else {
+      ++lacking;
+      CHECK(st.code == StatusCode::unsupported);
+      CHECK(r == nullptr);
+    }
+  }
+  if (lacking == 0) MESSAGE("this CPU supports every ISA: the 'unsupported' path is not exercised here");
+  // automatic picks the best one the CPU has.
+  auto best = make_renderer(settings_for(600, 600, 1));
+  Isa expected = Isa::scalar;
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512})
+    if (isa_supported(isa)) expected = isa;
+  CHECK(best->isa() == expected);
+  MESSAGE("automatic ISA on this CPU: ", name(best->isa()));
+}
+
+TEST_CASE("every supported ISA is deterministic across thread counts") {
+  const Scene& scene = facet::test::builtin_scene("shading", 15);
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+    if (!isa_supported(isa)) continue;
+    RendererSettings one = settings_for(600, 600, 1), two = settings_for(600, 600, 2);
+    one.isa = two.isa = isa;
+    auto r1 = make_renderer(one);
+    auto r2 = make_renderer(two);
+    for (Shading mode : kModes) {
+      INFO("isa ", name(isa), " ", name(mode));
+      const FrameBuffers a = render_frame(*r1, scene, mode, 600, 600);
+      const FrameBuffers b = render_frame(*r2, scene, mode, 600, 600);
+      CHECK_MESSAGE(a.identical(b), a.differing_pixels(b), " pixels differ");
+    }
+  }
+}
+
+TEST_CASE("reserve() between frames changes the capacity") {
+  const Scene& scene = facet::test::builtin_scene("spheres", 15);
+  auto r = make_renderer(settings_for(600, 600, 2));
+  const FrameBuffers small_before = render_frame(*r, scene, Shading::phong, 600, 600);
+  {
+    FrameBuffers big(1920, 1080);
+    CHECK(r->render(scene, Shading::phong, big.color_view()).code == StatusCode::capacity_exceeded);
+  }
+
+  REQUIRE_MESSAGE(r->reserve(settings_for(1920, 1080, 2)).ok(), "reserve to 1920x1080");
+  CHECK(r->settings().max_width == 1920);
+  CHECK(r->settings().max_height == 1080);
+  const FrameBuffers big = render_frame(*r, scene, Shading::phong, 1920, 1080);
+  auto fresh = make_renderer(settings_for(1920, 1080, 2));
+  const FrameBuffers big_fresh = render_frame(*fresh, scene, Shading::phong, 1920, 1080);
+  CHECK_MESSAGE(big.identical(big_fresh), big.differing_pixels(big_fresh),
+                " pixels differ from a renderer created at 1920x1080");
+  // Smaller views still work after growing.
+  const FrameBuffers small_after = render_frame(*r, scene, Shading::phong, 600, 600);
+  CHECK(small_after.identical(small_before));
+
+  // Shrinking (and changing the thread count) works too, and the old capacity is gone.
+  REQUIRE_MESSAGE(r->reserve(settings_for(600, 600, 1)).ok(), "reserve back to 600x600");
+  CHECK(r->render(scene, Shading::phong, FrameBuffers(1920, 1080).color_view()).code ==
+        StatusCode::capacity_exceeded);
+  const FrameBuffers small_again = render_frame(*r, scene, Shading::phong, 600, 600);
+  CHECK(small_again.identical(small_before));
+}
