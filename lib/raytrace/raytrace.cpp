@@ -62,7 +62,8 @@ class ImageTracer {
       const auto hit = closest_hit(scene_, center, raytrace_detail::Sides::front);
       glm::dvec3 c;
       if (n_ == 1) {
-        c = glm::min(shade_hit(scene_, settings_, center, hit, settings_.reflection_depth), glm::dvec3(255.0));
+        c = glm::min(shade_hit(scene_, settings_, center, hit, settings_.reflection_depth),
+                     glm::dvec3(255.0));
       } else {
         c = glm::dvec3(0.0);
         // n x n stratified grid: sample (i, j) at the center of its sub-cell. Each sample is
@@ -70,7 +71,9 @@ class ImageTracer {
         for (int j = 0; j < n_; ++j)
           for (int i = 0; i < n_; ++i) {
             const Ray ray = camera_ray(px + (i + 0.5) / n_, py + (j + 0.5) / n_);
-            c += glm::min(trace_ray(scene_, settings_, ray, settings_.reflection_depth), glm::dvec3(255.0));
+            const glm::dvec3 sample =
+                trace_ray(scene_, settings_, ray, raytrace_detail::Sides::front, settings_.reflection_depth);
+            c += glm::min(sample, glm::dvec3(255.0));
           }
         c /= double(n_ * n_);
       }

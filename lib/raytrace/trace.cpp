@@ -23,8 +23,9 @@ glm::dvec3 reflect(const glm::dvec3& r, const glm::dvec3& unit_n) {
 
 }  // namespace
 
-glm::dvec3 trace_ray(const RayScene& scene, const TraceSettings& settings, const Ray& ray, int depth) {
-  return shade_hit(scene, settings, ray, closest_hit(scene, ray, Sides::front), depth);
+glm::dvec3 trace_ray(const RayScene& scene, const TraceSettings& settings, const Ray& ray, Sides sides,
+                     int depth) {
+  return shade_hit(scene, settings, ray, closest_hit(scene, ray, sides), depth);
 }
 
 glm::dvec3 shade_hit(const RayScene& scene, const TraceSettings& settings, const Ray& ray,
@@ -40,7 +41,7 @@ glm::dvec3 shade_hit(const RayScene& scene, const TraceSettings& settings, const
   const double r = hit->reflective;
   if (depth <= 0 || r <= 0) return local;
   const glm::dvec3 reflected =
-      trace_ray(scene, settings, {point, reflect(view, n), kSecondaryTMin, kInfinity}, depth - 1);
+      trace_ray(scene, settings, {point, reflect(view, n), kSecondaryTMin, kInfinity}, Sides::both, depth - 1);
   return local * (1.0 - r) + reflected * r;
 }
 
