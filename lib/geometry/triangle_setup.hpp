@@ -16,6 +16,7 @@
 // exactly once.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 
 namespace facet::pipeline {
@@ -35,5 +36,36 @@ struct EdgeSetup {
 struct Plane {
   float c, dx, dy;
 };
+
+}  // namespace facet::pipeline
+
+namespace facet::pipeline {
+
+// What the tile stage reads once per (triangle, tile) in its coverage pass: array of
+// structures, since every field is used together and never gathered.
+struct RasterRecord {
+  EdgeSetup edge[3];
+  float inv_z_c, inv_z_dx, inv_z_dy;  // 1/z plane, relative to (x0, y0) (see Plane)
+  std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
+};
+
+// What the shading pass gathers per lane by triangle index: structure of arrays. Index t
+// is the same record as RasterRecord t. Planes are relative to (ref_x, ref_y) = (x0, y0).
+//   Gouraud: plane 0 = I/z.   Phong: planes 0..2 = n/z (camera-space corner normals).
+struct ShadeStore {
+  static constexpr int kPlanes = 3;
+  float* ref_x = nullptr;
+  float* ref_y = nullptr;
+  float* plane_c[kPlanes] = {};
+  float* plane_dx[kPlanes] = {};
+  float* plane_dy[kPlanes] = {};
+  float* specular = nullptr;        // exponent or kMatte (-1)
+  std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
+  std::uint32_t* id = nullptr;      // instance index + 1
+};
+
+// Bytes one stored triangle costs (raster record + shade store), for the bin budget.
+constexpr std::size_t kTriangleRecordBytes =
+    sizeof(RasterRecord) + sizeof(float) * (2 + 3 * ShadeStore::kPlanes + 1) + 2 * sizeof(std::uint32_t);
 
 }  // namespace facet::pipeline

@@ -1,0 +1,331 @@
+// The fast renderer: frame orchestration over the pipeline stages.
+#include <algorithm>
+#include <chrono>
+#include <string>
+#include <unordered_map>
+
+#include "geometry/camera_space.hpp"
+#include "renderer/renderer_impl.hpp"
+#include "resolve/resolve.hpp"
+
+namespace facet {
+
+using namespace pipeline;
+
+namespace {
+
+constexpr int kMaxThreads = 256;
+
+double ms_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int tiles_for(int pixels) { return (pixels + kTileSize - 1) / kTileSize; }
+
+Isa best_isa() {
+  for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4_2})
+    if (isa_supported(isa)) return isa;
+  return Isa::scalar;
+}
+
+const CornerCache& corners_of(std::vector<CornerCache>& cache, std::size_t index, const Model& m) {
+  if (cache.size() <= index) cache.resize(index + 1);
+  CornerCache& c = cache[index];
+  if (c.triangles == m.triangles.data() && c.triangle_count == m.triangles.size() &&
+      c.position_count == m.positions.size() && c.normal_count == m.normals.size())
+    return c;
+  c.triangles = m.triangles.data();
+  c.triangle_count = m.triangles.size();
+  c.position_count = m.positions.size();
+  c.normal_count = m.normals.size();
+  c.corner_of.resize(3 * m.triangles.size());
+  c.position.clear();
+  c.normal.clear();
+  std::unordered_map<std::uint64_t, std::uint32_t> seen;
+  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint64_t key = std::uint64_t(m.triangles[t].position[k]) << 32 | m.triangles[t].normal[k];
+      auto [it, fresh] = seen.emplace(key, std::uint32_t(c.position.size()));
+      if (fresh) {
+        c.position.push_back(m.triangles[t].position[k]);
+        c.normal.push_back(m.triangles[t].normal[k]);
+      }
+      c.corner_of[3 * t + k] = it->second;
+    }
+  }
+  return c;
+}
+
+}  // namespace
+
+Status Renderer::Impl::configure(const RendererSettings& s) {
+  if (s.max_width < 1 || s.max_height < 1 || s.max_width > kMaxFramebufferSize || s.max_height > kMaxFramebufferSize)
+    return Status::error(StatusCode::invalid_argument,
+                         "max_width and max_height must be in [1, " + std::to_string(kMaxFramebufferSize) + "], got " +
+                             std::to_string(s.max_width) + "x" + std::to_string(s.max_height));
+  if (s.threads < 0 || s.threads > kMaxThreads)
+    return Status::error(StatusCode::invalid_argument,
+                         "threads must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(s.threads));
+  Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
+  if (!isa_supported(chosen))
+    return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
+
+  const int max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
+  // Budget split: a quarter for bin blocks (at least one block per tile plus one, so any
+  // single triangle can be binned after a flush), the rest for triangle records.
+  const std::size_t min_blocks = std::size_t(max_tiles) + 1;
+  const std::size_t blocks = std::max(min_blocks, s.bin_budget_bytes / 4 / sizeof(BinBlock));
+  const std::size_t block_bytes = blocks * sizeof(BinBlock);
+  const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
+  if (s.bin_budget_bytes < block_bytes + min_records * kTriangleRecordBytes)
+    return Status::error(StatusCode::invalid_argument,
+                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) + " is too small: " +
+                             std::to_string(max_tiles) + " tiles need at least " +
+                             std::to_string(block_bytes + min_records * kTriangleRecordBytes));
+  const std::size_t records =
+      std::min<std::size_t>((s.bin_budget_bytes - block_bytes) / kTriangleRecordBytes, std::size_t(1) << 30);
+
+  settings = s;
+  isa = chosen;
+  kernel = tile_kernel(chosen);
+  if (!pool || pool->threads() != (s.threads == 0 ? pool->threads() : s.threads) ||
+      (s.threads == 0 && pool->threads() != WorkerPool(0).threads()))
+    pool = std::make_unique<WorkerPool>(s.threads);
+
+  store_capacity = std::uint32_t(records);
+  chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 2048));
+  slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
+  max_chunks = std::max<std::uint32_t>(1, store_capacity / slice_capacity);
+  raster.assign(records, RasterRecord{});
+  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 1, kWordArrays = 2;
+  shade_floats.assign(records * kFloatArrays, 0.0f);
+  shade_words.assign(records * kWordArrays, 0u);
+  float* fp = shade_floats.data();
+  store.ref_x = fp; fp += records;
+  store.ref_y = fp; fp += records;
+  for (int k = 0; k < ShadeStore::kPlanes; ++k) {
+    store.plane_c[k] = fp; fp += records;
+    store.plane_dx[k] = fp; fp += records;
+    store.plane_dy[k] = fp; fp += records;
+  }
+  store.specular = fp;
+  store.rgba = shade_words.data();
+  store.id = shade_words.data() + records;
+  bins.allocate(blocks, max_tiles);
+  chunks.assign(max_chunks, GeometryChunk{});
+  depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
+  tile_epoch.assign(std::size_t(max_tiles), 0u);
+  tile_counts.assign(std::size_t(max_tiles), TileCounts{});
+  epoch = 0;
+  return Status::success();
+}
+
+std::size_t Renderer::Impl::memory_bytes() const {
+  std::size_t n = sizeof(Impl);
+  n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
+       shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
+  n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
+  n += (positions.capacity() + normals.capacity() + corner_light.capacity()) * sizeof(float);
+  for (const CornerCache& c : corner_cache)
+    n += sizeof(CornerCache) + (c.corner_of.capacity() + c.position.capacity() + c.normal.capacity()) * 4;
+  return n;
+}
+
+Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
+Renderer::~Renderer() = default;
+
+Status Renderer::create(const RendererSettings& settings, std::unique_ptr<Renderer>& out) {
+  auto impl = std::make_unique<Impl>();
+  Status st = impl->configure(settings);
+  if (!st.ok()) return st;
+  out.reset(new Renderer(std::move(impl)));
+  return Status::success();
+}
+
+Status Renderer::reserve(const RendererSettings& settings) {
+  // Validate on a copy first so a failed reserve leaves the renderer as it was.
+  RendererSettings probe = settings;
+  if (probe.max_width < 1 || probe.max_height < 1 || probe.max_width > kMaxFramebufferSize ||
+      probe.max_height > kMaxFramebufferSize || probe.threads < 0 || probe.threads > kMaxThreads ||
+      (probe.isa != Isa::automatic && !isa_supported(probe.isa))) {
+    Impl scratch;
+    return scratch.configure(settings);
+  }
+  return impl_->configure(settings);
+}
+
+const RendererSettings& Renderer::settings() const { return impl_->settings; }
+Isa Renderer::isa() const { return impl_->isa; }
+std::size_t Renderer::memory_bytes() const { return impl_->memory_bytes(); }
+
+Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth_view,
+                        const IdView& ids, FrameStats* stats_out) {
+  Impl& m = *impl_;
+  if (!fits(color))
+    return Status::error(StatusCode::invalid_argument, "color view is malformed (null pixels, size or pitch)");
+  if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
+    return Status::error(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize " +
+                                                           std::to_string(kMaxFramebufferSize));
+  if (color.width > m.settings.max_width || color.height > m.settings.max_height)
+    return Status::error(StatusCode::capacity_exceeded,
+                         "view " + std::to_string(color.width) + "x" + std::to_string(color.height) +
+                             " exceeds the renderer's capacity max_width x max_height = " +
+                             std::to_string(m.settings.max_width) + "x" + std::to_string(m.settings.max_height));
+  if (depth_view.inv_z && (depth_view.width != color.width || depth_view.height != color.height ||
+                           depth_view.pitch_floats < depth_view.width))
+    return Status::error(StatusCode::invalid_argument, "depth view must match the color view");
+  if (ids.ids && (ids.width != color.width || ids.height != color.height || ids.pitch < ids.width))
+    return Status::error(StatusCode::invalid_argument, "id view must match the color view");
+
+  FrameStats stats;
+  const int width = color.width, height = color.height;
+  const int tiles_x = tiles_for(width), tiles_y = tiles_for(height), tiles = tiles_x * tiles_y;
+  if (++m.epoch == 0) {
+    std::fill(m.tile_epoch.begin(), m.tile_epoch.end(), 0u);
+    m.epoch = 1;
+  }
+  const simd::LightSet lights = lights_in_camera_space(scene);
+  const ViewSetup view{width, height, shading, &lights};
+
+  TileFrame tf{};
+  tf.raster = m.raster.data();
+  tf.store = m.store;
+  tf.bins = &m.bins;
+  tf.depth = m.depth.data();
+  tf.tile_epoch = m.tile_epoch.data();
+  tf.epoch = m.epoch;
+  tf.color = color.pixels;
+  tf.color_pitch = color.pitch_bytes;
+  tf.ids = ids.ids;
+  tf.ids_pitch = ids.pitch;
+  tf.width = width;
+  tf.height = height;
+  tf.tiles_x = tiles_x;
+  tf.shading = shading;
+  tf.lights = &lights;
+  tf.background = std::uint32_t(scene.background.r) | std::uint32_t(scene.background.g) << 8 |
+                  std::uint32_t(scene.background.b) << 16;
+
+  std::uint32_t passes = 0;
+  auto run_tiles = [&](bool final_pass) {
+    if (!final_pass && m.bins.empty()) return;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < tiles; ++i) m.tile_counts[i] = TileCounts{};
+    m.pool->for_each(tiles, [&](int tile) {
+      if (!final_pass && m.bins.tile_empty(tile)) return;
+      m.kernel(tf, tile, m.tile_counts[tile]);
+    });
+    for (int i = 0; i < tiles; ++i) {
+      stats.fragments_shaded += m.tile_counts[i].fragments;
+      if (!m.bins.tile_empty(i)) ++stats.tiles_rasterized;
+    }
+    ++passes;
+    m.bins.reset(tiles_x, tiles_y);
+    stats.tile_ms += ms_since(t0);
+  };
+
+  m.bins.reset(tiles_x, tiles_y);
+  std::uint32_t store_used = 0;
+  for (std::size_t ii = 0; ii < scene.instances.size(); ++ii) {
+    const auto tg = std::chrono::steady_clock::now();
+    const Instance& inst = scene.instances[ii];
+    const Model& model = scene.models[inst.model];
+    const InstanceTransform xf = instance_to_camera(scene.camera, inst);
+    float center[3];
+    const Vec3& bc = model.bounds_center;
+    for (int r = 0; r < 3; ++r) center[r] = xf.m[r][0] * bc.x + xf.m[r][1] * bc.y + xf.m[r][2] * bc.z + xf.t[r];
+    if (model.triangles.empty() || sphere_outside_frustum(center, model.bounds_radius * inst.scale, width, height)) {
+      ++stats.instances_culled;
+      continue;
+    }
+    const std::uint32_t ntri = std::uint32_t(model.triangles.size());
+    stats.triangles_in += ntri;
+
+    // Vertex phase.
+    const std::size_t np = model.positions.size(), nn = model.normals.size();
+    if (m.positions.size() < 3 * np) m.positions.resize(3 * np);
+    if (m.normals.size() < 3 * nn) m.normals.resize(3 * nn);
+    constexpr std::uint32_t kVertexChunk = 8192;
+    m.pool->for_each(int((np + kVertexChunk - 1) / kVertexChunk), [&](int c) {
+      transform_positions(xf, model, c * kVertexChunk, std::min<std::uint32_t>(std::uint32_t(np), (c + 1) * kVertexChunk),
+                          m.positions.data());
+    });
+    m.pool->for_each(int((nn + kVertexChunk - 1) / kVertexChunk), [&](int c) {
+      transform_normals(xf, model, c * kVertexChunk, std::min<std::uint32_t>(std::uint32_t(nn), (c + 1) * kVertexChunk),
+                        m.normals.data());
+    });
+    InstanceGeometry g{&model, std::uint32_t(ii + 1), inst.specular, m.positions.data(), m.normals.data(), nullptr, {}};
+    if (shading == Shading::gouraud) {
+      const CornerCache& cc = corners_of(m.corner_cache, inst.model, model);
+      g.corners = {cc.corner_of.data(), cc.position.data(), cc.normal.data(), std::uint32_t(cc.position.size())};
+      if (m.corner_light.size() < cc.position.size()) m.corner_light.resize(cc.position.size());
+      const std::uint32_t ncorner = g.corners.count;
+      m.pool->for_each(int((ncorner + kVertexChunk - 1) / kVertexChunk), [&](int c) {
+        light_corners(view, g, c * kVertexChunk, std::min(ncorner, (c + 1) * kVertexChunk), inst.specular,
+                      m.corner_light.data());
+      });
+      g.corner_light = m.corner_light.data();
+    }
+    stats.geometry_ms += ms_since(tg);
+
+    // Triangle phase in waves of chunks, each into its own slice; binned in order.
+    std::uint32_t tri = 0;
+    while (tri < ntri) {
+      const auto tw = std::chrono::steady_clock::now();
+      if (m.store_capacity - store_used < m.slice_capacity) {
+        run_tiles(false);
+        store_used = 0;
+      }
+      const std::uint32_t room = (m.store_capacity - store_used) / m.slice_capacity;
+      const std::uint32_t wanted = (ntri - tri + m.chunk_triangles - 1) / m.chunk_triangles;
+      const std::uint32_t nchunks = std::min({room, wanted, m.max_chunks});
+      for (std::uint32_t c = 0; c < nchunks; ++c) {
+        GeometryChunk& ch = m.chunks[c];
+        ch.begin = tri + c * m.chunk_triangles;
+        ch.end = std::min(ntri, ch.begin + m.chunk_triangles);
+        ch.sink = TriangleSink{m.raster.data(), m.store, store_used + c * m.slice_capacity, m.slice_capacity, 0};
+        ch.counts = ChunkCounts{};
+      }
+      const auto tgeo = std::chrono::steady_clock::now();
+      m.pool->for_each(int(nchunks), [&](int c) {
+        GeometryChunk& ch = m.chunks[c];
+        ch.stop = setup_triangles(view, g, ch.begin, ch.end, ch.sink, ch.counts);
+      });
+      stats.geometry_ms += ms_since(tgeo);
+      const auto tb = std::chrono::steady_clock::now();
+      double flush_ms = 0;
+      for (std::uint32_t c = 0; c < nchunks; ++c) {
+        GeometryChunk& ch = m.chunks[c];
+        stats.triangles_culled += ch.counts.culled;
+        stats.triangles_clipped += ch.counts.clipped;
+        stats.triangles_binned += ch.sink.count;
+        for (std::uint32_t k = 0; k < ch.sink.count; ++k) {
+          const std::uint32_t index = ch.sink.first + k;
+          std::uint32_t resume = 0;
+          while ((resume = m.bins.bin(m.raster[index], index, resume)) != TileBins::kNone) {
+            const double before = stats.tile_ms;
+            run_tiles(false);
+            flush_ms += stats.tile_ms - before;
+          }
+        }
+        store_used = ch.sink.first + m.slice_capacity;
+        tri = ch.stop;
+        if (ch.stop < ch.end) break;  // slice ran full: later chunks are redone from here
+      }
+      stats.binning_ms += ms_since(tb) - flush_ms;
+      (void)tw;
+    }
+  }
+  run_tiles(true);
+  stats.flushes = passes - 1;
+
+  if (depth_view.inv_z) {
+    const auto tr = std::chrono::steady_clock::now();
+    m.pool->for_each(tiles, [&](int tile) { resolve_depth_tile(m.depth.data(), kTileSize, tiles_x, tile, depth_view); });
+    stats.resolve_ms += ms_since(tr);
+  }
+  if (stats_out) *stats_out = stats;
+  return Status::success();
+}
+
+}  // namespace facet

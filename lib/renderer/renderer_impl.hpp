@@ -1,0 +1,64 @@
+// The renderer's state: every buffer, sized by create()/reserve() from the settings.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "binning/tile_bins.hpp"
+#include "facet/renderer.hpp"
+#include "geometry/geometry_stage.hpp"
+#include "geometry/triangle_setup.hpp"
+#include "renderer/worker_pool.hpp"
+#include "tile/tile_stage.hpp"
+
+namespace facet {
+
+// Distinct (position, normal) corners of one model, rebuilt when the model changes
+// (allocates then; a steady scene reuses it).
+struct CornerCache {
+  const void* triangles = nullptr;
+  std::size_t triangle_count = 0, position_count = 0, normal_count = 0;
+  std::vector<std::uint32_t> corner_of, position, normal;
+};
+
+// One geometry work item: triangles [begin, end) of the current instance into its own
+// slice of the store.
+struct GeometryChunk {
+  std::uint32_t begin, end, stop;
+  pipeline::TriangleSink sink;
+  pipeline::ChunkCounts counts;
+};
+
+struct Renderer::Impl {
+  RendererSettings settings;
+  Isa isa = Isa::scalar;
+  pipeline::TileKernel kernel = nullptr;
+  std::unique_ptr<pipeline::WorkerPool> pool;
+
+  // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`.
+  std::uint32_t store_capacity = 0;
+  std::uint32_t chunk_triangles = 0, slice_capacity = 0, max_chunks = 0;
+  std::vector<pipeline::RasterRecord> raster;
+  std::vector<float> shade_floats;
+  std::vector<std::uint32_t> shade_words;
+  pipeline::ShadeStore store;
+  pipeline::TileBins bins;
+  std::vector<GeometryChunk> chunks;
+
+  // Tile state across flushes: tile-major 1/z, and the frame in which each tile was cleared.
+  std::vector<float> depth;
+  std::vector<std::uint32_t> tile_epoch;
+  std::vector<pipeline::TileCounts> tile_counts;
+  std::uint32_t epoch = 0;
+
+  // Per-instance vertex scratch: high-water mark, grown only by a frame whose largest
+  // instance has more positions / normals / corners than any frame before.
+  std::vector<float> positions, normals, corner_light;
+  std::vector<CornerCache> corner_cache;
+
+  Status configure(const RendererSettings& s);
+  std::size_t memory_bytes() const;
+};
+
+}  // namespace facet

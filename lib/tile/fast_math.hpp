@@ -1,0 +1,60 @@
+// Cheap vector log2 / exp2 / pow for the specular term x^s, x in (0, 1], s <= ~1000.
+//
+// Error budget: x^s = exp2(s log2 x), so an absolute error e in log2 x becomes a relative
+// error of about s ln2 e in the result; with s = 500 and the specular term worth up to
+// 0.6 * 255 = 153 levels, e must stay below ~1e-6 for a tenth of a level. log2 uses the
+// atanh series in t = (m - 1)/(m + 1) with the mantissa m in [sqrt(1/2), sqrt(2)),
+// |t| <= 0.172, to t^7: truncation 2/ln2 t^9/9 < 4e-8, and near x = 1 (the highlight,
+// where it matters) the error is relative to log2 x itself. exp2 splits off the nearest
+// integer and uses the Taylor series of 2^f, |f| <= 1/2, to f^7: truncation < 1e-8.
+#pragma once
+
+#include <cstdint>
+
+namespace facet::simd {
+
+template <class Ops>
+typename Ops::F fast_log2(typename Ops::F x) {
+  using F = typename Ops::F;
+  using I = typename Ops::I;
+  const I bits = Ops::as_int(x);
+  I e = ((bits >> 23) & I(255)) - I(127);
+  F m = Ops::as_float((bits & I(0x007fffff)) | I(0x3f800000));  // [1, 2)
+  // Fold [sqrt2, 2) down to [sqrt2/2, 1): m /= 2, e += 1.
+  const auto big = m > F(1.41421356f);
+  m = Ops::select(big, m * F(0.5f), m);
+  const F ef = Ops::to_float(e) + Ops::select(big, F(1.0f), F(0.0f));
+  const F t = (m - F(1.0f)) / (m + F(1.0f));
+  const F t2 = t * t;
+  // 2/ln2 * (t + t^3/3 + t^5/5 + t^7/7)
+  F p = Ops::fma(t2, F(2.0f / 7.0f * 1.44269504f), F(2.0f / 5.0f * 1.44269504f));
+  p = Ops::fma(p, t2, F(2.0f / 3.0f * 1.44269504f));
+  p = Ops::fma(p, t2, F(2.0f * 1.44269504f));
+  return Ops::fma(p, t, ef);
+}
+
+template <class Ops>
+typename Ops::F fast_exp2(typename Ops::F y) {
+  using F = typename Ops::F;
+  using I = typename Ops::I;
+  y = Ops::max(y, F(-126.0f));
+  const F k = Ops::round(y);
+  const F f = (y - k) * F(0.693147181f);  // 2^(y-k) = e^f, |f| <= 0.3466
+  F p = Ops::fma(F(1.0f / 5040.0f), f, F(1.0f / 720.0f));
+  p = Ops::fma(p, f, F(1.0f / 120.0f));
+  p = Ops::fma(p, f, F(1.0f / 24.0f));
+  p = Ops::fma(p, f, F(1.0f / 6.0f));
+  p = Ops::fma(p, f, F(0.5f));
+  p = Ops::fma(p, f, F(1.0f));
+  p = Ops::fma(p, f, F(1.0f));
+  const I scale = (Ops::to_int(k) + I(127)) << 23;
+  return p * Ops::as_float(scale);
+}
+
+// x^s for x > 0 (callers mask out x <= 0).
+template <class Ops>
+typename Ops::F fast_pow(typename Ops::F x, typename Ops::F s) {
+  return fast_exp2<Ops>(s * fast_log2<Ops>(x));
+}
+
+}  // namespace facet::simd

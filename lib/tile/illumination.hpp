@@ -1,0 +1,64 @@
+// The book's illumination equation (design.md section 2) in float lanes, written once for
+// every lane layout. The geometry stage runs it with one lane for flat (per triangle) and
+// Gouraud (per distinct corner); the tile kernel runs it per pixel for Phong.
+#pragma once
+
+#include <cstdint>
+
+#include "tile/fast_math.hpp"
+
+namespace facet::simd {
+
+// Lights in camera space, split by type so loops carry no per-light branch.
+struct LightSet {
+  static constexpr int kMax = 16;
+  float ambient = 0;
+  int points = 0, directionals = 0;
+  float point_pos[kMax][3];
+  float point_intensity[kMax];
+  float dir_vec[kMax][3];
+  float dir_intensity[kMax];
+  int overflow = 0;  // lights beyond kMax (reported, not drawn)
+};
+
+// I at point p with unit normal n, viewer vector v = -p, specular exponent s.
+// `specular` false skips the specular math for a whole batch (all lanes matte).
+template <class Ops>
+typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3], const typename Ops::F n[3],
+                           typename Ops::F s, bool specular) {
+  using F = typename Ops::F;
+  F intensity(lights.ambient);
+  F v[3] = {F(0.0f) - p[0], F(0.0f) - p[1], F(0.0f) - p[2]};
+  F v_len(1.0f);
+  auto not_matte = s > F(-1.5f);  // s == -1 means matte
+  if (specular) v_len = Ops::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  auto add_light = [&](const F l[3], float light_intensity) {
+    const F n_dot_l = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+    const F l_len = Ops::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
+    const F li(light_intensity);
+    intensity = intensity + Ops::select(n_dot_l > F(0.0f), li * n_dot_l / l_len, F(0.0f));
+    if (specular) {
+      // R = 2 N <N, L> - L; |R| = |L| for unit N.
+      const F two_nl = n_dot_l + n_dot_l;
+      const F r_dot_v = (two_nl * n[0] - l[0]) * v[0] + (two_nl * n[1] - l[1]) * v[1] +
+                        (two_nl * n[2] - l[2]) * v[2];
+      const auto lit = (r_dot_v > F(0.0f)) & not_matte;
+      if (Ops::any(lit)) {
+        const F cos_rv = Ops::select(lit, r_dot_v / (l_len * v_len), F(1.0f));
+        intensity = intensity + Ops::select(lit, li * fast_pow<Ops>(cos_rv, s), F(0.0f));
+      }
+    }
+  };
+  for (int i = 0; i < lights.points; ++i) {
+    const F l[3] = {F(lights.point_pos[i][0]) - p[0], F(lights.point_pos[i][1]) - p[1],
+                    F(lights.point_pos[i][2]) - p[2]};
+    add_light(l, lights.point_intensity[i]);
+  }
+  for (int i = 0; i < lights.directionals; ++i) {
+    const F l[3] = {F(lights.dir_vec[i][0]), F(lights.dir_vec[i][1]), F(lights.dir_vec[i][2])};
+    add_light(l, lights.dir_intensity[i]);
+  }
+  return intensity;
+}
+
+}  // namespace facet::simd

@@ -1,0 +1,103 @@
+// The vector operations the kernels use, behind one traits type per lane layout:
+// XsimdOps<Arch> for xsimd batches (SSE4.2, AVX2+FMA, AVX-512) and Lane1Ops for the
+// one-lane scalar build. Kernels are templates over Ops and written once.
+#pragma once
+
+#include <cstdint>
+#include <cstring>
+
+#include "tile/lane1.hpp"
+
+#if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
+#include <xsimd/xsimd.hpp>
+#endif
+
+namespace facet::simd {
+
+#if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
+template <class Arch>
+struct XsimdOps {
+  using F = xsimd::batch<float, Arch>;
+  using I = xsimd::batch<std::int32_t, Arch>;
+  static constexpr int lanes = int(F::size);
+
+  static F load(const float* p) { return F::load_unaligned(p); }
+  static I load(const std::int32_t* p) { return I::load_unaligned(p); }
+  static I load(const std::uint32_t* p) { return I::load_unaligned(reinterpret_cast<const std::int32_t*>(p)); }
+  static void store(float* p, F v) { v.store_unaligned(p); }
+  static void store(std::int32_t* p, I v) { v.store_unaligned(p); }
+  static void store(std::uint32_t* p, I v) { v.store_unaligned(reinterpret_cast<std::int32_t*>(p)); }
+  static F gather(const float* p, I idx) { return F::gather(p, idx); }
+  static I gather(const std::uint32_t* p, I idx) {
+    return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
+  }
+  template <class M, class V>
+  static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
+  static F fma(F a, F b, F c) { return xsimd::fma(a, b, c); }
+  static F sqrt(F a) { return xsimd::sqrt(a); }
+  static F min(F a, F b) { return xsimd::min(a, b); }
+  static F max(F a, F b) { return xsimd::max(a, b); }
+  static F floor(F a) { return xsimd::floor(a); }
+  static F round(F a) { return xsimd::nearbyint(a); }
+  static F to_float(I a) { return xsimd::to_float(a); }
+  static I to_int(F a) { return xsimd::to_int(a); }  // truncates
+  static I as_int(F a) { return xsimd::bitwise_cast<I>(a); }
+  static F as_float(I a) { return xsimd::bitwise_cast<F>(a); }
+  template <class M>
+  static bool any(M m) { return xsimd::any(m); }
+  template <class M>
+  static int count(M m) {
+    // popcount of the lane mask (xsimd 8.1 has no count()).
+    alignas(64) std::int32_t bits[lanes];
+    store(bits, xsimd::select(m, I(1), I(0)));
+    int n = 0;
+    for (int i = 0; i < lanes; ++i) n += bits[i];
+    return n;
+  }
+  static I lane_index() {
+    alignas(64) std::int32_t v[lanes];
+    for (int i = 0; i < lanes; ++i) v[i] = i;
+    return I::load_aligned(v);
+  }
+};
+#endif
+
+struct Lane1Ops {
+  using F = Lane1Float;
+  using I = Lane1Int;
+  static constexpr int lanes = 1;
+
+  static F load(const float* p) { return *p; }
+  static I load(const std::int32_t* p) { return *p; }
+  static I load(const std::uint32_t* p) { return std::int32_t(*p); }
+  static void store(float* p, F v) { *p = v.v; }
+  static void store(std::int32_t* p, I v) { *p = v.v; }
+  static void store(std::uint32_t* p, I v) { *p = std::uint32_t(v.v); }
+  static F gather(const float* p, I idx) { return p[idx.v]; }
+  static I gather(const std::uint32_t* p, I idx) { return std::int32_t(p[idx.v]); }
+  static F select(Lane1Bool m, F a, F b) { return m.v ? a : b; }
+  static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
+  static F fma(F a, F b, F c) { return a.v * b.v + c.v; }
+  static F sqrt(F a) { return std::sqrt(a.v); }
+  static F min(F a, F b) { return a.v < b.v ? a : b; }
+  static F max(F a, F b) { return a.v > b.v ? a : b; }
+  static F floor(F a) { return std::floor(a.v); }
+  static F round(F a) { return std::nearbyint(a.v); }
+  static F to_float(I a) { return float(a.v); }
+  static I to_int(F a) { return std::int32_t(a.v); }
+  static I as_int(F a) {
+    std::int32_t r;
+    std::memcpy(&r, &a.v, 4);
+    return r;
+  }
+  static F as_float(I a) {
+    float r;
+    std::memcpy(&r, &a.v, 4);
+    return r;
+  }
+  static bool any(Lane1Bool m) { return m.v; }
+  static int count(Lane1Bool m) { return m.v ? 1 : 0; }
+  static I lane_index() { return 0; }
+};
+
+}  // namespace facet::simd
