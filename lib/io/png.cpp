@@ -27,14 +27,16 @@ Status write_error(const std::string& path, const std::string& reason) {
   return Status::error(StatusCode::io_error, "cannot write '" + path + "': " + reason);
 }
 
-// Writes all of `bytes` to `file_path`; on failure, the reason (strerror) in `reason`.
+// Writes all of `bytes` to a new file `file_path`; on failure, the reason (strerror) in
+// `reason`, and `created` says whether the file was created (and must be removed).
 bool write_whole_file(const std::string& file_path, const std::vector<unsigned char>& bytes,
-                      std::string& reason) {
+                      bool& created, std::string& reason) {
   std::FILE* f = std::fopen(file_path.c_str(), "wb");
   if (!f) {
     reason = std::strerror(errno);
     return false;
   }
+  created = true;
   const bool written = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size();
   const int write_errno = errno;
   const bool closed = std::fclose(f) == 0;  // a full disk may only show up here
@@ -49,7 +51,7 @@ bool write_whole_file(const std::string& file_path, const std::vector<unsigned c
 
 Status write_png(const std::string& path, const Image& image) {
   if (image.width <= 0 || image.height <= 0 ||
-      image.width > std::numeric_limits<int>::max() / 4 / image.height * 1 ||
+      image.width > std::numeric_limits<int>::max() / 4 / image.height ||
       image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)
     return Status::error(StatusCode::invalid_argument,
                          "write_png: image is " + std::to_string(image.width) + "x" +
@@ -62,8 +64,9 @@ Status write_png(const std::string& path, const Image& image) {
 
   const std::string temp = path + ".tmp." + std::to_string(::getpid());
   std::string reason;
-  if (!write_whole_file(temp, encoded, reason)) {
-    std::remove(temp.c_str());
+  bool created = false;
+  if (!write_whole_file(temp, encoded, created, reason)) {
+    if (created) std::remove(temp.c_str());  // never remove what we did not create
     return write_error(path, reason);
   }
   if (std::rename(temp.c_str(), path.c_str()) != 0) {
