@@ -104,32 +104,35 @@ TEST_CASE("different sizes or empty views give empty metrics") {
   CHECK(compare_images(a.view(), b.view()).covered_a == 0);
 }
 
-TEST_CASE("interior_k drops the pixels within k of an object boundary of A") {
+TEST_CASE("interior_k drops the pixels within k pixels of an object boundary of A") {
   // Two objects side by side, no background: ids 1 for x < 8, 2 for x >= 8. The boundary
-  // pixels are the columns 7 and 8; the image border is no boundary.
+  // runs between columns 7 and 8, each 1 pixel from it; the image border is no boundary.
   Image a(16, 10);
   for (int y = 0; y < 10; ++y)
     for (int x = 0; x < 16; ++x) a.set(x, y, 50, 50, 50, x < 8 ? 1 : 2);
   Image b = a;
-  b.at(6, 3)[0] += 100;  // within 1 of column 7
-  b.at(4, 5)[1] += 50;   // 3 from column 7
+  b.at(6, 3)[0] += 100;  // 2 pixels from the boundary
+  b.at(4, 5)[1] += 50;   // 4 pixels from it
   CHECK(compare_images(a.view(), b.view(), 0).max_abs_error == 100);
   ImageMetrics m = compare_images(a.view(), b.view(), 1);
-  CHECK(m.pixels_compared == 12 * 10);  // columns 6..9 dropped
-  CHECK(m.max_abs_error == 50);
+  CHECK(m.pixels_compared == 14 * 10);  // columns 7 and 8 dropped
+  CHECK(m.max_abs_error == 100);
   m = compare_images(a.view(), b.view(), 2);
-  CHECK(m.pixels_compared == 10 * 10);  // columns 5..10
+  CHECK(m.pixels_compared == 12 * 10);  // columns 6..9
   CHECK(m.max_abs_error == 50);
   m = compare_images(a.view(), b.view(), 3);
+  CHECK(m.pixels_compared == 10 * 10);  // columns 5..10
+  CHECK(m.max_abs_error == 50);
+  m = compare_images(a.view(), b.view(), 4);
   CHECK(m.pixels_compared == 8 * 10);   // columns 4..11
   CHECK(m.max_abs_error == 0);
-  // Coverage counts are not masked.
-  CHECK(m.covered_a == 160);
+  CHECK(m.covered_a == 160);  // coverage counts are not masked
 }
 
 TEST_CASE("interior mask: Chebyshev squares around every boundary pixel, against brute force") {
   // Random blob images (a few ids, background 0) with and without an id plane; B differs
-  // from A at one pixel p; p is compared iff no boundary pixel of A lies within k of it.
+  // from A at one pixel p; p is compared iff no boundary pixel of A (a pixel whose label
+  // differs from a 4-neighbour's) lies within Chebyshev distance k - 1 of it.
   std::mt19937 rng(12345);
   for (int trial = 0; trial < 6; ++trial) {
     const int w = 13 + trial, h = 11;
@@ -152,14 +155,15 @@ TEST_CASE("interior mask: Chebyshev squares around every boundary pixel, against
       return (x > 0 && label(x - 1, y) != id) || (x + 1 < w && label(x + 1, y) != id) ||
              (y > 0 && label(x, y - 1) != id) || (y + 1 < h && label(x, y + 1) != id);
     };
-    for (int k = 1; k <= 3; ++k) {
+    for (int k = 1; k <= 4; ++k) {
+      const int r = k - 1;
       int mismatches = 0;
       for (int py = 0; py < h; ++py)
         for (int px = 0; px < w; ++px) {
           if (label(px, py) == 0) continue;
           bool near = false;
-          for (int y = std::max(0, py - k); y <= std::min(h - 1, py + k); ++y)
-            for (int x = std::max(0, px - k); x <= std::min(w - 1, px + k); ++x) near = near || is_boundary(x, y);
+          for (int y = std::max(0, py - r); y <= std::min(h - 1, py + r); ++y)
+            for (int x = std::max(0, px - r); x <= std::min(w - 1, px + r); ++x) near = near || is_boundary(x, y);
           Image b = a;
           b.at(px, py)[2] += 20;
           const ImageView va = with_ids ? a.view() : a.alpha_view();

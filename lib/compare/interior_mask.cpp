@@ -44,9 +44,10 @@ std::vector<std::uint8_t> near_boundary_mask(const ImageView& image, int k) {
       mask[std::size_t(y) * std::size_t(w) + std::size_t(x)] = boundary ? 1 : 0;
     }
   // A Chebyshev ball is a square, so dilating rows then columns gives exactly it.
+  const int radius = k - 1;
   std::vector<int> scratch(std::size_t(std::max(w, h)));
-  for (int y = 0; y < h; ++y) dilate_line(mask.data() + std::ptrdiff_t(y) * w, 1, w, k, scratch);
-  for (int x = 0; x < w; ++x) dilate_line(mask.data() + x, w, h, k, scratch);
+  for (int y = 0; y < h; ++y) dilate_line(mask.data() + std::ptrdiff_t(y) * w, 1, w, radius, scratch);
+  for (int x = 0; x < w; ++x) dilate_line(mask.data() + x, w, h, radius, scratch);
   return mask;
 }
 
