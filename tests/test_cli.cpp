@@ -1,0 +1,379 @@
+// The `facet` program, run as a user would (design.md section 6): it writes the PNG it is
+// asked for, prints what it documents, and fails cleanly (stderr, exit status, no file).
+#include <doctest/doctest.h>
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "facet/io.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A fresh folder per test case, removed afterwards; the program runs inside it.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    static std::atomic<int> counter{0};
+    path = fs::temp_directory_path() /
+           ("facet-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+void write_text(const fs::path& file, const std::string& text) {
+  std::ofstream(file, std::ios::binary) << text;
+}
+
+struct Run {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// Runs `facet <args>` in `dir` (relative paths in args land there).
+Run run_facet(const TempDir& dir, const std::string& args) {
+  const std::string command = "cd '" + dir.path.string() + "' && '" FACET_CLI "' " + args +
+                              " > cli.stdout 2> cli.stderr";
+  const int status = std::system(command.c_str());
+  Run run;
+  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  run.out = slurp(dir.path / "cli.stdout");
+  run.err = slurp(dir.path / "cli.stderr");
+  return run;
+}
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+facet::io::Image read_image(const std::string& path) {
+  facet::io::Image image;
+  const facet::Status status = facet::io::read_png(path, image);
+  INFO(status.message);
+  REQUIRE(status.ok());
+  return image;
+}
+
+std::set<int> alpha_values(const facet::io::Image& image) {
+  std::set<int> values;
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) values.insert(image.rgba[i]);
+  return values;
+}
+
+std::size_t covered(const facet::io::Image& image) {
+  std::size_t n = 0;
+  for (std::size_t i = 3; i < image.rgba.size(); i += 4) n += image.rgba[i] != 0;
+  return n;
+}
+
+// The keys `facet render --json` documents in its --help.
+const char* const kRenderKeys[] = {
+    "scene", "divs", "width", "height", "shading", "renderer", "isa", "threads", "frames",
+    "warmup_frames", "ids", "median_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
+    "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
+    "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
+    "fragments_shaded", "pixels_covered", "memory_bytes", "out"};
+
+}  // namespace
+
+TEST_CASE("render --renderer reference writes a PNG of the asked size, alpha = object id") {
+  TempDir dir;
+  const Run run = run_facet(dir, "render --renderer reference --size 64x48 --out ref.png");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(run.err.empty());
+  CHECK(contains(run.out, "ms"));
+  CHECK(contains(run.out, "ref.png"));
+  const facet::io::Image image = read_image(dir / "ref.png");
+  CHECK(image.width == 64);
+  CHECK(image.height == 48);
+  // `spheres` has four instances (three spheres and the floor): ids 1..4 -> alpha 255..252,
+  // background 0. All of them show at this size.
+  CHECK(alpha_values(image) == std::set<int>{0, 252, 253, 254, 255});
+  CHECK_FALSE(fs::exists(dir.path / ("ref.png.tmp." + std::to_string(::getpid()))));
+}
+
+TEST_CASE("render --opaque writes alpha 255 everywhere, same colors") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --renderer reference --size 40x40 --out ids.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --renderer reference --size 40x40 --opaque --out opaque.png").exit_code == 0);
+  const facet::io::Image ids = read_image(dir / "ids.png"), opaque = read_image(dir / "opaque.png");
+  CHECK(alpha_values(opaque) == std::set<int>{255});
+  REQUIRE(ids.rgba.size() == opaque.rgba.size());
+  bool same_rgb = true;
+  for (std::size_t i = 0; i < ids.rgba.size(); ++i)
+    if (i % 4 != 3 && ids.rgba[i] != opaque.rgba[i]) same_rgb = false;
+  CHECK(same_rgb);
+}
+
+TEST_CASE("render --frames --json prints one JSON object with the documented keys") {
+  TempDir dir;
+  const Run run = run_facet(dir, "render --renderer reference --scene shading --shading gouraud "
+                             "--size 64x64 --divs 8 --frames 3 --json --out j.png");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(run.out);  // throws (fails) on a second object
+  REQUIRE(j.is_object());
+  const Run help = run_facet(dir, "render --help");
+  for (const char* key : kRenderKeys) {
+    INFO(key);
+    CHECK(j.contains(key));
+    CHECK(contains(help.out, key));
+  }
+  CHECK(j.size() == std::size(kRenderKeys));
+  CHECK(j["scene"] == "shading");
+  CHECK(j["divs"] == 8);
+  CHECK(j["shading"] == "gouraud");
+  CHECK(j["renderer"] == "reference");
+  CHECK(j["width"] == 64);
+  CHECK(j["height"] == 64);
+  CHECK(j["frames"] == 3);
+  CHECK(j["warmup_frames"] == 1);
+  REQUIRE(j["frame_ms"].size() == 3);
+  CHECK(j["min_ms"].get<double>() > 0);
+  CHECK(j["min_ms"].get<double>() <= j["median_ms"].get<double>());
+  // Two cubes of 12 triangles and one sphere(8) of 2 * 8^2.
+  CHECK(j["scene_triangles"] == 2 * 12 + 2 * 8 * 8);
+  CHECK(j["triangles_drawn"].get<int>() > 0);
+  CHECK(j["triangles_drawn"].get<int>() < j["scene_triangles"].get<int>());  // back faces culled
+  const facet::io::Image image = read_image(dir / "j.png");
+  CHECK(j["pixels_covered"].get<std::size_t>() == covered(image));
+  CHECK(j["fragments_shaded"].get<std::size_t>() >= covered(image));
+  CHECK(j["out"] == "j.png");
+}
+
+TEST_CASE("render without --frames prints one line; --json still one object") {
+  TempDir dir;
+  const Run line = run_facet(dir, "render --renderer reference --size 32x32");
+  REQUIRE(line.exit_code == 0);
+  CHECK(std::count(line.out.begin(), line.out.end(), '\n') == 1);
+  CHECK(contains(line.out, " ms"));
+  const Run json = run_facet(dir, "render --renderer reference --size 32x32 --json");
+  REQUIRE(json.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(json.out);
+  CHECK(j["frames"] == 1);
+  CHECK(j["warmup_frames"] == 0);
+  CHECK(j["out"].is_null());
+  CHECK(j["ids"] == false);
+  CHECK(fs::directory_iterator(dir.path) != fs::directory_iterator());  // only cli.std*
+  for (const auto& entry : fs::directory_iterator(dir.path))
+    CHECK(entry.path().filename().string().rfind("cli.std", 0) == 0);
+}
+
+TEST_CASE("render --shading all writes one image per mode, and they differ") {
+  TempDir dir;
+  const Run run = run_facet(dir, "render --renderer reference --size 48x48 --shading all --out s.png --json");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(run.out);
+  REQUIRE(j["runs"].size() == 3);
+  CHECK(j["runs"][0]["shading"] == "flat");
+  CHECK(j["runs"][2]["out"] == "s-phong.png");
+  const facet::io::Image flat = read_image(dir / "s-flat.png"), gouraud = read_image(dir / "s-gouraud.png"),
+                         phong = read_image(dir / "s-phong.png");
+  CHECK(flat.rgba != phong.rgba);
+  CHECK(gouraud.rgba != phong.rgba);
+  CHECK_FALSE(fs::exists(dir.path / "s.png"));
+}
+
+TEST_CASE("bad arguments and bad scenes: exit 2, 'facet: ...' on stderr, no output file") {
+  TempDir dir;
+  write_text(dir.path / "malformed.json", "{ \"models\": [ { \"name\": ");
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"render --scene no-such-scene", "unknown scene 'no-such-scene'"},
+      {"render --size 64", "bad size '64'"},
+      {"render --size 0x64", "bad size '0x64'"},
+      {"render --size 64x64x2", "bad size '64x64x2'"},
+      {"render --size 9000x10", "bad size '9000x10'"},
+      {"render --shading shiny", "shiny"},
+      {"render --renderer slow", "slow"},
+      {"render --divs 2", "--divs"},
+      {"render --frames 0", "--frames"},
+      {"render --no-such-option", "--no-such-option"},
+      {"render --scene malformed.json", "malformed.json:"},
+      {"raytrace --scene malformed.json", "malformed.json:"},
+      {"raytrace --size 12", "bad size '12'"},
+      {"raytrace --samples 0", "--samples"},
+  };
+  for (const Case& c : cases) {
+    const std::string args = std::string(c.args) + " --size 16x16 --out out.png";
+    // --size given twice is itself an error in CLI11; keep the case's own --size alone.
+    const std::string full = contains(c.args, "--size") ? std::string(c.args) + " --out out.png" : args;
+    const Run run = run_facet(dir, full);
+    INFO(full);
+    INFO(run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, c.message));
+    CHECK(run.out.empty());
+    CHECK_FALSE(fs::exists(dir.path / "out.png"));
+  }
+}
+
+TEST_CASE("a failed render leaves an existing output file untouched") {
+  TempDir dir;
+  write_text(dir.path / "keep.png", "not touched");
+  write_text(dir.path / "malformed.json", "[1, 2");
+  for (const char* args : {"render --scene malformed.json --out keep.png",
+                           "render --scene no-such-scene --out keep.png",
+                           "render --shading shiny --out keep.png",
+                           "raytrace --scene malformed.json --out keep.png"}) {
+    INFO(args);
+    CHECK(run_facet(dir, args).exit_code == 2);
+    CHECK(slurp(dir.path / "keep.png") == "not touched");
+  }
+}
+
+TEST_CASE("--out must be a .png in an existing folder, checked before rendering") {
+  TempDir dir;
+  for (const char* out : {"picture.jpg", "no-such-folder/picture.png"}) {
+    const Run run = run_facet(dir, std::string("render --renderer reference --size 16x16 --out ") + out);
+    INFO(out);
+    CHECK(run.exit_code == 2);
+    CHECK(contains(run.err, out));
+    CHECK_FALSE(fs::exists(dir.path / out));
+  }
+}
+
+TEST_CASE("the default fast renderer: an image, or a clean error and no file") {
+  TempDir dir;
+  write_text(dir.path / "keep.png", "not touched");
+  const Run run = run_facet(dir, "render --size 64x64 --threads 1 --out keep.png");
+  INFO(run.err);
+  if (run.exit_code == 0) {
+    const facet::io::Image image = read_image(dir / "keep.png");
+    CHECK(image.width == 64);
+    CHECK(alpha_values(image) == std::set<int>{0, 252, 253, 254, 255});
+  } else {
+    CHECK(run.exit_code == 1);
+    CHECK(run.err.rfind("facet: cannot create the fast renderer: ", 0) == 0);
+    CHECK(slurp(dir.path / "keep.png") == "not touched");
+  }
+}
+
+TEST_CASE("compare: an image against itself is exact; different images are not") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --renderer reference --size 64x64 --shading flat --out flat.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --renderer reference --size 64x64 --shading phong --out phong.png").exit_code == 0);
+  const std::size_t covered_pixels = covered(read_image(dir / "phong.png"));
+
+  const Run same = run_facet(dir, "compare phong.png phong.png --json");
+  INFO(same.err);
+  REQUIRE(same.exit_code == 0);
+  const nlohmann::json s = nlohmann::json::parse(same.out);
+  CHECK(s["rmse"] == 0.0);
+  CHECK(s["psnr_db"].is_null());
+  CHECK(s["max_abs_error"] == 0);
+  CHECK(s["coverage_mismatch"] == 0);
+  CHECK(s["pixels_compared"] == covered_pixels);
+  CHECK(s["covered_a"] == covered_pixels);
+
+  const Run text = run_facet(dir, "compare phong.png phong.png");
+  REQUIRE(text.exit_code == 0);
+  CHECK(contains(text.out, "rmse 0.0000"));
+
+  const Run differ = run_facet(dir, "compare phong.png flat.png --json");
+  REQUIRE(differ.exit_code == 0);
+  const nlohmann::json d = nlohmann::json::parse(differ.out);
+  CHECK(d["rmse"].get<double>() > 1);
+  CHECK(d["share_over_1"].get<double>() > 0);
+  // --interior leaves boundary pixels out: fewer pixels compared.
+  const Run interior = run_facet(dir, "compare phong.png flat.png --interior 2 --json");
+  REQUIRE(interior.exit_code == 0);
+  const nlohmann::json i = nlohmann::json::parse(interior.out);
+  CHECK(i["pixels_compared"].get<int>() > 0);
+  CHECK(i["pixels_compared"].get<int>() < d["pixels_compared"].get<int>());
+}
+
+TEST_CASE("compare: different sizes or a missing file are clear errors") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --renderer reference --size 32x32 --out a.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --renderer reference --size 32x16 --out b.png").exit_code == 0);
+  const Run sizes = run_facet(dir, "compare a.png b.png");
+  CHECK(sizes.exit_code == 2);
+  CHECK(contains(sizes.err, "differ in size"));
+  CHECK(contains(sizes.err, "32x16"));
+  CHECK(sizes.out.empty());
+  const Run missing = run_facet(dir, "compare a.png missing.png");
+  CHECK(missing.exit_code != 0);
+  CHECK(missing.err.rfind("facet: ", 0) == 0);
+  CHECK(contains(missing.err, "missing.png"));
+  CHECK(run_facet(dir, "compare a.png").exit_code == 2);
+}
+
+TEST_CASE("raytrace writes an image close to the Phong rasterization") {
+  TempDir dir;
+  const Run run = run_facet(dir, "raytrace --size 64x64 --samples 2 --out rt.png");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(contains(run.out, "ms"));
+  const facet::io::Image image = read_image(dir / "rt.png");
+  CHECK(image.width == 64);
+  CHECK(image.height == 64);
+  CHECK(alpha_values(image) == std::set<int>{0, 252, 253, 254, 255});
+  REQUIRE(run_facet(dir, "render --renderer reference --size 64x64 --out phong.png").exit_code == 0);
+  const nlohmann::json m = nlohmann::json::parse(run_facet(dir, "compare rt.png phong.png --interior 2 --json").out);
+  INFO(m.dump());
+  CHECK(m["pixels_compared"].get<int>() > 500);
+  CHECK(m["rmse"].get<double>() < 8);  // sphere(15) Phong: ~3; flat shading: ~22
+}
+
+TEST_CASE("--help works for the program and each subcommand") {
+  TempDir dir;
+  struct Case {
+    const char* args;
+    std::vector<const char*> mentions;
+  };
+  const Case cases[] = {
+      {"--help", {"render", "raytrace", "compare"}},
+      {"render --help",
+       {"Usage: facet render", "--scene", "--shading", "--size", "--divs", "--threads", "--renderer",
+        "--out", "--frames", "--json", "--opaque"}},
+      {"raytrace --help",
+       {"Usage: facet raytrace", "--scene", "--size", "--samples", "--shadows", "--reflections",
+        "--threads", "--out"}},
+      {"compare --help", {"Usage: facet compare", "--interior", "--json", "rmse", "psnr"}},
+  };
+  for (const Case& c : cases) {
+    const Run run = run_facet(dir, c.args);
+    INFO(c.args);
+    CHECK(run.exit_code == 0);
+    for (const char* m : c.mentions) {
+      INFO(m);
+      CHECK(contains(run.out, m));
+    }
+  }
+  const Run none = run_facet(dir, "");
+  CHECK(none.exit_code == 2);
+  CHECK(none.err.rfind("facet: ", 0) == 0);
+}

@@ -1,0 +1,74 @@
+#include "render_backends.hpp"
+
+#include <oneapi/tbb/info.h>
+
+#include "facet/reference.hpp"
+
+namespace facet::cli {
+namespace {
+
+class FastBackend final : public RenderBackend {
+ public:
+  explicit FastBackend(std::unique_ptr<Renderer> renderer) : renderer_(std::move(renderer)) {}
+  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids,
+                FrameStats& stats) override {
+    return renderer_->render(scene, shading, color, {}, ids, &stats);
+  }
+  const char* name() const override { return "fast"; }
+  std::string isa() const override { return to_string(renderer_->isa()); }
+  int threads() const override {
+    const int asked = renderer_->settings().threads;
+    return asked > 0 ? asked : tbb::info::default_concurrency();
+  }
+  std::size_t memory_bytes() const override { return renderer_->memory_bytes(); }
+
+ private:
+  std::unique_ptr<Renderer> renderer_;
+};
+
+class ReferenceBackend final : public RenderBackend {
+ public:
+  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids,
+                FrameStats& stats) override {
+    ReferenceStats ref;
+    const Status status = render_reference(scene, shading, color, {}, ids, &ref);
+    stats = {};
+    stats.triangles_in = ref.triangles_in;
+    stats.triangles_culled = ref.triangles_culled;
+    stats.triangles_clipped = ref.triangles_clipped;
+    stats.triangles_binned = ref.triangles_rasterized;
+    stats.fragments_shaded = ref.fragments_shaded;
+    return status;
+  }
+  const char* name() const override { return "reference"; }
+  std::string isa() const override { return "scalar"; }
+  int threads() const override { return 1; }
+  std::size_t memory_bytes() const override { return 0; }
+};
+
+}  // namespace
+
+Status make_backend(const std::string& name, int threads, int width, int height,
+                    std::unique_ptr<RenderBackend>& out) {
+  if (name == "reference") {
+    out = std::make_unique<ReferenceBackend>();
+    return Status::success();
+  }
+  if (name != "fast")
+    return Status::error(StatusCode::invalid_argument,
+                         "unknown renderer '" + name + "' (expected fast or reference)");
+  RendererSettings settings;
+  settings.max_width = width;
+  settings.max_height = height;
+  settings.threads = threads;
+  std::unique_ptr<Renderer> renderer;
+  if (Status s = Renderer::create(settings, renderer); !s.ok()) {
+    s.message = "cannot create the fast renderer: " + s.message +
+                (s.code == StatusCode::unsupported ? " (try --renderer reference)" : "");
+    return s;
+  }
+  out = std::make_unique<FastBackend>(std::move(renderer));
+  return Status::success();
+}
+
+}  // namespace facet::cli

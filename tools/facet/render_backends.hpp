@@ -1,0 +1,35 @@
+// The two rasterizers behind `facet render --renderer fast|reference`, behind one
+// interface so the timing loop is written once. Each frame's statistics are brought to
+// one shape: FrameStats' fields, with zero for what the reference does not measure.
+#pragma once
+
+#include <cstddef>
+#include <memory>
+#include <string>
+
+#include "facet/framebuffer.hpp"
+#include "facet/renderer.hpp"
+#include "facet/scene.hpp"
+#include "facet/shading.hpp"
+
+namespace facet::cli {
+
+class RenderBackend {
+ public:
+  virtual ~RenderBackend() = default;
+  // One frame into `color` (and `ids`, when it is a non-null view).
+  virtual Status render(const Scene& scene, Shading shading, const ColorView& color,
+                        const IdView& ids, FrameStats& stats) = 0;
+  virtual const char* name() const = 0;   // "fast" or "reference"
+  virtual std::string isa() const = 0;    // kernels in use ("scalar" for the reference)
+  virtual int threads() const = 0;        // worker threads actually used
+  virtual std::size_t memory_bytes() const = 0;
+};
+
+// `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores)
+// or "reference" (render_reference: single-threaded, holds no memory of its own).
+// Errors: invalid_argument for another name; facet::Renderer::create's statuses.
+Status make_backend(const std::string& name, int threads, int width, int height,
+                    std::unique_ptr<RenderBackend>& out);
+
+}  // namespace facet::cli

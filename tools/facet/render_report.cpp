@@ -1,0 +1,116 @@
+#include "render_report.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+namespace facet::cli {
+
+const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object with these keys:
+  scene, divs (null for a scene file's own), width, height, shading, renderer,
+  isa, threads, frames (timed frames), warmup_frames (1 with --frames, else 0),
+  ids (whether the timed calls also wrote object ids: only with --out),
+  median_ms, min_ms, frame_ms (every timed frame, ms, of the render call alone),
+  geometry_ms, binning_ms, tile_ms, resolve_ms (stage medians; 0 for the reference),
+  scene_triangles (all instances), triangles_in (of instances not culled),
+  triangles_culled (back-facing, zero-area, off-screen), triangles_clipped (near
+  plane), triangles_drawn (binned or rasterized), instances_culled,
+  tiles_rasterized, flushes, fragments_shaded (pixels shaded after the depth test),
+  pixels_covered (non-background pixels of the image), memory_bytes (held by the
+  renderer; 0 for the reference), out (file written, or null).
+With --shading all: {"runs": [one such object per mode]}.)";
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+FrameStats summarize_stats(const std::vector<FrameStats>& frames) {
+  if (frames.empty()) return {};
+  FrameStats out = frames.back();
+  auto stage_median = [&](double FrameStats::*field) {
+    std::vector<double> v;
+    v.reserve(frames.size());
+    for (const FrameStats& f : frames) v.push_back(f.*field);
+    return median(std::move(v));
+  };
+  out.geometry_ms = stage_median(&FrameStats::geometry_ms);
+  out.binning_ms = stage_median(&FrameStats::binning_ms);
+  out.tile_ms = stage_median(&FrameStats::tile_ms);
+  out.resolve_ms = stage_median(&FrameStats::resolve_ms);
+  return out;
+}
+
+nlohmann::ordered_json to_json(const RenderRun& run) {
+  nlohmann::ordered_json j;
+  j["scene"] = run.scene;
+  j["divs"] = run.divs ? nlohmann::ordered_json(*run.divs) : nlohmann::ordered_json();
+  j["width"] = run.width;
+  j["height"] = run.height;
+  j["shading"] = to_string(run.shading);
+  j["renderer"] = run.renderer;
+  j["isa"] = run.isa;
+  j["threads"] = run.threads;
+  j["frames"] = run.frame_ms.size();
+  j["warmup_frames"] = run.timed_run ? 1 : 0;
+  j["ids"] = run.ids;
+  j["median_ms"] = median(run.frame_ms);
+  j["min_ms"] = run.frame_ms.empty() ? 0.0 : *std::min_element(run.frame_ms.begin(), run.frame_ms.end());
+  j["frame_ms"] = run.frame_ms;
+  j["geometry_ms"] = run.stats.geometry_ms;
+  j["binning_ms"] = run.stats.binning_ms;
+  j["tile_ms"] = run.stats.tile_ms;
+  j["resolve_ms"] = run.stats.resolve_ms;
+  j["scene_triangles"] = run.scene_triangles;
+  j["triangles_in"] = run.stats.triangles_in;
+  j["triangles_culled"] = run.stats.triangles_culled;
+  j["triangles_clipped"] = run.stats.triangles_clipped;
+  j["triangles_drawn"] = run.stats.triangles_binned;
+  j["instances_culled"] = run.stats.instances_culled;
+  j["tiles_rasterized"] = run.stats.tiles_rasterized;
+  j["flushes"] = run.stats.flushes;
+  j["fragments_shaded"] = run.stats.fragments_shaded;
+  j["pixels_covered"] = run.pixels_covered;
+  j["memory_bytes"] = run.memory_bytes;
+  j["out"] = run.out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(run.out);
+  return j;
+}
+
+namespace {
+
+std::string format(const char* fmt, auto... args) {
+  char buffer[512];
+  std::snprintf(buffer, sizeof buffer, fmt, args...);
+  return buffer;
+}
+
+}  // namespace
+
+std::string human_summary(const RenderRun& run) {
+  const std::string what =
+      format("%s %dx%d %s", run.scene.c_str(), run.width, run.height, to_string(run.shading));
+  const std::string how = format("%s renderer (%s, %d thread%s)", run.renderer.c_str(),
+                                 run.isa.c_str(), run.threads, run.threads == 1 ? "" : "s");
+  const std::string wrote = run.out.empty() ? "" : " -> " + run.out;
+  if (!run.timed_run)
+    return format("%s: %s %.3f ms%s\n", what.c_str(), how.c_str(), median(run.frame_ms), wrote.c_str());
+
+  const FrameStats& s = run.stats;
+  std::string text = what + ", " + how + wrote + "\n";
+  text += format("  %zu frames after 1 warm-up: median %.3f ms, min %.3f ms\n", run.frame_ms.size(),
+                 median(run.frame_ms), *std::min_element(run.frame_ms.begin(), run.frame_ms.end()));
+  if (run.renderer == "fast")
+    text += format("  stages (median ms): geometry %.3f, binning %.3f, tile %.3f, resolve %.3f\n",
+                   s.geometry_ms, s.binning_ms, s.tile_ms, s.resolve_ms);
+  text += format("  triangles: %llu in scene, %llu in view, %llu culled, %llu clipped, %llu drawn\n",
+                 (unsigned long long)run.scene_triangles, (unsigned long long)s.triangles_in,
+                 (unsigned long long)s.triangles_culled, (unsigned long long)s.triangles_clipped,
+                 (unsigned long long)s.triangles_binned);
+  text += format("  pixels: %llu covered, %llu fragments shaded; renderer memory %.1f MiB\n",
+                 (unsigned long long)run.pixels_covered, (unsigned long long)s.fragments_shaded,
+                 double(run.memory_bytes) / (1024.0 * 1024.0));
+  return text;
+}
+
+}  // namespace facet::cli

@@ -1,0 +1,38 @@
+// `--scene NAME|FILE`, `--divs N` and `--size WxH`: the options every rendering command
+// shares, and how they become a Scene and a canvas size.
+#pragma once
+
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "facet/scene.hpp"
+
+namespace facet::cli {
+
+struct SceneOptions {
+  std::string scene = "spheres";  // a built-in name, else a path to a JSON scene file
+  int divs = 15;                  // sphere tessellation of the built-ins
+  std::string size;               // "WxH"; empty: the scene's own canvas
+  CLI::Option* divs_option = nullptr;
+};
+
+// Adds --scene, --divs and --size to `app`, with their checks (a malformed --size or an
+// out-of-range --divs is a CLI11 validation error, reported before anything runs).
+void add_scene_options(CLI::App& app, SceneOptions& options);
+
+// True for a name make_builtin_scene accepts.
+bool is_builtin_scene(const std::string& name);
+
+// Parses "WxH" with W and H in [1, kMaxCanvasSide]. Returns false on anything else.
+constexpr int kMaxCanvasSide = 8192;
+bool parse_size(const std::string& text, int& width, int& height);
+
+// Builds the scene: a built-in name (make_builtin_scene with --divs, default 15) wins;
+// otherwise `scene` is a file loaded with facet::io::load_scene_file, where --divs, only
+// when given, overrides every sphere primitive's divs. Then applies --size to the canvas
+// and validates the result. Errors: invalid_argument (unknown name and no such file, a
+// canvas beyond kMaxCanvasSide), parse_error / invalid_scene / io_error from the loader.
+Status resolve_scene(const SceneOptions& options, Scene& out);
+
+}  // namespace facet::cli
