@@ -191,32 +191,45 @@ struct Frame {
 
 struct Measured {
   Counts first, rest;
+  std::vector<Counts> per_frame;  // frames 2..N, each on its own
   int failed_frames = 0;
   std::uint32_t max_flushes = 0;
 };
 
-// Frame 1 (counted on its own, for the record), then frames 2..N, all with color, depth
-// and ids into the same caller-owned buffers.
+// Frame 1 (counted on its own, for the record), then frames 2..N, each counted separately
+// so a failure can name the frames that allocated; all with color, depth and ids into the
+// same caller-owned buffers.
 Measured measure_frames(Renderer& r, const std::vector<Frame>& frames, FrameBuffers& fb) {
   Measured m;
+  m.per_frame.resize(frames.size() - 1);  // before counting starts
   const ColorView color = fb.color_view();
   const DepthView depth = fb.depth_view();
   const IdView ids = fb.id_view();
   FrameStats stats;
   int failed = 0;
-  std::uint32_t max_flushes = 0;
   m.first = count_during([&] {
     failed += r.render(*frames[0].scene, frames[0].mode, color, depth, ids, &stats).ok() ? 0 : 1;
   });
-  m.rest = count_during([&] {
-    for (std::size_t i = 1; i < frames.size(); ++i) {
+  for (std::size_t i = 1; i < frames.size(); ++i) {
+    m.per_frame[i - 1] = count_during([&] {
       failed += r.render(*frames[i].scene, frames[i].mode, color, depth, ids, &stats).ok() ? 0 : 1;
-      max_flushes = stats.flushes > max_flushes ? stats.flushes : max_flushes;
-    }
-  });
+    });
+    m.rest.allocations += m.per_frame[i - 1].allocations;
+    m.rest.deallocations += m.per_frame[i - 1].deallocations;
+    m.max_flushes = stats.flushes > m.max_flushes ? stats.flushes : m.max_flushes;
+  }
   m.failed_frames = failed;
-  m.max_flushes = max_flushes;
   return m;
+}
+
+std::string frame_label(const Frame& f) {
+  return f.scene->name + " " + std::to_string(f.scene->instances.size()) + " instances, " +
+         std::to_string([&] {
+           std::size_t n = 0;
+           for (const Instance& i : f.scene->instances) n += f.scene->models[i.model].triangles.size();
+           return n;
+         }()) +
+         " triangles, " + name(f.mode);
 }
 
 }  // namespace
@@ -238,12 +251,17 @@ TEST_CASE("frames 2..N make no heap allocation") {
 
   constexpr int kFrames = 20;
   std::string report;
-  auto record = [&](const std::string& label, const Measured& m) {
+  auto record = [&](const std::string& label, const Measured& m, const std::vector<Frame>& frames) {
     report += label + ": frame 1: " + std::to_string(m.first.allocations) + " allocations, " +
-              std::to_string(m.first.deallocations) + " frees; frames 2.." + std::to_string(kFrames) +
+              std::to_string(m.first.deallocations) + " frees; frames 2.." + std::to_string(frames.size()) +
               ": " + std::to_string(m.rest.allocations) + " allocations, " +
               std::to_string(m.rest.deallocations) + " frees; max flushes " + std::to_string(m.max_flushes) +
               "\n";
+    for (std::size_t i = 0; i < m.per_frame.size(); ++i)
+      if (m.per_frame[i].allocations || m.per_frame[i].deallocations)
+        report += "    frame " + std::to_string(i + 2) + " (" + frame_label(frames[i + 1]) + "): " +
+                  std::to_string(m.per_frame[i].allocations) + " allocations, " +
+                  std::to_string(m.per_frame[i].deallocations) + " frees\n";
     INFO(label);
     CHECK(m.failed_frames == 0);
     CHECK(m.rest.allocations == 0);
@@ -258,7 +276,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
       FrameBuffers fb(600, 600);
       const std::vector<Frame> frames(kFrames, Frame{&scene, mode});
       record(std::string(scene_name) + " divs 15 " + name(mode) + " 600x600 threads 2",
-             measure_frames(*r, frames, fb));
+             measure_frames(*r, frames, fb), frames);
     }
 
   // One renderer switching scenes, modes and triangle counts from frame to frame: a warm
@@ -274,7 +292,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
           for (Shading mode : kModes) frames.push_back({&facet::test::builtin_scene(scene_name, divs), mode});
     record("mixed scenes, divs 15 and 150, all modes, 1920x1080 threads 2 (" + std::to_string(frames.size()) +
                " frames)",
-           measure_frames(*r, frames, fb));
+           measure_frames(*r, frames, fb), frames);
   }
 
   // threads 1: no worker threads at all.
@@ -282,7 +300,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
     auto r = make_renderer(600, 600, 1);
     FrameBuffers fb(600, 600);
     const std::vector<Frame> frames(kFrames, Frame{&facet::test::builtin_scene("spheres", 150), Shading::phong});
-    record("spheres divs 150 phong 600x600 threads 1", measure_frames(*r, frames, fb));
+    record("spheres divs 150 phong 600x600 threads 1", measure_frames(*r, frames, fb), frames);
   }
 
   // A frame far over the bin budget: every flush must reuse the same memory.
@@ -292,7 +310,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
     const std::vector<Frame> frames(4, Frame{&facet::test::builtin_scene("spheres", 700), Shading::phong});
     const Measured m = measure_frames(*r, frames, fb);
     CHECK(m.max_flushes > 10);
-    record("spheres divs 700 phong 600x600 threads 2, 1 MiB bin budget (4 frames)", m);
+    record("spheres divs 700 phong 600x600 threads 2, 1 MiB bin budget", m, frames);
   }
   MESSAGE("heap allocations counted by malloc/operator new replacement:\n", report);
 }

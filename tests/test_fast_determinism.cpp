@@ -106,11 +106,14 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
     const FrameBuffers b = render_frame(*big_r, scene, mode, 600, 600, &big_stats);
     MESSAGE("spheres divs ", divs, " ", name(mode), ": budget ", small_budget, " B -> ", small_stats.flushes,
             " flushes, budget ", big_budget, " B -> ", big_stats.flushes, " flushes; triangles binned ",
-            small_stats.triangles_binned, " / ", big_stats.triangles_binned);
+            small_stats.triangles_binned, " / ", big_stats.triangles_binned, ", fragments shaded ",
+            small_stats.fragments_shaded, " / ", big_stats.fragments_shaded);
     CHECK(small_stats.flushes > 10);
     CHECK(small_stats.flushes > big_stats.flushes);
     CHECK(small_stats.triangles_binned == big_stats.triangles_binned);
-    CHECK(small_stats.fragments_shaded == big_stats.fragments_shaded);
+    // A pixel shaded in one flush may be covered by a closer triangle in a later one, so
+    // flushing may shade more fragments, never fewer; the pixels must still be identical.
+    CHECK(small_stats.fragments_shaded >= big_stats.fragments_shaded);
     CHECK_MESSAGE(a.identical(b), a.differing_pixels(b), " pixels differ");
   }
 }
