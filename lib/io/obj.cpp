@@ -8,7 +8,6 @@
 
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <sstream>
 
 #include "facet/io.hpp"
@@ -65,10 +64,12 @@ std::vector<std::size_t> face_lines(const std::string& text) {
 
 // tinyobjloader reports "... line 12.)": lead with "path:12: " like a compiler.
 std::string tinyobj_error(const std::string& path, const std::string& err) {
-  std::string first = err.substr(0, err.find('\n'));
-  std::smatch m;
-  static const std::regex line_number(R"(line (\d+))");
-  if (std::regex_search(first, m, line_number)) return path + ":" + m[1].str() + ": " + first;
+  const std::string first = err.substr(0, err.find('\n'));
+  const std::size_t at = first.rfind("line ");
+  std::size_t end = at == std::string::npos ? at : at + 5;
+  while (end != std::string::npos && end < first.size() && first[end] >= '0' && first[end] <= '9') ++end;
+  if (at != std::string::npos && end > at + 5)
+    return path + ":" + first.substr(at + 5, end - at - 5) + ": " + first;
   return path + ": " + (first.empty() ? "cannot parse OBJ" : first);
 }
 

@@ -1,7 +1,7 @@
 // load_scene_file: the JSON scene format of docs/scene-format.md, read into a Scene.
 #include <cmath>
 #include <filesystem>
-#include <regex>
+#include <cctype>
 #include <unordered_map>
 
 #include "facet/io.hpp"
@@ -38,16 +38,28 @@ class SceneReader {
   // JSON location of the element a facet::validate() message names ("model 0 'cube':
   // normal 2 is zero", "instance 1: ...", "light 0: ...", "camera: ...").
   std::string pointer_for_validation_message(const std::string& message) const {
-    static const std::regex model_part(R"(^model (\d+) '[^']*': (position|normal) (\d+) )");
-    static const std::regex numbered(R"(^(model|instance|light) (\d+))");
-    std::smatch m;
-    if (std::regex_search(message, m, model_part)) {
-      const std::size_t mi = std::stoul(m[1]);
-      if (mi < explicit_model_.size() && explicit_model_[mi])
-        return "/models/" + m[1].str() + (m[2] == "position" ? "/vertices/" : "/normals/") + m[3].str();
-      return "/models/" + m[1].str();
+    for (const std::string kind : {"model", "instance", "light"}) {
+      if (message.rfind(kind + " ", 0) != 0) continue;
+      const std::size_t first = kind.size() + 1;
+      std::size_t last = first;
+      while (last < message.size() && std::isdigit(static_cast<unsigned char>(message[last]))) ++last;
+      if (last == first) break;
+      const std::string index = message.substr(first, last - first);
+      const std::string pointer = "/" + kind + "s/" + index;
+      const std::size_t mi = std::stoul(index);
+      if (kind != "model" || mi >= explicit_model_.size() || !explicit_model_[mi]) return pointer;
+      // "model 0 'cube': normal 2 is zero" -> "/models/0/normals/2"
+      const std::string head = "model " + index + " '" + model_names_[mi] + "': ";
+      for (const auto& [word, key] : {std::pair<std::string, std::string>{"position ", "/vertices/"},
+                                      {"normal ", "/normals/"}}) {
+        if (message.compare(0, head.size() + word.size(), head + word) != 0) continue;
+        const std::size_t digits = head.size() + word.size();
+        std::size_t end = digits;
+        while (end < message.size() && std::isdigit(static_cast<unsigned char>(message[end]))) ++end;
+        if (end > digits) return pointer + key + message.substr(digits, end - digits);
+      }
+      return pointer;
     }
-    if (std::regex_search(message, m, numbered)) return "/" + m[1].str() + "s/" + m[2].str();
     if (message.rfind("camera", 0) == 0) return "/camera";
     if (message.rfind("canvas", 0) == 0) return "/canvas";
     return "";
