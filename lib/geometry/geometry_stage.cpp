@@ -1,6 +1,7 @@
 #include "geometry/geometry_stage.hpp"
 
 #include <cmath>
+#include <cstring>
 
 #include "tile/illumination.hpp"
 #include "tile/simd_traits.hpp"
@@ -72,45 +73,91 @@ ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
 
 }  // namespace
 
-void transform_positions(const InstanceTransform& xf, const Model& m, std::uint32_t begin, std::uint32_t end,
-                         float* out) {
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const Vec3& p = m.positions[i];
-    for (int r = 0; r < 3; ++r) out[3 * i + r] = xf.m[r][0] * p.x + xf.m[r][1] * p.y + xf.m[r][2] * p.z + xf.t[r];
-  }
+void VertexCache::clear() {
+  std::memset(vertex_tag, 0xff, sizeof(vertex_tag));
+  std::memset(light_position, 0xff, sizeof(light_position));
 }
 
-void transform_normals(const InstanceTransform& xf, const Model& m, std::uint32_t begin, std::uint32_t end,
-                       float* out) {
-  for (std::uint32_t i = begin; i < end; ++i) {
-    const Vec3& n = m.normals[i];
-    for (int r = 0; r < 3; ++r) out[3 * i + r] = xf.n[r][0] * n.x + xf.n[r][1] * n.y + xf.n[r][2] * n.z;
-  }
+namespace {
+
+const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t index,
+                                  VertexCache& cache) {
+  const std::uint32_t slot = index & (VertexCache::kSlots - 1);
+  CameraVertex& v = cache.vertex[slot];
+  if (cache.vertex_tag[slot] == index) return v;
+  cache.vertex_tag[slot] = index;
+  const InstanceTransform& xf = g.transform;
+  const Vec3& p = g.model->positions[index];
+  for (int r = 0; r < 3; ++r) v.p[r] = xf.m[r][0] * p.x + xf.m[r][1] * p.y + xf.m[r][2] * p.z + xf.t[r];
+  v.X = v.Y = CameraVertex::kNotProjected;
+  if (!(v.p[2] >= 1.0f)) return v;
+  const double iz = 1.0 / double(v.p[2]), h = view.height;
+  const double sx = 0.5 * view.width + double(v.p[0]) * iz * h, sy = 0.5 * h - double(v.p[1]) * iz * h;
+  v.iz = float(iz);
+  v.sx = float(sx);
+  v.sy = float(sy);
+  if (!(sx >= -kGuardLimitPixels && sx <= kGuardLimitPixels && sy >= -kGuardLimitPixels && sy <= kGuardLimitPixels))
+    return v;
+  v.X = std::int32_t(std::llround(sx * kSubpixelScale));
+  v.Y = std::int32_t(std::llround(sy * kSubpixelScale));
+  return v;
 }
 
-void light_corners(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin, std::uint32_t end,
-                   float specular, float* out) {
-  for (std::uint32_t c = begin; c < end; ++c)
-    out[c] = illuminate1(view, g.position + 3 * g.corners.position[c], g.normal + 3 * g.corners.normal[c], specular);
+void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
+  const Vec3& n = g.model->normals[index];
+  const InstanceTransform& xf = g.transform;
+  for (int r = 0; r < 3; ++r) out[r] = xf.n[r][0] * n.x + xf.n[r][1] * n.y + xf.n[r][2] * n.z;
 }
+
+float corner_light(const ViewSetup& view, const InstanceGeometry& g, const CameraVertex& v, std::uint32_t position,
+                   std::uint32_t normal, VertexCache& cache) {
+  const std::uint32_t slot = position & (VertexCache::kSlots - 1);
+  if (cache.light_position[slot] == position && cache.light_normal[slot] == normal) return cache.light[slot];
+  float n[3];
+  camera_normal(g, normal, n);
+  const float intensity = illuminate1(view, v.p, n, g.specular);
+  cache.light_position[slot] = position;
+  cache.light_normal[slot] = normal;
+  cache.light[slot] = intensity;
+  return intensity;
+}
+
+}  // namespace
 
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
-                              std::uint32_t end, TriangleSink& sink, ChunkCounts& counts) {
+                              std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
   const Model& model = *g.model;
   const int attrs = view.shading == Shading::flat ? 0 : view.shading == Shading::gouraud ? 1 : 3;
   std::uint32_t t = begin;
   for (; t < end; ++t) {
     if (sink.capacity - sink.count < std::uint32_t(2 * kMaxPiecesPerTriangle)) break;
     const Triangle& tri = model.triangles[t];
-    const float* p[3] = {g.position + 3 * tri.position[0], g.position + 3 * tri.position[1],
-                         g.position + 3 * tri.position[2]};
+    // Copies: a later corner may evict an earlier one from the direct-mapped cache.
+    const CameraVertex v3[3] = {camera_vertex(view, g, tri.position[0], cache),
+                                camera_vertex(view, g, tri.position[1], cache),
+                                camera_vertex(view, g, tri.position[2], cache)};
+    const CameraVertex* cv3[3] = {&v3[0], &v3[1], &v3[2]};
+    const float* p[3] = {cv3[0]->p, cv3[1]->p, cv3[2]->p};
     // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
-    const double e1[3] = {double(p[1][0]) - p[0][0], double(p[1][1]) - p[0][1], double(p[1][2]) - p[0][2]};
-    const double e2[3] = {double(p[2][0]) - p[0][0], double(p[2][1]) - p[0][1], double(p[2][2]) - p[0][2]};
-    const double cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
-                 cz = e1[0] * e2[1] - e1[1] * e2[0];
+    const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+    const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+    const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
+                cz = e1[0] * e2[1] - e1[1] * e2[0];
     if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; continue; }
     if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; continue; }
+
+    // Common case: all three corners projected and inside the guard band. Snap test first,
+    // so the many triangles that cover no pixel center cost no plane set-up or lighting.
+    const bool projected = cv3[0]->X != CameraVertex::kNotProjected && cv3[1]->X != CameraVertex::kNotProjected &&
+                           cv3[2]->X != CameraVertex::kNotProjected;
+    SnappedTriangle snapped;
+    if (projected) {
+      for (int k = 0; k < 3; ++k) {
+        snapped.X[k] = cv3[k]->X;
+        snapped.Y[k] = cv3[k]->Y;
+      }
+      if (!snapped_visible(snapped, view.width, view.height)) { ++counts.culled; continue; }
+    }
 
     TriangleMaterial mat{material_rgba(tri.color), g.specular, g.id};
     ClipVertex cv[3];
@@ -123,16 +170,27 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       float c[3], n[3];
       for (int r = 0; r < 3; ++r) {
         c[r] = (p[0][r] + p[1][r] + p[2][r]) * (1.0f / 3.0f);
-        n[r] = g.normal[3 * tri.normal[0] + r] + g.normal[3 * tri.normal[1] + r] + g.normal[3 * tri.normal[2] + r];
       }
+      float n3[3][3];
+      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], n3[k]);
+      for (int r = 0; r < 3; ++r) n[r] = n3[0][r] + n3[1][r] + n3[2][r];
       mat.rgba = pack_rgba(tri.color, illuminate1(view, c, n, g.specular));
     } else if (view.shading == Shading::gouraud) {
-      for (int k = 0; k < 3; ++k) cv[k].attr[0] = g.corner_light[g.corners.corner_of[3 * t + k]];
+      for (int k = 0; k < 3; ++k) cv[k].attr[0] = corner_light(view, g, v3[k], tri.position[k], tri.normal[k], cache);
     } else {
-      for (int k = 0; k < 3; ++k)
-        for (int r = 0; r < 3; ++r) cv[k].attr[r] = g.normal[3 * tri.normal[k] + r];
+      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], cv[k].attr);
     }
 
+    if (projected) {
+      ScreenVertex sv[3];
+      for (int k = 0; k < 3; ++k) {
+        sv[k] = {cv3[k]->sx, cv3[k]->sy, cv3[k]->iz, {cv[k].attr[0], cv[k].attr[1], cv[k].attr[2]}};
+      }
+      PlaneSet planes;
+      if (!make_planes(sv, attrs, planes)) { ++counts.culled; continue; }
+      store_triangle(snapped, planes, mat, sink);
+      continue;
+    }
     ClipVertex poly[4];
     int n = 3;
     if (p[0][2] < 1.0f || p[1][2] < 1.0f || p[2][2] < 1.0f) {

@@ -1,10 +1,11 @@
-// Geometry stage: per instance, a vertex phase (camera-space positions, normals and, for
-// Gouraud, the illumination of each distinct corner) and a triangle phase (back-face
-// cull, near clip, projection, flat lighting, set-up) over chunks of triangles. Each
+// Geometry stage: per instance, over chunks of triangles: transform and project (cached
+// per position), back-face cull, snap and reject triangles that cover no pixel center,
+// near clip, lighting (flat: per triangle; Gouraud: per distinct corner), set-up. Each
 // chunk writes its own slice of the triangle store, so chunks run in parallel and the
 // stitched output keeps submission order.
 #pragma once
 
+#include <climits>
 #include <cstdint>
 
 #include "facet/scene.hpp"
@@ -14,37 +15,43 @@
 
 namespace facet::pipeline {
 
-// The distinct (position, normal) corners of a model, so Gouraud lights each once.
-struct ModelCorners {
-  const std::uint32_t* corner_of = nullptr;  // 3 per triangle: index into the lists below
-  const std::uint32_t* position = nullptr;   // per distinct corner
-  const std::uint32_t* normal = nullptr;
-  std::uint32_t count = 0;
-};
-
-// One instance after the vertex phase (arrays owned by the renderer's scratch).
-struct InstanceGeometry {
-  const Model* model;
-  std::uint32_t id;     // instance index + 1
-  float specular;
-  const float* position;      // camera space, 3 floats per model position
-  const float* normal;        // camera space, 3 floats per model normal
-  const float* corner_light;  // Gouraud: I per distinct corner
-  ModelCorners corners;
-};
-
 struct ViewSetup {
   int width, height;
   Shading shading;
   const simd::LightSet* lights;
 };
 
-void transform_positions(const InstanceTransform& xf, const Model& m, std::uint32_t begin, std::uint32_t end,
-                         float* out);
-void transform_normals(const InstanceTransform& xf, const Model& m, std::uint32_t begin, std::uint32_t end,
-                       float* out);
-void light_corners(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin, std::uint32_t end,
-                   float specular, float* out);
+// A model position in camera space, and when in front of the near plane and inside the
+// guard band also projected (continuous screen coordinates, 1/z) and snapped to the
+// sub-pixel grid; otherwise X == kNotProjected.
+struct CameraVertex {
+  static constexpr std::int32_t kNotProjected = INT32_MIN;
+  float p[3];
+  float sx, sy, iz;
+  std::int32_t X, Y;
+};
+
+// The instance being set up.
+struct InstanceGeometry {
+  const Model* model;
+  InstanceTransform transform;
+  std::uint32_t id;  // instance index + 1
+  float specular;
+};
+
+// Fixed-size per-chunk caches, so each position is transformed and projected, and each
+// distinct (position, normal) corner lit (Gouraud), once per chunk rather than once per
+// triangle using it, without scratch memory proportional to the model. Direct-mapped by
+// position index: a chunk of consecutive triangles of a mesh like the sphere touches a
+// few thousand consecutive positions, which map to distinct slots.
+struct VertexCache {
+  static constexpr std::uint32_t kSlots = 4096;  // power of two
+  std::uint32_t vertex_tag[kSlots];
+  CameraVertex vertex[kSlots];
+  std::uint32_t light_position[kSlots], light_normal[kSlots];
+  float light[kSlots];
+  void clear();
+};
 
 struct ChunkCounts {
   std::uint64_t culled = 0, clipped = 0;
@@ -53,6 +60,6 @@ struct ChunkCounts {
 // Sets up triangles [begin, end) of the instance into `sink` until fewer than
 // 2 * kMaxPiecesPerTriangle records are free; returns the first triangle not processed.
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
-                              std::uint32_t end, TriangleSink& sink, ChunkCounts& counts);
+                              std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts);
 
 }  // namespace facet::pipeline

@@ -10,14 +10,15 @@ namespace {
 // floor(a / 256) for any sign.
 std::int64_t floor_div256(std::int64_t a) { return a >> kSubpixelBits; }
 
-// Guard band limit in pixels, a little inside +-2^14 so that snapped coordinates stay in
-// [-2^22, 2^22) subpixels.
-constexpr double kGuard = double(kGuardBandPixels) - 1.0;
+constexpr double kGuard = kGuardLimitPixels;
 
-int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneSet& p, const TriangleMaterial& mat,
-                  int width, int height, TriangleSink& sink) {
+}  // namespace
+
+bool snapped_visible(SnappedTriangle& t, int width, int height) {
+  const std::int64_t* X = t.X;
+  const std::int64_t* Y = t.Y;
   const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  if (area <= 0) return 0;  // back-facing or zero area after snapping
+  if (area <= 0) return false;  // back-facing or zero area after snapping
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
   const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
   // Pixel px has its center at subpixel 256 px + 128: the covered range is
@@ -26,8 +27,17 @@ int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneS
   const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_div256(max_x - 128));
   const std::int64_t py0 = std::max<std::int64_t>(0, floor_div256(min_y - 128 + 255));
   const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div256(max_y - 128));
-  if (px0 > px1 || py0 > py1) return 0;  // no pixel center in the view
+  if (px0 > px1 || py0 > py1) return false;  // no pixel center in the view
+  t.x0 = int(px0);
+  t.x1 = int(px1);
+  t.y0 = int(py0);
+  t.y1 = int(py1);
+  return true;
+}
 
+void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const TriangleMaterial& mat, TriangleSink& sink) {
+  const std::int64_t* X = tri.X;
+  const std::int64_t* Y = tri.Y;
   const std::uint32_t t = sink.first + sink.count++;
   RasterRecord& r = sink.raster[t];
   static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
@@ -44,18 +54,18 @@ int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneS
     if (!(a > 0 || (a == 0 && b > 0))) c -= 1;
     r.edge[k] = {c, std::int32_t(a), std::int32_t(b)};
   }
-  r.x0 = std::int16_t(px0);
-  r.y0 = std::int16_t(py0);
-  r.x1 = std::int16_t(px1);
-  r.y1 = std::int16_t(py1);
+  r.x0 = std::int16_t(tri.x0);
+  r.y0 = std::int16_t(tri.y0);
+  r.x1 = std::int16_t(tri.x1);
+  r.y1 = std::int16_t(tri.y1);
   // Planes re-based at the record's reference point (x0, y0).
-  const double ox = double(px0) - p.x0, oy = double(py0) - p.y0;
+  const double ox = double(tri.x0) - p.x0, oy = double(tri.y0) - p.y0;
   r.inv_z_c = float(p.v[0] + p.dx[0] * ox + p.dy[0] * oy);
   r.inv_z_dx = float(p.dx[0]);
   r.inv_z_dy = float(p.dy[0]);
   ShadeStore& s = sink.store;
-  s.ref_x[t] = float(px0);
-  s.ref_y[t] = float(py0);
+  s.ref_x[t] = float(tri.x0);
+  s.ref_y[t] = float(tri.y0);
   for (int k = 0; k < p.attrs; ++k) {
     s.plane_c[k][t] = float(p.v[1 + k] + p.dx[1 + k] * ox + p.dy[1 + k] * oy);
     s.plane_dx[k][t] = float(p.dx[1 + k]);
@@ -64,6 +74,15 @@ int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneS
   s.specular[t] = mat.specular;
   s.rgba[t] = mat.rgba;
   s.id[t] = mat.id;
+}
+
+namespace {
+
+int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneSet& p, const TriangleMaterial& mat,
+                  int width, int height, TriangleSink& sink) {
+  SnappedTriangle t{{X[0], X[1], X[2]}, {Y[0], Y[1], Y[2]}, 0, 0, 0, 0};
+  if (!snapped_visible(t, width, height)) return 0;
+  store_triangle(t, p, mat, sink);
   return 1;
 }
 

@@ -40,8 +40,26 @@ struct TriangleSink {
   std::uint32_t first, capacity, count;
 };
 
+// A triangle snapped to the sub-pixel grid, with its scissored pixel bounding box.
+struct SnappedTriangle {
+  std::int64_t X[3], Y[3];
+  int x0, y0, x1, y1;
+};
+
+// True when the snapped triangle has positive area and a pixel center inside the view
+// (then x0..y1 are set). Cheap: integers only, no plane set-up.
+bool snapped_visible(SnappedTriangle& t, int width, int height);
+
+// Stores a visible snapped triangle with its planes at sink.first + sink.count++.
+void store_triangle(const SnappedTriangle& t, const PlaneSet& planes, const TriangleMaterial& mat,
+                    TriangleSink& sink);
+
 // The most records one screen triangle can become (guard-band clipping: a 7-gon).
 constexpr int kMaxPiecesPerTriangle = 5;
+
+// Guard band limit in pixels, a little inside +-2^14 so that snapped coordinates stay in
+// [-2^22, 2^22) subpixels.
+constexpr double kGuardLimitPixels = double(kGuardBandPixels) - 1.0;
 
 // Snaps, sets up and stores the triangle (sx, sy) with `planes`; returns how many records
 // it wrote (0: zero area after snapping, or no pixel center inside the view). Triangles

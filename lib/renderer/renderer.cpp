@@ -2,7 +2,6 @@
 #include <algorithm>
 #include <chrono>
 #include <string>
-#include <unordered_map>
 
 #include "geometry/camera_space.hpp"
 #include "renderer/renderer_impl.hpp"
@@ -26,34 +25,6 @@ Isa best_isa() {
   for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4_2})
     if (isa_supported(isa)) return isa;
   return Isa::scalar;
-}
-
-const CornerCache& corners_of(std::vector<CornerCache>& cache, std::size_t index, const Model& m) {
-  if (cache.size() <= index) cache.resize(index + 1);
-  CornerCache& c = cache[index];
-  if (c.triangles == m.triangles.data() && c.triangle_count == m.triangles.size() &&
-      c.position_count == m.positions.size() && c.normal_count == m.normals.size())
-    return c;
-  c.triangles = m.triangles.data();
-  c.triangle_count = m.triangles.size();
-  c.position_count = m.positions.size();
-  c.normal_count = m.normals.size();
-  c.corner_of.resize(3 * m.triangles.size());
-  c.position.clear();
-  c.normal.clear();
-  std::unordered_map<std::uint64_t, std::uint32_t> seen;
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    for (int k = 0; k < 3; ++k) {
-      const std::uint64_t key = std::uint64_t(m.triangles[t].position[k]) << 32 | m.triangles[t].normal[k];
-      auto [it, fresh] = seen.emplace(key, std::uint32_t(c.position.size()));
-      if (fresh) {
-        c.position.push_back(m.triangles[t].position[k]);
-        c.normal.push_back(m.triangles[t].normal[k]);
-      }
-      c.corner_of[3 * t + k] = it->second;
-    }
-  }
-  return c;
 }
 
 }  // namespace
@@ -85,17 +56,17 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   const std::size_t records =
       std::min<std::size_t>((s.bin_budget_bytes - block_bytes) / kTriangleRecordBytes, std::size_t(1) << 30);
 
+  if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
   settings = s;
   isa = chosen;
   kernel = tile_kernel(chosen);
-  if (!pool || pool->threads() != (s.threads == 0 ? pool->threads() : s.threads) ||
-      (s.threads == 0 && pool->threads() != WorkerPool(0).threads()))
-    pool = std::make_unique<WorkerPool>(s.threads);
 
   store_capacity = std::uint32_t(records);
-  chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 2048));
+  // Chunks of 4096 triangles (fewer when the budget is small), at most 4 per thread in a
+  // wave: enough to balance the load, few enough that the per-chunk vertex caches stay small.
+  chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
   slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
-  max_chunks = std::max<std::uint32_t>(1, store_capacity / slice_capacity);
+  max_chunks = std::clamp<std::uint32_t>(store_capacity / slice_capacity, 1, 4 * std::uint32_t(pool->threads()));
   raster.assign(records, RasterRecord{});
   constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 1, kWordArrays = 2;
   shade_floats.assign(records * kFloatArrays, 0.0f);
@@ -113,6 +84,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   store.id = shade_words.data() + records;
   bins.allocate(blocks, max_tiles);
   chunks.assign(max_chunks, GeometryChunk{});
+  vertex_caches = std::vector<VertexCache>(max_chunks);
   depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
   tile_epoch.assign(std::size_t(max_tiles), 0u);
   tile_counts.assign(std::size_t(max_tiles), TileCounts{});
@@ -125,9 +97,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
        shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
-  n += (positions.capacity() + normals.capacity() + corner_light.capacity()) * sizeof(float);
-  for (const CornerCache& c : corner_cache)
-    n += sizeof(CornerCache) + (c.corner_of.capacity() + c.position.capacity() + c.normal.capacity()) * 4;
+  n += vertex_caches.capacity() * sizeof(VertexCache);
   return n;
 }
 
@@ -241,31 +211,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     const std::uint32_t ntri = std::uint32_t(model.triangles.size());
     stats.triangles_in += ntri;
 
-    // Vertex phase.
-    const std::size_t np = model.positions.size(), nn = model.normals.size();
-    if (m.positions.size() < 3 * np) m.positions.resize(3 * np);
-    if (m.normals.size() < 3 * nn) m.normals.resize(3 * nn);
-    constexpr std::uint32_t kVertexChunk = 8192;
-    m.pool->for_each(int((np + kVertexChunk - 1) / kVertexChunk), [&](int c) {
-      transform_positions(xf, model, c * kVertexChunk, std::min<std::uint32_t>(std::uint32_t(np), (c + 1) * kVertexChunk),
-                          m.positions.data());
-    });
-    m.pool->for_each(int((nn + kVertexChunk - 1) / kVertexChunk), [&](int c) {
-      transform_normals(xf, model, c * kVertexChunk, std::min<std::uint32_t>(std::uint32_t(nn), (c + 1) * kVertexChunk),
-                        m.normals.data());
-    });
-    InstanceGeometry g{&model, std::uint32_t(ii + 1), inst.specular, m.positions.data(), m.normals.data(), nullptr, {}};
-    if (shading == Shading::gouraud) {
-      const CornerCache& cc = corners_of(m.corner_cache, inst.model, model);
-      g.corners = {cc.corner_of.data(), cc.position.data(), cc.normal.data(), std::uint32_t(cc.position.size())};
-      if (m.corner_light.size() < cc.position.size()) m.corner_light.resize(cc.position.size());
-      const std::uint32_t ncorner = g.corners.count;
-      m.pool->for_each(int((ncorner + kVertexChunk - 1) / kVertexChunk), [&](int c) {
-        light_corners(view, g, c * kVertexChunk, std::min(ncorner, (c + 1) * kVertexChunk), inst.specular,
-                      m.corner_light.data());
-      });
-      g.corner_light = m.corner_light.data();
-    }
+    const InstanceGeometry g{&model, xf, std::uint32_t(ii + 1), inst.specular};
     stats.geometry_ms += ms_since(tg);
 
     // Triangle phase in waves of chunks, each into its own slice; binned in order.
@@ -289,7 +235,9 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
       const auto tgeo = std::chrono::steady_clock::now();
       m.pool->for_each(int(nchunks), [&](int c) {
         GeometryChunk& ch = m.chunks[c];
-        ch.stop = setup_triangles(view, g, ch.begin, ch.end, ch.sink, ch.counts);
+        VertexCache& cache = m.vertex_caches[c];
+        cache.clear();
+        ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, ch.sink, ch.counts);
       });
       stats.geometry_ms += ms_since(tgeo);
       const auto tb = std::chrono::steady_clock::now();

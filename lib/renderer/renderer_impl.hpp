@@ -14,14 +14,6 @@
 
 namespace facet {
 
-// Distinct (position, normal) corners of one model, rebuilt when the model changes
-// (allocates then; a steady scene reuses it).
-struct CornerCache {
-  const void* triangles = nullptr;
-  std::size_t triangle_count = 0, position_count = 0, normal_count = 0;
-  std::vector<std::uint32_t> corner_of, position, normal;
-};
-
 // One geometry work item: triangles [begin, end) of the current instance into its own
 // slice of the store.
 struct GeometryChunk {
@@ -52,10 +44,8 @@ struct Renderer::Impl {
   std::vector<pipeline::TileCounts> tile_counts;
   std::uint32_t epoch = 0;
 
-  // Per-instance vertex scratch: high-water mark, grown only by a frame whose largest
-  // instance has more positions / normals / corners than any frame before.
-  std::vector<float> positions, normals, corner_light;
-  std::vector<CornerCache> corner_cache;
+  // One vertex cache per chunk of a wave (fixed size: nothing grows with the scene).
+  std::vector<pipeline::VertexCache> vertex_caches;
 
   Status configure(const RendererSettings& s);
   std::size_t memory_bytes() const;

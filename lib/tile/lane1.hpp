@@ -47,5 +47,6 @@ inline Lane1Int operator>>(Lane1Int a, int s) { return a.v >> s; }  // arithmeti
 inline Lane1Bool operator>=(Lane1Int a, Lane1Int b) { return {a.v >= b.v}; }
 inline Lane1Bool operator>(Lane1Int a, Lane1Int b) { return {a.v > b.v}; }
 inline Lane1Bool operator!=(Lane1Int a, Lane1Int b) { return {a.v != b.v}; }
+inline Lane1Bool operator==(Lane1Int a, Lane1Int b) { return {a.v == b.v}; }
 
 }  // namespace facet::simd

@@ -27,9 +27,35 @@ struct XsimdOps {
   static void store(float* p, F v) { v.store_unaligned(p); }
   static void store(std::int32_t* p, I v) { v.store_unaligned(p); }
   static void store(std::uint32_t* p, I v) { v.store_unaligned(reinterpret_cast<std::int32_t*>(p)); }
-  static F gather(const float* p, I idx) { return F::gather(p, idx); }
+  // xsimd 8.1 gathers lane by lane on every ISA; use the hardware gather where there is one.
+  static F gather(const float* p, I idx) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm512_i32gather_ps(idx, p, 4);
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return _mm256_i32gather_ps(p, idx, 4);
+#endif
+    return F::gather(p, idx);
+  }
   static I gather(const std::uint32_t* p, I idx) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm512_i32gather_epi32(idx, p, 4);
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 4);
+#endif
     return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
+  }
+  static std::int32_t first(I v) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm_cvtsi128_si32(_mm512_castsi512_si128(v));
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return _mm_cvtsi128_si32(_mm256_castsi256_si128(v));
+    else
+#endif
+    return _mm_cvtsi128_si32(v);
   }
   template <class M, class V>
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
@@ -47,13 +73,18 @@ struct XsimdOps {
   static bool any(M m) { return xsimd::any(m); }
   template <class M>
   static int count(M m) {
-    // popcount of the lane mask (xsimd 8.1 has no count()).
-    alignas(64) std::int32_t bits[lanes];
-    store(bits, xsimd::select(m, I(1), I(0)));
-    int n = 0;
-    for (int i = 0; i < lanes; ++i) n += bits[i];
-    return n;
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return __builtin_popcount(unsigned(__mmask16(m)));
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m))));
+    else
+#endif
+    return __builtin_popcount(unsigned(_mm_movemask_ps(_mm_castsi128_ps(m))));
   }
+  template <class M>
+  static bool all(M m) { return xsimd::all(m); }
   static I lane_index() {
     alignas(64) std::int32_t v[lanes];
     for (int i = 0; i < lanes; ++i) v[i] = i;
@@ -96,6 +127,8 @@ struct Lane1Ops {
     return r;
   }
   static bool any(Lane1Bool m) { return m.v; }
+  static bool all(Lane1Bool m) { return m.v; }
+  static std::int32_t first(I v) { return v.v; }
   static int count(Lane1Bool m) { return m.v ? 1 : 0; }
   static I lane_index() { return 0; }
 };

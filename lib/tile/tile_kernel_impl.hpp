@@ -15,6 +15,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <type_traits>
 
 #include "tile/illumination.hpp"
 #include "tile/simd_traits.hpp"
@@ -146,18 +147,25 @@ struct TileKernelImpl {
         if (!Ops::any(valid)) continue;
         shaded += std::uint64_t(Ops::count(valid));
         const I idx = Ops::select(valid, wv, I(0));
-        const I material = Ops::gather(s.rgba, idx);
+        // One triangle under all lanes (large triangles): broadcast instead of gathering.
+        const std::int32_t t0 = Ops::first(wv);
+        const bool uniform = Ops::all(wv == I(t0));
+        auto fetch = [&](const auto* p) {
+          using V = std::conditional_t<std::is_same_v<std::remove_cv_t<std::remove_pointer_t<decltype(p)>>, float>, F, I>;
+          if (uniform) return V(p[t0]);
+          return V(Ops::gather(p, idx));
+        };
+        const I material = fetch(s.rgba);
         I rgba;
         if (f.shading == Shading::flat) {
           rgba = material;
         } else {
           const F px = Ops::to_float(I(ox + i) + lane);
-          const F X = px + F(0.5f) - Ops::gather(s.ref_x, idx);
-          const F Y = F(float(py) + 0.5f) - Ops::gather(s.ref_y, idx);
+          const F X = px + F(0.5f) - fetch(s.ref_x);
+          const F Y = F(float(py) + 0.5f) - fetch(s.ref_y);
           const F iz = Ops::load(depth + j * T + i);
           auto plane = [&](int k) {
-            return Ops::fma(Ops::gather(s.plane_dy[k], idx), Y,
-                            Ops::fma(Ops::gather(s.plane_dx[k], idx), X, Ops::gather(s.plane_c[k], idx)));
+            return Ops::fma(fetch(s.plane_dy[k]), Y, Ops::fma(fetch(s.plane_dx[k]), X, fetch(s.plane_c[k])));
           };
           if (f.shading == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
@@ -167,19 +175,19 @@ struct TileKernelImpl {
             F n[3] = {plane(0), plane(1), plane(2)};
             const F inv_len = F(1.0f) / Ops::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             for (auto& c : n) c = c * inv_len;
-            const F spec = Ops::gather(s.specular, idx);
+            const F spec = fetch(s.specular);
             const bool specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
             rgba = shade(material, simd::illuminate<Ops>(lights, p, n, spec, specular));
           }
         }
         if (i + W <= w) {
           Ops::store(color_row + i, Ops::select(valid, rgba, Ops::load(color_row + i)));
-          if (id_row) Ops::store(id_row + i, Ops::select(valid, Ops::gather(s.id, idx), Ops::load(id_row + i)));
+          if (id_row) Ops::store(id_row + i, Ops::select(valid, fetch(s.id), Ops::load(id_row + i)));
         } else {
           alignas(64) std::uint32_t c[W], v[W], id[W];
           Ops::store(c, rgba);
           Ops::store(v, Ops::select(valid, I(1), I(0)));
-          Ops::store(id, Ops::gather(s.id, idx));
+          Ops::store(id, fetch(s.id));
           for (int l = 0; l < w - i; ++l) {
             if (!v[l]) continue;
             color_row[i + l] = c[l];
