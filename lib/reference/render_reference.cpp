@@ -1,6 +1,13 @@
 // The reference rasterizer's frame: validation, clearing, and per triangle in submission
 // order: camera-space transform, back-face cull, lighting setup, near clip, projection,
 // coverage, depth test, shading. Written for clarity; see reference.hpp for the rules.
+//
+// ReferenceStats, exactly: triangles_in counts every model triangle of every instance;
+// triangles_culled those rejected by the camera-space back-face / zero-area test;
+// triangles_clipped those with a corner nearer than z = 1 of which a part survives;
+// triangles_rasterized the screen triangles handed to coverage after clipping (a triangle
+// split by the near plane counts twice, one wholly nearer than z = 1 not at all);
+// fragments_shaded the pixels that passed the depth test, overdraw included.
 #include "facet/reference.hpp"
 
 #include <string>
