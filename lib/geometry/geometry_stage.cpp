@@ -80,8 +80,13 @@ void VertexCache::clear() {
 
 namespace {
 
-const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t index,
-                                  VertexCache& cache) {
+// Round half away from zero, inline (std::llround is a libm call on baseline x86-64).
+inline std::int32_t round_to_int(double v) {
+  return v >= 0 ? std::int32_t(std::int64_t(v + 0.5)) : -std::int32_t(std::int64_t(0.5 - v));
+}
+
+inline const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t index,
+                                         VertexCache& cache) {
   const std::uint32_t slot = index & (VertexCache::kSlots - 1);
   CameraVertex& v = cache.vertex[slot];
   if (cache.vertex_tag[slot] == index) return v;
@@ -91,15 +96,16 @@ const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGeometry&
   for (int r = 0; r < 3; ++r) v.p[r] = xf.m[r][0] * p.x + xf.m[r][1] * p.y + xf.m[r][2] * p.z + xf.t[r];
   v.X = v.Y = CameraVertex::kNotProjected;
   if (!(v.p[2] >= 1.0f)) return v;
-  const double iz = 1.0 / double(v.p[2]), h = view.height;
-  const double sx = 0.5 * view.width + double(v.p[0]) * iz * h, sy = 0.5 * h - double(v.p[1]) * iz * h;
-  v.iz = float(iz);
-  v.sx = float(sx);
-  v.sy = float(sy);
-  if (!(sx >= -kGuardLimitPixels && sx <= kGuardLimitPixels && sy >= -kGuardLimitPixels && sy <= kGuardLimitPixels))
-    return v;
-  v.X = std::int32_t(std::llround(sx * kSubpixelScale));
-  v.Y = std::int32_t(std::llround(sy * kSubpixelScale));
+  // Float projection: |error| ~ 1e-7 relative, 1e-4 px on an 8192 px screen, far below
+  // the 1/256 px snap.
+  const float h = float(view.height);
+  v.iz = 1.0f / v.p[2];
+  v.sx = 0.5f * float(view.width) + v.p[0] * v.iz * h;
+  v.sy = 0.5f * h - v.p[1] * v.iz * h;
+  const float limit = float(kGuardLimitPixels);
+  if (!(v.sx >= -limit && v.sx <= limit && v.sy >= -limit && v.sy <= limit)) return v;
+  v.X = round_to_int(double(v.sx) * kSubpixelScale);
+  v.Y = round_to_int(double(v.sy) * kSubpixelScale);
   return v;
 }
 

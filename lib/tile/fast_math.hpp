@@ -14,7 +14,7 @@
 namespace facet::simd {
 
 template <class Ops>
-typename Ops::F fast_log2(typename Ops::F x) {
+[[gnu::always_inline]] inline typename Ops::F fast_log2(typename Ops::F x) {
   using F = typename Ops::F;
   using I = typename Ops::I;
   const I bits = Ops::as_int(x);
@@ -34,7 +34,7 @@ typename Ops::F fast_log2(typename Ops::F x) {
 }
 
 template <class Ops>
-typename Ops::F fast_exp2(typename Ops::F y) {
+[[gnu::always_inline]] inline typename Ops::F fast_exp2(typename Ops::F y) {
   using F = typename Ops::F;
   using I = typename Ops::I;
   y = Ops::max(y, F(-126.0f));
@@ -53,7 +53,7 @@ typename Ops::F fast_exp2(typename Ops::F y) {
 
 // x^s for x > 0 (callers mask out x <= 0).
 template <class Ops>
-typename Ops::F fast_pow(typename Ops::F x, typename Ops::F s) {
+[[gnu::always_inline]] inline typename Ops::F fast_pow(typename Ops::F x, typename Ops::F s) {
   return fast_exp2<Ops>(s * fast_log2<Ops>(x));
 }
 

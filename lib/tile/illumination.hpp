@@ -3,6 +3,7 @@
 // Gouraud (per distinct corner); the tile kernel runs it per pixel for Phong.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 
 #include "tile/fast_math.hpp"
@@ -23,28 +24,30 @@ struct LightSet {
 
 // I at point p with unit normal n, viewer vector v = -p, specular exponent s.
 // `specular` false skips the specular math for a whole batch (all lanes matte).
+// With v = -p: <N, V> = -<N, P>, <L, V> = -<L, P>, and for unit N,
+// <R, V> = 2 <N, L> <N, V> - <L, V>, |R| = |L|.
 template <class Ops>
-typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3], const typename Ops::F n[3],
-                           typename Ops::F s, bool specular) {
+[[gnu::always_inline]] inline typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3],
+                                                         const typename Ops::F n[3], typename Ops::F s,
+                                                         bool specular) {
   using F = typename Ops::F;
   F intensity(lights.ambient);
-  F v[3] = {F(0.0f) - p[0], F(0.0f) - p[1], F(0.0f) - p[2]};
-  F v_len(1.0f);
-  auto not_matte = s > F(-1.5f);  // s == -1 means matte
-  if (specular) v_len = Ops::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-  auto add_light = [&](const F l[3], float light_intensity) {
+  F inv_v(1.0f), n_dot_v(0.0f);
+  const auto not_matte = s > F(-1.5f);  // s == -1 means matte
+  if (specular) {
+    inv_v = Ops::rsqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    n_dot_v = F(0.0f) - (n[0] * p[0] + n[1] * p[1] + n[2] * p[2]);
+  }
+  auto add_light = [&](const F l[3], F inv_l, float light_intensity) {
     const F n_dot_l = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
-    const F l_len = Ops::sqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]);
     const F li(light_intensity);
-    intensity = intensity + Ops::select(n_dot_l > F(0.0f), li * n_dot_l / l_len, F(0.0f));
+    intensity = intensity + Ops::select(n_dot_l > F(0.0f), li * n_dot_l * inv_l, F(0.0f));
     if (specular) {
-      // R = 2 N <N, L> - L; |R| = |L| for unit N.
-      const F two_nl = n_dot_l + n_dot_l;
-      const F r_dot_v = (two_nl * n[0] - l[0]) * v[0] + (two_nl * n[1] - l[1]) * v[1] +
-                        (two_nl * n[2] - l[2]) * v[2];
+      const F l_dot_v = F(0.0f) - (l[0] * p[0] + l[1] * p[1] + l[2] * p[2]);
+      const F r_dot_v = (n_dot_l + n_dot_l) * n_dot_v - l_dot_v;
       const auto lit = (r_dot_v > F(0.0f)) & not_matte;
       if (Ops::any(lit)) {
-        const F cos_rv = Ops::select(lit, r_dot_v / (l_len * v_len), F(1.0f));
+        const F cos_rv = Ops::select(lit, r_dot_v * inv_l * inv_v, F(1.0f));
         intensity = intensity + Ops::select(lit, li * fast_pow<Ops>(cos_rv, s), F(0.0f));
       }
     }
@@ -52,11 +55,13 @@ typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3], c
   for (int i = 0; i < lights.points; ++i) {
     const F l[3] = {F(lights.point_pos[i][0]) - p[0], F(lights.point_pos[i][1]) - p[1],
                     F(lights.point_pos[i][2]) - p[2]};
-    add_light(l, lights.point_intensity[i]);
+    add_light(l, Ops::rsqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]), lights.point_intensity[i]);
   }
   for (int i = 0; i < lights.directionals; ++i) {
-    const F l[3] = {F(lights.dir_vec[i][0]), F(lights.dir_vec[i][1]), F(lights.dir_vec[i][2])};
-    add_light(l, lights.dir_intensity[i]);
+    const float* d = lights.dir_vec[i];
+    const F l[3] = {F(d[0]), F(d[1]), F(d[2])};
+    const float len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+    add_light(l, F(len2 > 0 ? 1.0f / std::sqrt(len2) : 0.0f), lights.dir_intensity[i]);
   }
   return intensity;
 }

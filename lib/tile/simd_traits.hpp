@@ -61,6 +61,21 @@ struct XsimdOps {
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
   static F fma(F a, F b, F c) { return xsimd::fma(a, b, c); }
   static F sqrt(F a) { return xsimd::sqrt(a); }
+  // 1/sqrt(a): the hardware estimate (14 bits on AVX-512, 12 otherwise) and one Newton
+  // step, ~22 bits or better (xsimd 8.1's rsqrt does not compile for AVX-512).
+  static F rsqrt(F a) {
+    F y;
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) y = _mm512_rsqrt14_ps(a);
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) y = _mm256_rsqrt_ps(a);
+    else
+#endif
+    y = _mm_rsqrt_ps(a);
+    return y * (F(1.5f) - F(0.5f) * a * y * y);
+  }
   static F min(F a, F b) { return xsimd::min(a, b); }
   static F max(F a, F b) { return xsimd::max(a, b); }
   static F floor(F a) { return xsimd::floor(a); }
@@ -110,6 +125,7 @@ struct Lane1Ops {
   static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
   static F fma(F a, F b, F c) { return a.v * b.v + c.v; }
   static F sqrt(F a) { return std::sqrt(a.v); }
+  static F rsqrt(F a) { return 1.0f / std::sqrt(a.v); }
   static F min(F a, F b) { return a.v < b.v ? a : b; }
   static F max(F a, F b) { return a.v > b.v ? a : b; }
   static F floor(F a) { return std::floor(a.v); }

@@ -61,8 +61,8 @@ struct TileKernelImpl {
     }
     if (f.bins->tile_empty(tile)) return;
 
+    // Winner rows are reset to kNone lazily, as triangles reach them: rows [cy0, cy1].
     alignas(64) std::uint32_t winner[T * T];
-    std::memset(winner, 0xff, sizeof(winner));  // kNone everywhere
     int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;  // rectangle of possibly changed pixels
     const I lane = Ops::lane_index();
 
@@ -94,8 +94,18 @@ struct TileKernelImpl {
           eq[k] = std::int32_t((es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits);
         }
         if (reject) continue;
-        cx0 = std::min(cx0, x0); cx1 = std::max(cx1, x1);
-        cy0 = std::min(cy0, y0); cy1 = std::max(cy1, y1);
+        if (cy1 < 0) {
+          std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - y0 + 1));
+          cy0 = y0;
+          cy1 = y1;
+        } else {
+          if (y0 < cy0) std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(cy0 - y0));
+          if (y1 > cy1) std::memset(winner + (cy1 + 1) * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - cy1));
+          cy0 = std::min(cy0, y0);
+          cy1 = std::max(cy1, y1);
+        }
+        cx0 = std::min(cx0, x0);
+        cx1 = std::max(cx1, x1);
 
         const I ea_lane[3] = {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane};
         const I tri = I(std::int32_t(t));
@@ -131,7 +141,7 @@ struct TileKernelImpl {
     if (cx1 < 0) return;
 
     // Pass 2: shade each pixel whose winner changed, once; write the caller's view.
-    const ShadeStore& s = f.store;
+    const ShadeStore s = f.store;  // by value: the pointers stay in registers
     const simd::LightSet& lights = *f.lights;
     const bool any_directed = lights.points + lights.directionals > 0;
     const float inv_h = 1.0f / float(f.height);
@@ -173,7 +183,7 @@ struct TileKernelImpl {
             const F z = F(1.0f) / iz;
             const F p[3] = {(px + F(x_bias)) * F(inv_h) * z, F((0.5f * float(f.height) - 0.5f - float(py)) * inv_h) * z, z};
             F n[3] = {plane(0), plane(1), plane(2)};
-            const F inv_len = F(1.0f) / Ops::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const F inv_len = Ops::rsqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             for (auto& c : n) c = c * inv_len;
             const F spec = fetch(s.specular);
             const bool specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
