@@ -7,7 +7,9 @@
 // divs 15 cells (the reference needs 1-3 s per 1080p divs 150 frame in Release).
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -45,6 +47,13 @@ struct CellFigures {
   double coverage_mismatch_percent = 0;
   double share_within_1 = 0;
   int max_error = 0;
+  // Diagnostics for a failing cell: pixels covered in both that are more than kMaxAbsError
+  // off, and the worst one, with both images' object ids (a differing id means a different
+  // surface won the pixel, not a shading error).
+  std::uint64_t over_bar = 0, over_bar_other_object = 0;
+  int worst_x = -1, worst_y = -1;
+  std::uint8_t worst_ref[3] = {}, worst_fast[3] = {};
+  std::uint32_t worst_ref_id = 0, worst_fast_id = 0;
 };
 
 std::string cell_label(const Cell& c) {
@@ -54,13 +63,39 @@ std::string cell_label(const Cell& c) {
   return buf;
 }
 
-// Renders the cell with the reference and with `fast`, and measures B = fast against A = reference.
-CellFigures measure(Renderer& fast, const Cell& c) {
+void find_outliers(const FrameBuffers& ref, const FrameBuffers& out, CellFigures& f) {
+  int worst = -1;
+  for (int y = 0; y < ref.height; ++y)
+    for (int x = 0; x < ref.width; ++x) {
+      const std::size_t i = std::size_t(y) * ref.width + x;
+      const std::uint8_t* a = &ref.color[4 * i];
+      const std::uint8_t* b = &out.color[4 * i];
+      if (a[3] == 0 || b[3] == 0) continue;
+      int e = 0;
+      for (int k = 0; k < 3; ++k) e = std::max(e, std::abs(int(a[k]) - int(b[k])));
+      if (e <= kMaxAbsError) continue;
+      ++f.over_bar;
+      f.over_bar_other_object += ref.ids[i] != out.ids[i];
+      if (e > worst) {
+        worst = e;
+        f.worst_x = x;
+        f.worst_y = y;
+        std::copy(a, a + 3, f.worst_ref);
+        std::copy(b, b + 3, f.worst_fast);
+        f.worst_ref_id = ref.ids[i];
+        f.worst_fast_id = out.ids[i];
+      }
+    }
+}
+
+// Renders the cell with the reference and with `fast` (into `out`), and measures B = fast
+// against A = reference.
+CellFigures measure(Renderer& fast, const Cell& c, FrameBuffers& out) {
   const Scene& scene = facet::test::builtin_scene(c.scene, c.divs);
-  FrameBuffers ref(c.width, c.height), out(c.width, c.height);
-  const Status rs = render_reference(scene, c.shading, ref.color_view());
+  FrameBuffers ref(c.width, c.height);
+  const Status rs = render_reference(scene, c.shading, ref.color_view(), ref.depth_view(), ref.id_view());
   REQUIRE_MESSAGE(rs.ok(), cell_label(c), ": render_reference: ", describe(rs));
-  const Status fs = fast.render(scene, c.shading, out.color_view());
+  const Status fs = fast.render(scene, c.shading, out.color_view(), out.depth_view(), out.id_view());
   REQUIRE_MESSAGE(fs.ok(), cell_label(c), ": Renderer::render: ", describe(fs));
 
   const ImageMetrics m = compare_images(ref.image(), out.image());
@@ -71,7 +106,21 @@ CellFigures measure(Renderer& fast, const Cell& c) {
   f.coverage_mismatch_percent = m.covered_a ? 100.0 * double(m.coverage_mismatch) / double(m.covered_a) : 0;
   f.share_within_1 = 1.0 - m.share_over_1;
   f.max_error = m.max_abs_error;
+  if (f.max_error > kMaxAbsError) find_outliers(ref, out, f);
   return f;
+}
+
+std::string outlier_line(const char* first_column, const Cell& c, const CellFigures& f) {
+  if (f.over_bar == 0) return {};
+  char buf[320];
+  std::snprintf(buf, sizeof buf,
+                "%s %s: %llu px over %d levels (%llu where the visible object differs); worst %d at "
+                "(%d, %d): reference (%d, %d, %d) id %u, fast (%d, %d, %d) id %u\n",
+                first_column, cell_label(c).c_str(), static_cast<unsigned long long>(f.over_bar), kMaxAbsError,
+                static_cast<unsigned long long>(f.over_bar_other_object), f.max_error, f.worst_x, f.worst_y,
+                f.worst_ref[0], f.worst_ref[1], f.worst_ref[2], f.worst_ref_id, f.worst_fast[0], f.worst_fast[1],
+                f.worst_fast[2], f.worst_fast_id);
+  return buf;
 }
 
 void check_bar(const Cell& c, const CellFigures& f) {
@@ -133,25 +182,30 @@ TEST_CASE("fast path matches the reference within the accuracy bar on every buil
   auto fast = make_renderer(Isa::automatic, 1920, 1080);
   const auto start = std::chrono::steady_clock::now();
   std::string table = table_header(to_string(fast->isa()));
+  std::string outliers;
   for (std::string_view scene : facet::test::kFastPathScenes)
     for (const Size& size : sizes)
       for (int divs : divs_list)
         for (Shading mode : kModes) {
           const Cell cell{scene, size.width, size.height, divs, mode};
-          const CellFigures f = measure(*fast, cell);
+          FrameBuffers out(cell.width, cell.height);
+          const CellFigures f = measure(*fast, cell, out);
           table += table_row(to_string(fast->isa()), cell, f);
+          outliers += outlier_line(to_string(fast->isa()), cell, f);
           check_bar(cell, f);
         }
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   MESSAGE("fast path (isa ", name(fast->isa()), ") vs render_reference; bar: coverage mismatch <= ",
           kMaxCoverageMismatchPercent, "% of the reference's covered pixels, >= ", 100 * kMinShareWithin1,
-          "% of common pixels within 1 level, max error <= ", kMaxAbsError, " (", seconds, " s)\n", table);
+          "% of common pixels within 1 level, max error <= ", kMaxAbsError, " (", seconds, " s)\n", table,
+          outliers);
 }
 
 // Issue 3: "the tests run every variant this CPU supports". 600x600 divs 15 keeps this cheap
 // enough for sanitizer builds too.
 TEST_CASE("every ISA this CPU supports meets the accuracy bar at 600x600 divs 15") {
-  std::string table = table_header("isa");
+  std::string table = table_header("isa"), outliers, agreement;
+  std::vector<FrameBuffers> scalar_images;  // one per cell, to compare the other ISAs with
   int variants = 0;
   for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
     if (!isa_supported(isa)) {
@@ -161,15 +215,32 @@ TEST_CASE("every ISA this CPU supports meets the accuracy bar at 600x600 divs 15
     ++variants;
     auto fast = make_renderer(isa, 600, 600);
     CHECK(fast->isa() == isa);
+    std::size_t cell_index = 0, differing_cells = 0, differing_pixels = 0;
     for (std::string_view scene : facet::test::kFastPathScenes)
       for (Shading mode : kModes) {
         const Cell cell{scene, 600, 600, 15, mode};
         INFO("isa ", name(isa));
-        const CellFigures f = measure(*fast, cell);
+        FrameBuffers out(600, 600);
+        const CellFigures f = measure(*fast, cell, out);
         table += table_row(to_string(isa), cell, f);
+        outliers += outlier_line(to_string(isa), cell, f);
         check_bar(cell, f);
+        if (isa == Isa::scalar) {
+          scalar_images.push_back(std::move(out));
+        } else if (cell_index < scalar_images.size()) {
+          const std::size_t d = out.differing_pixels(scalar_images[cell_index]);
+          differing_cells += d != 0;
+          differing_pixels += d;
+        }
+        ++cell_index;
       }
+    // The renderer promises bit-identical output across threads and budgets, not across
+    // ISAs (float lanes may contract differently), so this is reported, not asserted.
+    if (isa != Isa::scalar)
+      agreement += name(isa) + " vs scalar: " + std::to_string(differing_cells) + " of " +
+                   std::to_string(cell_index) + " cells differ, " + std::to_string(differing_pixels) +
+                   " pixels (color, 1/z bits or id)\n";
   }
   CHECK(variants >= 1);  // scalar is always available
-  MESSAGE("each ISA variant vs render_reference\n", table);
+  MESSAGE("each ISA variant vs render_reference\n", table, outliers, agreement);
 }
