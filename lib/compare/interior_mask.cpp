@@ -12,20 +12,32 @@ std::uint32_t object_label(const ImageView& image, int x, int y) {
 
 namespace {
 
-// Dilates a line of `count` flags spaced `stride` apart by `k` in place: afterwards a
-// flag is set when one was set within k positions. Two sweeps tracking the distance to
-// the nearest set flag on each side; `scratch` holds count ints.
-void dilate_line(std::uint8_t* line, std::ptrdiff_t stride, int count, int k, std::vector<int>& scratch) {
-  constexpr int kFar = 1 << 30;
-  int since = kFar;
-  for (int i = 0; i < count; ++i) {
-    since = line[i * stride] ? 0 : std::min(since + 1, kFar);
-    scratch[std::size_t(i)] = since;
+// out[i] = 1 when some in[j] is set with |i - j| <= r, for one row of n flags: a sliding
+// window count, O(n) whatever r is.
+void dilate_row(const std::uint8_t* in, std::uint8_t* out, int n, int r) {
+  int count = 0;
+  for (int i = 0; i < std::min(r, n); ++i) count += in[i];
+  for (int i = 0; i < n; ++i) {
+    if (i + r < n) count += in[i + r];
+    if (i - r - 1 >= 0) count -= in[i - r - 1];
+    out[i] = count > 0;
   }
-  since = kFar;
-  for (int i = count - 1; i >= 0; --i) {
-    since = line[i * stride] ? 0 : std::min(since + 1, kFar);
-    line[i * stride] = std::min(since, scratch[std::size_t(i)]) <= k ? 1 : 0;
+}
+
+// The same down the columns of a w x h image, sweeping rows so that memory is read in
+// order; `count` holds w ints.
+void dilate_columns(const std::uint8_t* in, std::uint8_t* out, int w, int h, int r, std::vector<int>& count) {
+  std::fill(count.begin(), count.end(), 0);
+  auto row = [&](int y) { return in + std::ptrdiff_t(y) * w; };
+  for (int y = 0; y < std::min(r, h); ++y)
+    for (int x = 0; x < w; ++x) count[std::size_t(x)] += row(y)[x];
+  for (int y = 0; y < h; ++y) {
+    if (y + r < h)
+      for (int x = 0; x < w; ++x) count[std::size_t(x)] += row(y + r)[x];
+    if (y - r - 1 >= 0)
+      for (int x = 0; x < w; ++x) count[std::size_t(x)] -= row(y - r - 1)[x];
+    std::uint8_t* o = out + std::ptrdiff_t(y) * w;
+    for (int x = 0; x < w; ++x) o[x] = count[std::size_t(x)] > 0;
   }
 }
 
@@ -33,21 +45,28 @@ void dilate_line(std::uint8_t* line, std::ptrdiff_t stride, int count, int k, st
 
 std::vector<std::uint8_t> near_boundary_mask(const ImageView& image, int k) {
   const int w = image.width, h = image.height;
-  std::vector<std::uint8_t> mask(std::size_t(w) * std::size_t(h), 0);
+  const std::size_t pixels = std::size_t(w) * std::size_t(h);
+  std::vector<std::uint32_t> label(pixels);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      const std::uint32_t id = object_label(image, x, y);
-      const bool boundary = (x > 0 && object_label(image, x - 1, y) != id) ||
-                            (x + 1 < w && object_label(image, x + 1, y) != id) ||
-                            (y > 0 && object_label(image, x, y - 1) != id) ||
-                            (y + 1 < h && object_label(image, x, y + 1) != id);
-      mask[std::size_t(y) * std::size_t(w) + std::size_t(x)] = boundary ? 1 : 0;
-    }
+    for (int x = 0; x < w; ++x) label[std::size_t(y) * std::size_t(w) + std::size_t(x)] = object_label(image, x, y);
+  // Mark both pixels of every horizontal and vertical label change.
+  std::vector<std::uint8_t> boundary(pixels, 0);
+  for (int y = 0; y < h; ++y) {
+    const std::size_t row = std::size_t(y) * std::size_t(w);
+    for (int x = 0; x + 1 < w; ++x)
+      if (label[row + std::size_t(x)] != label[row + std::size_t(x) + 1])
+        boundary[row + std::size_t(x)] = boundary[row + std::size_t(x) + 1] = 1;
+    if (y + 1 < h)
+      for (std::size_t i = row; i < row + std::size_t(w); ++i)
+        if (label[i] != label[i + std::size_t(w)]) boundary[i] = boundary[i + std::size_t(w)] = 1;
+  }
   // A Chebyshev ball is a square, so dilating rows then columns gives exactly it.
   const int radius = k - 1;
-  std::vector<int> scratch(std::size_t(std::max(w, h)));
-  for (int y = 0; y < h; ++y) dilate_line(mask.data() + std::ptrdiff_t(y) * w, 1, w, radius, scratch);
-  for (int x = 0; x < w; ++x) dilate_line(mask.data() + x, w, h, radius, scratch);
+  std::vector<std::uint8_t> rows(pixels), mask(pixels);
+  for (int y = 0; y < h; ++y)
+    dilate_row(boundary.data() + std::ptrdiff_t(y) * w, rows.data() + std::ptrdiff_t(y) * w, w, radius);
+  std::vector<int> count(static_cast<std::size_t>(w));
+  dilate_columns(rows.data(), mask.data(), w, h, radius, count);
   return mask;
 }
 
