@@ -22,7 +22,10 @@ struct Image {
   std::vector<std::uint8_t> rgba;
   std::vector<float> inv_z;
   std::vector<std::uint32_t> ids;
-  Image(int w, int h) : width(w), height(h), rgba(std::size_t(4 * w * h), 7), inv_z(std::size_t(w * h), -1), ids(std::size_t(w * h), 99) {}
+  // Filled with junk so that the tests see what raytrace() writes.
+  Image(int w, int h)
+      : width(w), height(h), rgba(std::size_t(4 * w * h), 7), inv_z(std::size_t(w * h), -1),
+        ids(std::size_t(w * h), 99) {}
   ColorView color() { return {rgba.data(), width, height, 4 * width}; }
   DepthView depth() { return {inv_z.data(), width, height, width}; }
   IdView id() { return {ids.data(), width, height, width}; }

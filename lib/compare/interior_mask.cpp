@@ -48,7 +48,8 @@ std::vector<std::uint8_t> near_boundary_mask(const ImageView& image, int k) {
   const std::size_t pixels = std::size_t(w) * std::size_t(h);
   std::vector<std::uint32_t> label(pixels);
   for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) label[std::size_t(y) * std::size_t(w) + std::size_t(x)] = object_label(image, x, y);
+    for (int x = 0; x < w; ++x)
+      label[std::size_t(y) * std::size_t(w) + std::size_t(x)] = object_label(image, x, y);
   // Mark both pixels of every horizontal and vertical label change.
   std::vector<std::uint8_t> boundary(pixels, 0);
   for (int y = 0; y < h; ++y) {

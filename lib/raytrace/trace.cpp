@@ -40,8 +40,8 @@ glm::dvec3 shade_hit(const RayScene& scene, const TraceSettings& settings, const
   const glm::dvec3 local = hit->color * intensity;
   const double r = hit->reflective;
   if (depth <= 0 || r <= 0) return local;
-  const glm::dvec3 reflected =
-      trace_ray(scene, settings, {point, reflect(view, n), kSecondaryTMin, kInfinity}, Sides::both, depth - 1);
+  const Ray bounce{point, reflect(view, n), kSecondaryTMin, kInfinity};
+  const glm::dvec3 reflected = trace_ray(scene, settings, bounce, Sides::both, depth - 1);
   return local * (1.0 - r) + reflected * r;
 }
 
