@@ -7,33 +7,9 @@ namespace facet::pipeline {
 
 namespace {
 
-// floor(a / 256) for any sign.
-std::int64_t floor_div256(std::int64_t a) { return a >> kSubpixelBits; }
-
 constexpr double kGuard = kGuardLimitPixels;
 
 }  // namespace
-
-bool snapped_visible(SnappedTriangle& t, int width, int height) {
-  const std::int64_t* X = t.X;
-  const std::int64_t* Y = t.Y;
-  const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  if (area <= 0) return false;  // back-facing or zero area after snapping
-  const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
-  const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
-  // Pixel px has its center at subpixel 256 px + 128: the covered range is
-  // ceil((min - 128) / 256) .. floor((max - 128) / 256).
-  const std::int64_t px0 = std::max<std::int64_t>(0, floor_div256(min_x - 128 + 255));
-  const std::int64_t px1 = std::min<std::int64_t>(width - 1, floor_div256(max_x - 128));
-  const std::int64_t py0 = std::max<std::int64_t>(0, floor_div256(min_y - 128 + 255));
-  const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div256(max_y - 128));
-  if (px0 > px1 || py0 > py1) return false;  // no pixel center in the view
-  t.x0 = int(px0);
-  t.x1 = int(px1);
-  t.y0 = int(py0);
-  t.y1 = int(py1);
-  return true;
-}
 
 void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const TriangleMaterial& mat, TriangleSink& sink) {
   const std::int64_t* X = tri.X;
