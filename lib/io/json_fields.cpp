@@ -26,21 +26,7 @@ std::string type_article(const nlohmann::json& v) {
 }  // namespace
 
 std::string JsonFields::where(std::string_view pointer, bool at_key) const {
-  std::string p(pointer);
-  std::size_t offset = 0;
-  if (const auto k = doc_.key_offset.find(p); at_key && k != doc_.key_offset.end()) {
-    offset = k->second;
-  } else {
-    for (;;) {  // the value itself, or the nearest enclosing value that was recorded
-      if (const auto v = doc_.value_offset.find(p); v != doc_.value_offset.end()) {
-        offset = v->second;
-        break;
-      }
-      if (p.empty()) break;
-      p.erase(p.rfind('/'));
-    }
-  }
-  const TextPosition pos = position_of(text_, offset);
+  const TextPosition pos = position_of(text_, locate_json(text_, pointer, at_key));
   return file_ + ":" + std::to_string(pos.line) + ":" + std::to_string(pos.column);
 }
 

@@ -28,13 +28,13 @@ struct JsonNode {
 
 class JsonFields {
  public:
-  JsonFields(std::string file, std::string_view text, const LocatedJson& doc)
-      : file_(std::move(file)), text_(text), doc_(doc) {}
+  JsonFields(std::string file, std::string_view text, const nlohmann::json& root)
+      : file_(std::move(file)), text_(text), root_(root) {}
 
-  JsonNode root() const { return {&doc_.root, ""}; }
+  JsonNode root() const { return {&root_, ""}; }
 
   // "file:line:column" of the value at `pointer` (of its key when `at_key`), or of the
-  // nearest enclosing value that was recorded.
+  // nearest enclosing value when it is missing. Re-reads the text: for messages only.
   std::string where(std::string_view pointer, bool at_key = false) const;
 
   [[noreturn]] void fail(const JsonNode& at, const std::string& message,
@@ -62,7 +62,7 @@ class JsonFields {
  private:
   std::string file_;
   std::string_view text_;
-  const LocatedJson& doc_;
+  const nlohmann::json& root_;
 };
 
 }  // namespace facet::io

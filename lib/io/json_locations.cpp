@@ -1,11 +1,12 @@
-// A SAX handler that builds the nlohmann::json document and records where each value
-// starts. The input is fed through an iterator that counts the bytes the lexer has
-// consumed; when a SAX event fires, the token it reports has just been read (plus one
-// byte of lookahead after a number), so its start is found by a short backward scan
-// over that token in the text.
+// One SAX handler serves both jobs: building the document (parse_json) and finding a
+// value's offset (locate_json). The input is fed through an iterator that counts the
+// bytes the lexer has consumed; when a SAX event fires, the token it reports has just
+// been read (plus one byte of lookahead after a number), so its start is found by a
+// short backward scan over that token in the text.
 #include "io/json_locations.hpp"
 
 #include <iterator>
+#include <optional>
 #include <vector>
 
 namespace facet::io {
@@ -70,11 +71,18 @@ std::size_t string_start(std::string_view text, std::size_t end) {
   return 0;
 }
 
-class LocatingHandler {
+// The JSON pointer of the value being read is kept in one string that grows and
+// shrinks with the nesting, so a value costs an append, not a rebuild.
+class SceneJsonHandler {
  public:
-  LocatingHandler(std::string_view text, const std::size_t* consumed, LocatedJson& out,
-                  JsonSyntaxError& error)
-      : text_(text), consumed_(consumed), out_(out), error_(error) {}
+  // Build mode: the document goes to `*root`.
+  SceneJsonHandler(std::string_view text, const std::size_t* consumed, json* root, JsonSyntaxError* error)
+      : text_(text), consumed_(consumed), root_(root), error_(error) {}
+  // Locate mode: nothing is built; the handler stops at `target`.
+  SceneJsonHandler(std::string_view text, const std::size_t* consumed, std::string_view target, bool at_key)
+      : text_(text), consumed_(consumed), target_(target), target_is_key_(at_key) {}
+
+  std::size_t best_offset() const { return best_offset_; }
 
   bool null() { return add(json(nullptr), *consumed_ - 4); }
   bool boolean(bool b) { return add(json(b), *consumed_ - (b ? 4 : 5)); }
@@ -86,34 +94,38 @@ class LocatingHandler {
   bool string(std::string& s) { return add(json(std::move(s)), string_start(text_, *consumed_)); }
   bool binary(json::binary_t&) { return false; }  // never produced by the JSON lexer
 
-  bool start_object(std::size_t) { return open(json::object(), *consumed_ - 1); }
-  bool start_array(std::size_t) { return open(json::array(), *consumed_ - 1); }
+  bool start_object(std::size_t) { return open(json::value_t::object, *consumed_ - 1); }
+  bool start_array(std::size_t) { return open(json::value_t::array, *consumed_ - 1); }
   bool end_object() { return close(); }
   bool end_array() { return close(); }
 
   bool key(std::string& k) {
     Frame& f = stack_.back();
     const std::size_t at = string_start(text_, *consumed_);
-    if (f.container->contains(k)) {
-      error_.offset = at;
-      error_.message = "duplicate key '" + k + "'";
+    if (root_ && f.container->contains(k)) {
+      error_->offset = at;
+      error_->message = "duplicate key '" + k + "'";
       return false;
     }
     f.key = std::move(k);
-    f.key_pointer = f.pointer;
-    append_pointer(f.key_pointer, f.key);
-    out_.key_offset[f.key_pointer] = at;
+    if (!root_ && target_is_key_) {
+      enter_value_pointer();
+      const bool found = path_ == target_;
+      if (found) best_offset_ = at;
+      return !found;
+    }
     return true;
   }
 
   bool parse_error(std::size_t position, const std::string& token, const nlohmann::detail::exception& ex) {
+    if (!error_) return false;
     if (ex.id == 406) {  // out_of_range.406: a number too large for a double, e.g. 1e999
-      error_.offset = number_start(text_, position);
-      error_.message = describe_pointer(next_pointer()) + " is not finite ('" + token +
-                       "' overflows a double)";
+      enter_value_pointer();
+      error_->offset = number_start(text_, position);
+      error_->message = describe_pointer(path_) + " is not finite ('" + token + "' overflows a double)";
       return false;
     }
-    error_.offset = position > 0 ? position - 1 : 0;
+    error_->offset = position > 0 ? position - 1 : 0;
     std::string what = ex.what();
     // "[json.exception.parse_error.101] parse error at line 3, column 1: syntax error
     //  while parsing object key - unexpected '}'; expected string literal"
@@ -122,41 +134,48 @@ class LocatingHandler {
     const std::size_t dash = what.find(" - ");
     if (what.rfind("syntax error", 0) == 0 && dash != std::string::npos)
       what = "syntax error: " + what.substr(dash + 3);
-    error_.message = std::move(what);
+    error_->message = std::move(what);
     return false;
   }
 
  private:
   struct Frame {
-    json* container = nullptr;
-    std::string pointer;
-    std::size_t next_index = 0;  // arrays
-    std::string key;             // objects: the key whose value comes next
-    std::string key_pointer;
+    json* container = nullptr;    // build mode only
+    bool is_array = false;
+    std::size_t path_length = 0;  // length of path_ at this container
+    std::size_t next_index = 0;   // arrays
+    std::string key;              // objects: the key whose value comes next
   };
 
-  std::string next_pointer() const {
-    if (stack_.empty()) return "";
+  // Sets path_ to the pointer of the value about to be read in the innermost container.
+  void enter_value_pointer() {
+    if (stack_.empty()) return path_.clear();
     const Frame& f = stack_.back();
-    if (f.container->is_object()) return f.key_pointer;
-    std::string p = f.pointer;
-    append_pointer(p, f.next_index);
-    return p;
+    path_.resize(f.path_length);
+    if (f.is_array) append_pointer(path_, f.next_index);
+    else append_pointer(path_, f.key);
   }
 
-  // Places `value` in the innermost open container (or as the root) and returns it.
-  // Only the innermost container grows while it is open, so pointers to the outer
-  // ones on the stack stay valid.
-  json* place(json&& value, std::size_t at, std::string& pointer) {
-    pointer = next_pointer();
-    out_.value_offset[pointer] = at;
+  // Locate mode: remembers the deepest value on the way to the target. Returns false
+  // (stop parsing) once the target itself is reached.
+  bool visit(std::size_t at) {
+    if (target_is_key_) return true;
+    const bool prefix = target_.size() >= path_.size() && target_.compare(0, path_.size(), path_) == 0 &&
+                        (target_.size() == path_.size() || target_[path_.size()] == '/');
+    if (prefix) best_offset_ = at;
+    return !(prefix && target_.size() == path_.size());
+  }
+
+  // Places `value` in the innermost open container (or as the root). Only the
+  // innermost container grows while it is open, so pointers to the outer ones on the
+  // stack stay valid.
+  json* place(json&& value) {
     if (stack_.empty()) {
-      out_.root = std::move(value);
-      return &out_.root;
+      *root_ = std::move(value);
+      return root_;
     }
     Frame& f = stack_.back();
-    if (f.container->is_array()) {
-      ++f.next_index;
+    if (f.is_array) {
       f.container->push_back(std::move(value));
       return &f.container->back();
     }
@@ -166,19 +185,27 @@ class LocatingHandler {
   }
 
   bool add(json&& value, std::size_t at) {
-    std::string pointer;
-    place(std::move(value), at, pointer);
-    return true;
+    bool go_on = true;
+    if (root_) place(std::move(value));
+    else {
+      enter_value_pointer();
+      go_on = visit(at);
+    }
+    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().next_index;
+    return go_on;
   }
 
-  bool open(json&& container, std::size_t at) {
-    std::string pointer;
-    json* placed = place(std::move(container), at, pointer);
+  bool open(json::value_t type, std::size_t at) {
     Frame frame;
-    frame.container = placed;
-    frame.pointer = std::move(pointer);
+    frame.is_array = type == json::value_t::array;
+    enter_value_pointer();
+    bool go_on = true;
+    if (root_) frame.container = place(json(type));
+    else go_on = visit(at);
+    if (!stack_.empty() && stack_.back().is_array) ++stack_.back().next_index;
+    frame.path_length = path_.size();
     stack_.push_back(std::move(frame));
-    return true;
+    return go_on;
   }
 
   bool close() {
@@ -188,10 +215,20 @@ class LocatingHandler {
 
   std::string_view text_;
   const std::size_t* consumed_;
-  LocatedJson& out_;
-  JsonSyntaxError& error_;
+  json* root_ = nullptr;
+  JsonSyntaxError* error_ = nullptr;
+  std::string_view target_;
+  bool target_is_key_ = false;
+  std::size_t best_offset_ = 0;
+  std::string path_;
   std::vector<Frame> stack_;
 };
+
+template <class Handler>
+bool run_sax(std::string_view text, std::size_t& consumed, Handler& handler) {
+  const CountingIterator first(text.data(), &consumed), last(text.data() + text.size(), &consumed);
+  return json::sax_parse(first, last, &handler);
+}
 
 }  // namespace
 
@@ -223,8 +260,6 @@ void append_pointer(std::string& pointer, std::size_t index) {
 }
 
 std::string describe_pointer(std::string_view pointer) {
-  // "/models/0/vertices/3/1" -> "'vertices'[3][1]": the innermost key and the indices
-  // below it, which is how a reader finds the value in the file.
   std::vector<std::string_view> tokens;
   while (!pointer.empty()) {
     const std::size_t slash = pointer.rfind('/');
@@ -251,11 +286,19 @@ std::string describe_pointer(std::string_view pointer) {
   return indices.empty() ? "the document" : "element " + indices;
 }
 
-bool parse_located_json(std::string_view text, LocatedJson& out, JsonSyntaxError& error) {
+bool parse_json(std::string_view text, json& root, JsonSyntaxError& error) {
   std::size_t consumed = 0;
-  LocatingHandler handler(text, &consumed, out, error);
-  const CountingIterator first(text.data(), &consumed), last(text.data() + text.size(), &consumed);
-  return json::sax_parse(first, last, &handler);
+  SceneJsonHandler handler(text, &consumed, &root, &error);
+  return run_sax(text, consumed, handler);
+}
+
+std::size_t locate_json(std::string_view text, std::string_view pointer, bool at_key) {
+  std::size_t consumed = 0;
+  SceneJsonHandler handler(text, &consumed, pointer, at_key);
+  run_sax(text, consumed, handler);
+  if (at_key && handler.best_offset() == 0 && !pointer.empty())  // no such key: its object
+    return locate_json(text, pointer.substr(0, pointer.rfind('/')), false);
+  return handler.best_offset();
 }
 
 }  // namespace facet::io

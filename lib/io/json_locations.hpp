@@ -1,13 +1,13 @@
-// JSON parsing that remembers where each value came from, so that scene-file errors
-// can name a line and column. nlohmann::json 3.11 keeps no source positions, so the
-// document is built through a SAX handler that records, for every value and object
-// key, the byte offset where it starts, keyed by JSON pointer ("/lights/2/intensity").
+// JSON parsing for scene files, and finding where a value is in the text afterwards.
+// nlohmann::json 3.11 keeps no source positions. Rather than record one for every value
+// (a map entry per number costs more than the parse itself for a big mesh), an error
+// path re-reads the text through a SAX handler that stops at the value it is asked for:
+// locations cost nothing until a message needs one.
 #pragma once
 
 #include <cstddef>
 #include <string>
 #include <string_view>
-#include <unordered_map>
 
 #include <nlohmann/json.hpp>
 
@@ -21,7 +21,7 @@ struct TextPosition {
 // Line and column of byte `offset` of `text` (an offset past the end is allowed).
 TextPosition position_of(std::string_view text, std::size_t offset);
 
-// Appends "/<token>" to a JSON pointer, escaping '~' and '/' as RFC 6901 says.
+// Appends "/<token>" to a JSON pointer (RFC 6901: '~' -> "~0", '/' -> "~1").
 void append_pointer(std::string& pointer, std::string_view token);
 void append_pointer(std::string& pointer, std::size_t index);
 
@@ -29,20 +29,19 @@ void append_pointer(std::string& pointer, std::size_t index);
 // it, "/models/0/vertices/3/1" -> "'vertices'[3][1]".
 std::string describe_pointer(std::string_view pointer);
 
-struct LocatedJson {
-  nlohmann::json root;
-  std::unordered_map<std::string, std::size_t> value_offset;  // pointer -> first byte of the value
-  std::unordered_map<std::string, std::size_t> key_offset;    // pointer -> opening quote of its key
-};
-
 struct JsonSyntaxError {
   std::size_t offset = 0;  // byte where the parser stopped
   std::string message;     // e.g. "syntax error: unexpected '}'; expected string literal"
 };
 
-// Parses `text` (strict JSON: no comments, no trailing commas; a duplicate key is an
-// error). Returns false and fills `error` on failure. Cost: one pass, plus a map entry
-// and a pointer string per value.
-bool parse_located_json(std::string_view text, LocatedJson& out, JsonSyntaxError& error);
+// Parses `text` as strict JSON (no comments, no trailing commas) into `root`; a duplicate
+// key and a number that overflows a double are errors too. Returns false and fills
+// `error` on failure; `root` is then unspecified.
+bool parse_json(std::string_view text, nlohmann::json& root, JsonSyntaxError& error);
+
+// Byte offset in `text` (which parse_json accepted) where the value at `pointer` starts,
+// or with `at_key` the opening quote of its key; when there is no such value (a missing
+// field), the start of the nearest enclosing value. Costs one pass over the text.
+std::size_t locate_json(std::string_view text, std::string_view pointer, bool at_key = false);
 
 }  // namespace facet::io

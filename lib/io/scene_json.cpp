@@ -263,9 +263,9 @@ Status load_scene_file(const std::string& path, Scene& out, int divs_override) {
   try {
     std::string text;
     if (Status st = read_file_bytes(path, text); !st.ok()) return st;
-    LocatedJson doc;
+    nlohmann::json doc;
     JsonSyntaxError syntax;
-    if (!parse_located_json(text, doc, syntax)) {
+    if (!parse_json(text, doc, syntax)) {
       const TextPosition pos = position_of(text, syntax.offset);
       return Status::error(StatusCode::parse_error, path + ":" + std::to_string(pos.line) + ":" +
                                                         std::to_string(pos.column) + ": " + syntax.message);
