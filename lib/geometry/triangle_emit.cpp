@@ -36,9 +36,9 @@ void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const Triangl
   r.y1 = std::int16_t(tri.y1);
   // Planes re-based at the record's reference point (x0, y0).
   const double ox = double(tri.x0) - p.x0, oy = double(tri.y0) - p.y0;
-  r.inv_z_c = float(p.v[0] + p.dx[0] * ox + p.dy[0] * oy);
-  r.inv_z_dx = float(p.dx[0]);
-  r.inv_z_dy = float(p.dy[0]);
+  r.inv_z_c = p.v[0] + p.dx[0] * ox + p.dy[0] * oy;
+  r.inv_z_dx = p.dx[0];
+  r.inv_z_dy = p.dy[0];
   ShadeStore& s = sink.store;
   s.ref_x[t] = float(tri.x0);
   s.ref_y[t] = float(tri.y0);

@@ -45,7 +45,11 @@ namespace facet::pipeline {
 // structures, since every field is used together and never gathered.
 struct RasterRecord {
   EdgeSetup edge[3];
-  float inv_z_c, inv_z_dx, inv_z_dy;  // 1/z plane, relative to (x0, y0) (see Plane)
+  // 1/z plane relative to (x0, y0) (see Plane), in double: the tile stage evaluates it in
+  // double once per row, then steps in float across at most 64 pixels. Float coefficients
+  // lose ~1e-7 of 1/z over a big triangle, enough to flip near-ties such as a sphere
+  // resting on the floor.
+  double inv_z_c, inv_z_dx, inv_z_dy;
   std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
 };
 

@@ -110,11 +110,11 @@ struct TileKernelImpl {
         const I ea_lane[3] = {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane};
         const I tri = I(std::int32_t(t));
         const I col_lo(x0), col_hi(x1);
-        const F zdx(r.inv_z_dx);
+        const F zdx(float(r.inv_z_dx));
         const F lane_f = Ops::to_float(lane);
         for (int j = y0; j <= y1; ++j) {
-          const float row_z = r.inv_z_c + r.inv_z_dy * (float(oy + j - r.y0) + 0.5f) +
-                              r.inv_z_dx * (float(ox + xs - r.x0) + 0.5f);
+          const float row_z = float(r.inv_z_c + r.inv_z_dy * (double(oy + j - r.y0) + 0.5) +
+                                    r.inv_z_dx * (double(ox + xs - r.x0) + 0.5));
           std::int32_t row_e[3];
           for (int k = 0; k < 3; ++k)
             row_e[k] = std::int32_t(std::uint32_t(eq[k]) + std::uint32_t(eb[k]) * std::uint32_t(j - y0));
