@@ -2,16 +2,13 @@
 // (x', y', 1) of design.md section 1, rows in parallel.
 #include "facet/raytrace.hpp"
 
-#include <tbb/blocked_range.h>
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
 
 #include "raytrace/trace.hpp"
+#include "renderer/worker_pool.hpp"
 
 namespace facet {
 namespace {
@@ -110,12 +107,11 @@ Status raytrace(const Scene& scene, const RaytraceOptions& options, const ColorV
   if (Status st = validate(scene); !st.ok()) return st;
   const RayScene ray_scene = raytrace_detail::build_ray_scene(scene);
   const ImageTracer tracer(ray_scene, options, color.width, color.height);
-  tbb::task_arena arena(options.threads == 0 ? tbb::task_arena::automatic : options.threads);
-  arena.execute([&] {
-    tbb::parallel_for(tbb::blocked_range<int>(0, color.height), [&](const tbb::blocked_range<int>& rows) {
-      for (int py = rows.begin(); py != rows.end(); ++py) tracer.row(py, color, depth, ids);
-    });
-  });
+  // Rows in parallel on a oneTBB arena of `threads` (the renderer's pool, which also runs
+  // cleanly under ThreadSanitizer); rows are independent, so the image is the same for
+  // any thread count.
+  pipeline::WorkerPool pool(options.threads);
+  pool.for_each(color.height, [&](int py) { tracer.row(py, color, depth, ids); });
   return Status::success();
 }
 
