@@ -40,13 +40,11 @@ template <class Ops>
   y = Ops::max(y, F(-126.0f));
   const F k = Ops::round(y);
   const F f = (y - k) * F(0.693147181f);  // 2^(y-k) = e^f, |f| <= 0.3466
-  F p = Ops::fma(F(1.0f / 5040.0f), f, F(1.0f / 720.0f));
-  p = Ops::fma(p, f, F(1.0f / 120.0f));
-  p = Ops::fma(p, f, F(1.0f / 24.0f));
-  p = Ops::fma(p, f, F(1.0f / 6.0f));
-  p = Ops::fma(p, f, F(0.5f));
-  p = Ops::fma(p, f, F(1.0f));
-  p = Ops::fma(p, f, F(1.0f));
+  // Estrin's scheme (shorter dependency chain than Horner; the shading loop is latency-bound).
+  const F f2 = f * f, f4 = f2 * f2;
+  const F p01 = Ops::fma(f, F(1.0f), F(1.0f)), p23 = Ops::fma(f, F(1.0f / 6.0f), F(0.5f));
+  const F p45 = Ops::fma(f, F(1.0f / 120.0f), F(1.0f / 24.0f)), p67 = Ops::fma(f, F(1.0f / 5040.0f), F(1.0f / 720.0f));
+  const F p = Ops::fma(f4, Ops::fma(f2, p67, p45), Ops::fma(f2, p23, p01));
   const I scale = (Ops::to_int(k) + I(127)) << 23;
   return p * Ops::as_float(scale);
 }
