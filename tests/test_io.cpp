@@ -3,6 +3,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -307,12 +308,50 @@ TEST_CASE("scene file errors name the file, line and column and what was expecte
     CHECK(st.code == StatusCode::invalid_scene);
     CHECK(st.message == path + ":6:30: model 0 'tri': normal 1 is zero");
   }
+  SUBCASE("a container of the wrong type") {
+    const Status st = load("{\"canvas\": {\"width\": 4, \"height\": 4},\n \"lights\": {}}");
+    CHECK(st.message == path + ":2:12: expected an array for 'lights', got an object");
+  }
+  SUBCASE("locations after strings with escaped quotes and keys with '/' and '~'") {
+    const Status st = load(R"({"canvas": {"width": 4, "height": 4}, "lights": [],
+"models": [{"name": "a\"b/c~d", "sphere": {"color": [1, 1, 1]}}],
+"instances": [{"model": "a\"b/c~d", "position": [0, 0, 5], "scale": "x\"y"}]})");
+    CHECK(st.message == path + ":3:69: expected a number for 'scale', got a string");
+  }
+  SUBCASE("an unknown key nested in a triangle") {
+    const Status st = load(R"({"canvas": {"width": 4, "height": 4}, "lights": [], "instances": [],
+"models": [{"name": "t", "vertices": [[0, 0, 1]], "normals": [[0, 0, 1]],
+  "triangles": [{"vertices": [0, 0, 0], "normals": [0, 0, 0], "color": [1, 1, 1], "colour": 1}]}]})");
+    CHECK(st.message == path + ":3:83: unknown key 'colour' in triangle 0 of model 't' "
+                               "(expected one of: vertices, normals, color)");
+  }
   SUBCASE("missing OBJ file, resolved against the scene's folder") {
     const Status st = load(R"({"canvas": {"width": 4, "height": 4}, "lights": [], "instances": [],
 "models": [{"name": "m", "obj": "models/none.obj", "color": [1, 1, 1]}]})");
     CHECK(st.code == StatusCode::io_error);
     CHECK(st.message == path + ":2:33: cannot read '" + (dir.path / "models/none.obj").string() +
                             "': No such file or directory");
+  }
+}
+
+TEST_CASE("every truncation of a valid scene file is a located parse error") {
+  TempDir dir;
+  const std::string text = read_text(scene_path("shading"));
+  REQUIRE(text.size() > 1000);
+  const std::string path = dir.file("cut.json");
+  for (std::size_t n = 0; n + 1 < text.size(); n += 7) {  // the file ends with "}\n"
+    dir.write("cut.json", text.substr(0, n));
+    Scene s;
+    const Status st = io::load_scene_file(path, s);
+    CAPTURE(n);
+    REQUIRE(st.code == StatusCode::parse_error);
+    // "path:line:column: ..." with a line inside the prefix that was written
+    const std::string rest = st.message.substr(path.size() + 1);
+    const std::size_t line = std::stoul(rest);
+    CHECK(rest.find(':') != std::string::npos);
+    CHECK(line >= 1);
+    CHECK(line <= std::size_t(std::count(text.begin(), text.begin() + long(n), '\n')) + 1);
+    CHECK(s.models.empty());
   }
 }
 
