@@ -7,6 +7,10 @@
 // |t| <= 0.172, to t^7: truncation 2/ln2 t^9/9 < 4e-8, and near x = 1 (the highlight,
 // where it matters) the error is relative to log2 x itself. exp2 splits off the nearest
 // integer and uses the Taylor series of 2^f, |f| <= 1/2, to f^7: truncation < 1e-8.
+// Measured against std::pow in double over 2e6 x in (0, 1] (Lane1Ops and AVX-512 FMA
+// builds alike): |log2 error| <= 9.4e-7 (at x near 0, where log2 x ~ -21: 5e-8
+// relative), |x^s error| <= 1.2e-7 absolute for s = 1, 10, 50, 500 and 1000 (relative
+// 1.3e-5 at s = 500), i.e. < 1e-4 of a level for a 0.6 light: far below rounding.
 #pragma once
 
 #include <cstdint>
