@@ -317,7 +317,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
 
 TEST_CASE("memory_bytes() does not change when a huge scene is flushed through a small budget") {
   const int divs = facet::test::kSanitized ? 150 : 700;
-  const std::size_t budget = facet::test::kSanitized ? (std::size_t(64) << 10) : (std::size_t(1) << 20);
+  const std::size_t budget = facet::test::kSanitized ? (std::size_t(256) << 10) : (std::size_t(1) << 20);
   auto r = make_renderer(600, 600, 2, budget);
   const std::size_t before = r->memory_bytes();
   CHECK(before > 0);

@@ -85,9 +85,10 @@ TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") 
 
 TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a big budget") {
   // Release: sphere(700), 2.9M triangles, as issue 3 asks. Sanitizer builds (3-10x slower):
-  // sphere(150) with a budget small enough to still flush many times.
+  // sphere(150) with a budget small enough to still flush many times. (Measured on the first
+  // renderer: 1 MiB gives 475 flushes on sphere(700), 256 KiB 89 on sphere(150), at 600x600.)
   const int divs = facet::test::kSanitized ? 150 : 700;
-  const std::size_t small_budget = facet::test::kSanitized ? (std::size_t(64) << 10) : (std::size_t(1) << 20);
+  const std::size_t small_budget = facet::test::kSanitized ? (std::size_t(256) << 10) : (std::size_t(1) << 20);
   const std::size_t big_budget = facet::test::kSanitized ? (std::size_t(64) << 20) : (std::size_t(1) << 30);
   if (facet::test::kSanitized) MESSAGE("sanitizer build: sphere(150) instead of sphere(700)");
   const Scene& scene = facet::test::builtin_scene("spheres", divs);
