@@ -22,7 +22,10 @@ enum class ObjNormals { from_file, flat, smooth };
 // camera space is left-handed, so z is negated and each face's winding reversed, which
 // keeps faces that point at an OBJ viewer pointing at a facet camera. Faces with more
 // than 3 corners are triangulated as fans. Normals: from the file (faces without them
-// get flat normals), or computed flat or smooth (area-weighted per position).
+// get flat normals), or computed flat or smooth (area-weighted per position; smoothing
+// groups are ignored). Every triangle gets `color`; materials are ignored. The model is
+// named after the file's stem. Errors: io_error "cannot read '<path>': <reason>",
+// parse_error "<path>:<line>: ..." (e.g. an index out of range). `out` untouched on error.
 Status load_obj(const std::string& path, ObjNormals normals, Color8 color, Model& out);
 
 // RGBA8 image in memory, rows top to bottom, tightly packed.
@@ -32,8 +35,12 @@ struct Image {
 };
 
 // Writes `image` as PNG: to `path`.tmp.<pid> first, then renamed over `path`, so the file
-// is written completely or not at all.
+// is written completely or not at all. Errors: invalid_argument when rgba.size() is not
+// width * height * 4; io_error "cannot write '<path>': <reason>" (no file is left behind
+// and an existing `path` keeps its contents).
 Status write_png(const std::string& path, const Image& image);
+// Reads a PNG file (any bit depth or color type) as RGBA8. io_error when the file cannot
+// be read or is not a valid PNG. `out` untouched on error.
 Status read_png(const std::string& path, Image& out);
 
 }  // namespace facet::io
