@@ -131,6 +131,13 @@ TEST_CASE("shadows: a blocker between P and a point light removes that light's t
   o.shadows = true;
   REQUIRE(raytrace(s, o, img.color()).ok());
   CHECK(img.rgb(2, 2) == Color8{30, 30, 30});  // 100 * (0.2 + 0.1)
+  SUBCASE("a mesh blocks too, whichever side the shadow ray meets") {
+    s.instances[blocker].position = {0, 0, 1000};  // out of the way
+    const std::uint32_t square = add_wall(s, 0, 0.3f, {0, 255, 0});
+    s.instances[square].position = {1, 0, 4};  // faces -z; the shadow ray meets its back
+    REQUIRE(raytrace(s, o, img.color()).ok());
+    CHECK(img.rgb(2, 2) == Color8{30, 30, 30});
+  }
   SUBCASE("a sphere beyond the light (t > 1 along L) casts no shadow") {
     s.instances[blocker].position = {3, 0, 2};  // P + 1.5 L
     REQUIRE(raytrace(s, o, img.color()).ok());
