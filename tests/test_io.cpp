@@ -428,6 +428,23 @@ TEST_CASE("OBJ: file normals are mirrored; faces without them get flat normals")
   CHECK(m.triangles[1].normal[1] == 1);
 }
 
+TEST_CASE("OBJ: relative indices, groups and materials are accepted (colors come from the caller)") {
+  TempDir dir;
+  const std::string path = dir.write("misc.obj",
+                                     "mtllib missing.mtl\no first\nv 0 0 0\nv 1 0 0\nv 0 1 0\nusemtl red\n"
+                                     "f -3 -2 -1\ng second\nv 0 0 1\nf 1 2 4\n");
+  Model m;
+  const Status st = io::load_obj(path, io::ObjNormals::smooth, {1, 2, 3}, m);
+  INFO(st.message);
+  REQUIRE(st.ok());
+  REQUIRE(m.triangles.size() == 2);
+  CHECK(m.triangles[0].position[0] == 0);
+  CHECK(m.triangles[0].position[1] == 2);
+  CHECK(m.triangles[0].position[2] == 1);
+  CHECK(m.triangles[1].position[1] == 3);
+  CHECK(same_color(m.triangles[1].color, {1, 2, 3}));
+}
+
 TEST_CASE("OBJ errors name the file and line") {
   TempDir dir;
   Model m;
