@@ -237,6 +237,12 @@ TEST_CASE("scene file errors name the file, line and column and what was expecte
     CHECK(st.code == StatusCode::parse_error);
     CHECK(st.message == path + ":3:47: 'intensity' is not finite ('1e999' overflows a double)");
   }
+  SUBCASE("NaN is no JSON literal") {
+    const Status st = load("{\"canvas\": {\"width\": 4, \"height\": 4},\n"
+                           " \"lights\": [{\"type\": \"ambient\", \"intensity\": NaN}], \"models\": [], \"instances\": []}\n");
+    CHECK(st.code == StatusCode::parse_error);
+    CHECK(st.message == path + ":2:46: syntax error: invalid literal; last read: '\"intensity\": N'");
+  }
   SUBCASE("a number too large for a float is not finite") {
     const Status st = load(R"({
   "canvas": {"width": 4, "height": 4},
