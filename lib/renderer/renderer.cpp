@@ -155,6 +155,10 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     m.epoch = 1;
   }
   const simd::LightSet lights = lights_in_camera_space(scene);
+  if (lights.overflow)
+    return Status::error(StatusCode::capacity_exceeded,
+                         "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) +
+                             " point and " + std::to_string(simd::LightSet::kMax) + " directional lights");
   const ViewSetup view{width, height, shading, &lights};
 
   TileFrame tf{};

@@ -35,7 +35,12 @@ struct XsimdOps {
 #if defined(__AVX2__)
     if constexpr (lanes == 8) return _mm256_i32gather_ps(p, idx, 4);
 #endif
-    return F::gather(p, idx);
+    if constexpr (lanes == 4) {
+      return _mm_setr_ps(p[_mm_cvtsi128_si32(idx)], p[_mm_extract_epi32(idx, 1)], p[_mm_extract_epi32(idx, 2)],
+                         p[_mm_extract_epi32(idx, 3)]);
+    } else {
+      return F::gather(p, idx);
+    }
   }
   static I gather(const std::uint32_t* p, I idx) {
 #if defined(__AVX512F__)
@@ -44,7 +49,13 @@ struct XsimdOps {
 #if defined(__AVX2__)
     if constexpr (lanes == 8) return _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 4);
 #endif
-    return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
+    if constexpr (lanes == 4) {
+      const auto* q = reinterpret_cast<const int*>(p);
+      return _mm_setr_epi32(q[_mm_cvtsi128_si32(idx)], q[_mm_extract_epi32(idx, 1)], q[_mm_extract_epi32(idx, 2)],
+                            q[_mm_extract_epi32(idx, 3)]);
+    } else {
+      return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
+    }
   }
   static std::int32_t first(I v) {
 #if defined(__AVX512F__)
