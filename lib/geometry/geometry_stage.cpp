@@ -138,22 +138,31 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
   for (; t < end; ++t) {
     if (sink.capacity - sink.count < std::uint32_t(2 * kMaxPiecesPerTriangle)) break;
     const Triangle& tri = model.triangles[t];
-    // Copies: a later corner may evict an earlier one from the direct-mapped cache.
-    const CameraVertex v3[3] = {camera_vertex(view, g, tri.position[0], cache),
-                                camera_vertex(view, g, tri.position[1], cache),
-                                camera_vertex(view, g, tri.position[2], cache)};
-    const CameraVertex* cv3[3] = {&v3[0], &v3[1], &v3[2]};
+    // Pointers into the direct-mapped cache, or copies when two corners share a slot (a
+    // later corner would evict an earlier one).
+    CameraVertex copies[3];
+    const CameraVertex* cv3[3];
+    constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
+    const std::uint32_t i0 = tri.position[0], i1 = tri.position[1], i2 = tri.position[2];
+    if (((i0 ^ i1) & kMask) && ((i1 ^ i2) & kMask) && ((i0 ^ i2) & kMask)) {
+      cv3[0] = &camera_vertex(view, g, i0, cache);
+      cv3[1] = &camera_vertex(view, g, i1, cache);
+      cv3[2] = &camera_vertex(view, g, i2, cache);
+    } else {
+      copies[0] = camera_vertex(view, g, i0, cache);
+      copies[1] = camera_vertex(view, g, i1, cache);
+      copies[2] = camera_vertex(view, g, i2, cache);
+      cv3[0] = &copies[0];
+      cv3[1] = &copies[1];
+      cv3[2] = &copies[2];
+    }
     const float* p[3] = {cv3[0]->p, cv3[1]->p, cv3[2]->p};
-    // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
-    const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-    const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
-    const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
-                cz = e1[0] * e2[1] - e1[1] * e2[0];
-    if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; continue; }
-    if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; continue; }
 
-    // Common case: all three corners projected and inside the guard band. Snap test first,
-    // so the many triangles that cover no pixel center cost no plane set-up or lighting.
+    // Common case: all three corners projected and inside the guard band. The snapped
+    // screen area then decides facing (for corners in front of the camera its sign is that
+    // of -dot(cross(v1 - v0, v2 - v0), v0), up to the 1/256 px snap) and rejects zero-area
+    // (pole) triangles; the bounding box rejects triangles between pixel centers. Both in
+    // integers, before any plane set-up or lighting.
     const bool projected = cv3[0]->X != CameraVertex::kNotProjected && cv3[1]->X != CameraVertex::kNotProjected &&
                            cv3[2]->X != CameraVertex::kNotProjected;
     SnappedTriangle snapped;
@@ -163,6 +172,14 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
         snapped.Y[k] = cv3[k]->Y;
       }
       if (!snapped_visible(snapped, view.width, view.height)) { ++counts.culled; continue; }
+    } else {
+      // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
+      const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+      const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+      const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
+                  cz = e1[0] * e2[1] - e1[1] * e2[0];
+      if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; continue; }
+      if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; continue; }
     }
 
     TriangleMaterial mat{material_rgba(tri.color), g.specular, g.id};
@@ -182,7 +199,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       for (int r = 0; r < 3; ++r) n[r] = n3[0][r] + n3[1][r] + n3[2][r];
       mat.rgba = pack_rgba(tri.color, illuminate1(view, c, n, g.specular));
     } else if (view.shading == Shading::gouraud) {
-      for (int k = 0; k < 3; ++k) cv[k].attr[0] = corner_light(view, g, v3[k], tri.position[k], tri.normal[k], cache);
+      for (int k = 0; k < 3; ++k) cv[k].attr[0] = corner_light(view, g, *cv3[k], tri.position[k], tri.normal[k], cache);
     } else {
       for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], cv[k].attr);
     }
