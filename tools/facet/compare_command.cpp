@@ -45,7 +45,9 @@ nlohmann::ordered_json to_json(const CompareOptions& o, const ImageMetrics& m) {
 void print_human(const CompareOptions& o, const ImageMetrics& m) {
   std::printf("A (reference) %s, B %s%s\n", o.a.c_str(), o.b.c_str(),
               o.interior > 0 ? (", interior k = " + std::to_string(o.interior)).c_str() : "");
-  if (std::isfinite(m.psnr_db))
+  if (m.pixels_compared == 0)
+    std::printf("  no pixel is covered in both images%s\n", o.interior > 0 ? " (and interior)" : "");
+  else if (std::isfinite(m.psnr_db))
     std::printf("  rmse %.4f, psnr %.2f dB, max abs %d levels\n", m.rmse, m.psnr_db, m.max_abs_error);
   else
     std::printf("  rmse %.4f, psnr inf dB, max abs %d levels\n", m.rmse, m.max_abs_error);
