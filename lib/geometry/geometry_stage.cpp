@@ -29,7 +29,7 @@ float illuminate1(const ViewSetup& view, const float p[3], const float n_in[3], 
   const float inv = len > 0 ? 1.0f / len : 0.0f;
   const Ops::F P[3] = {p[0], p[1], p[2]};
   const Ops::F N[3] = {n_in[0] * inv, n_in[1] * inv, n_in[2] * inv};
-  return simd::illuminate<Ops>(*view.lights, P, N, specular, specular != kMatte).v;
+  return simd::illuminate<Ops>(*view.lights, P, N, specular, simd::specular_cut(specular), specular != kMatte).v;
 }
 
 // A clip-space vertex: camera position and the attributes that travel with it.
@@ -182,7 +182,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; continue; }
     }
 
-    TriangleMaterial mat{material_rgba(tri.color), g.specular, g.id};
+    TriangleMaterial mat{material_rgba(tri.color), g.specular, g.specular_cut, g.id};
     ClipVertex cv[3];
     for (int k = 0; k < 3; ++k) {
       for (int r = 0; r < 3; ++r) cv[k].p[r] = p[k][r];

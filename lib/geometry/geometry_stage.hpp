@@ -37,6 +37,7 @@ struct InstanceGeometry {
   InstanceTransform transform;
   std::uint32_t id;  // instance index + 1
   float specular;
+  float specular_cut;  // simd::specular_cut(specular)
 };
 
 // Fixed-size per-chunk caches, so each position is transformed and projected, and each

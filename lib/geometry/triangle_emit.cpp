@@ -48,6 +48,7 @@ void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const Triangl
     s.plane_dy[k][t] = float(p.dy[1 + k]);
   }
   s.specular[t] = mat.specular;
+  s.specular_cut[t] = mat.specular_cut;
   s.rgba[t] = mat.rgba;
   s.id[t] = mat.id;
 }

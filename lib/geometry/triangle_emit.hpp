@@ -31,6 +31,7 @@ bool make_planes(const ScreenVertex v[3], int attrs, PlaneSet& out);
 struct TriangleMaterial {
   std::uint32_t rgba;  // flat: lit color; otherwise the material color; alpha 255
   float specular;
+  float specular_cut;
   std::uint32_t id;    // instance index + 1
 };
 

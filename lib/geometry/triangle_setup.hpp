@@ -64,12 +64,13 @@ struct ShadeStore {
   float* plane_dx[kPlanes] = {};
   float* plane_dy[kPlanes] = {};
   float* specular = nullptr;        // exponent or kMatte (-1)
+  float* specular_cut = nullptr;    // simd::specular_cut(specular)
   std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
   std::uint32_t* id = nullptr;      // instance index + 1
 };
 
 // Bytes one stored triangle costs (raster record + shade store), for the bin budget.
 constexpr std::size_t kTriangleRecordBytes =
-    sizeof(RasterRecord) + sizeof(float) * (2 + 3 * ShadeStore::kPlanes + 1) + 2 * sizeof(std::uint32_t);
+    sizeof(RasterRecord) + sizeof(float) * (2 + 3 * ShadeStore::kPlanes + 2) + 2 * sizeof(std::uint32_t);
 
 }  // namespace facet::pipeline

@@ -68,7 +68,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
   max_chunks = std::clamp<std::uint32_t>(store_capacity / slice_capacity, 1, 4 * std::uint32_t(pool->threads()));
   raster.assign(records, RasterRecord{});
-  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 1, kWordArrays = 2;
+  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
   shade_floats.assign(records * kFloatArrays, 0.0f);
   shade_words.assign(records * kWordArrays, 0u);
   float* fp = shade_floats.data();
@@ -79,7 +79,8 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
     store.plane_dx[k] = fp; fp += records;
     store.plane_dy[k] = fp; fp += records;
   }
-  store.specular = fp;
+  store.specular = fp; fp += records;
+  store.specular_cut = fp;
   store.rgba = shade_words.data();
   store.id = shade_words.data() + records;
   bins.allocate(blocks, max_tiles);
@@ -215,7 +216,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     const std::uint32_t ntri = std::uint32_t(model.triangles.size());
     stats.triangles_in += ntri;
 
-    const InstanceGeometry g{&model, xf, std::uint32_t(ii + 1), inst.specular};
+    const InstanceGeometry g{&model, xf, std::uint32_t(ii + 1), inst.specular, simd::specular_cut(inst.specular)};
     stats.geometry_ms += ms_since(tg);
 
     // Triangle phase in waves of chunks, each into its own slice; binned in order.

@@ -22,18 +22,23 @@ struct LightSet {
   int overflow = 0;  // lights beyond kMax (reported, not drawn)
 };
 
+// The cosine below which x^s < 2^-24: 2^(-24 / s); 2 (never reached) for matte.
+inline float specular_cut(float s) { return s == -1.0f || !(s > 0) ? 2.0f : std::exp2(-24.0f / s); }
+
 // I at point p with unit normal n, viewer vector v = -p, specular exponent s.
 // `specular` false skips the specular math for a whole batch (all lanes matte).
+// `cut` = specular_cut(s): where cos(R, V) <= cut, (cos)^s < 2^-24 and the term is taken
+// as 0 (an error below 1e-5 of a level), so batches far from every highlight skip the
+// power entirely; matte materials have cut = 2 and are never lit.
 // With v = -p: <N, V> = -<N, P>, <L, V> = -<L, P>, and for unit N,
 // <R, V> = 2 <N, L> <N, V> - <L, V>, |R| = |L|.
 template <class Ops>
 [[gnu::always_inline]] inline typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3],
                                                          const typename Ops::F n[3], typename Ops::F s,
-                                                         bool specular) {
+                                                         typename Ops::F cut, bool specular) {
   using F = typename Ops::F;
   F intensity(lights.ambient);
   F inv_v(1.0f), n_dot_v(0.0f);
-  const auto not_matte = s > F(-1.5f);  // s == -1 means matte
   if (specular) {
     inv_v = Ops::rsqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     n_dot_v = F(0.0f) - (n[0] * p[0] + n[1] * p[1] + n[2] * p[2]);
@@ -45,9 +50,10 @@ template <class Ops>
     if (specular) {
       const F l_dot_v = F(0.0f) - (l[0] * p[0] + l[1] * p[1] + l[2] * p[2]);
       const F r_dot_v = (n_dot_l + n_dot_l) * n_dot_v - l_dot_v;
-      const auto lit = (r_dot_v > F(0.0f)) & not_matte;
+      const F cos_rv_raw = r_dot_v * inv_l * inv_v;
+      const auto lit = (r_dot_v > F(0.0f)) & (cos_rv_raw > cut);
       if (Ops::any(lit)) {
-        const F cos_rv = Ops::select(lit, r_dot_v * inv_l * inv_v, F(1.0f));
+        const F cos_rv = Ops::select(lit, cos_rv_raw, F(1.0f));
         intensity = intensity + Ops::select(lit, li * fast_pow<Ops>(cos_rv, s), F(0.0f));
       }
     }

@@ -186,8 +186,9 @@ struct TileKernelImpl {
             const F inv_len = Ops::rsqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
             for (auto& c : n) c = c * inv_len;
             const F spec = fetch(s.specular);
+            const F cut = fetch(s.specular_cut);
             const bool specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
-            rgba = shade(material, simd::illuminate<Ops>(lights, p, n, spec, specular));
+            rgba = shade(material, simd::illuminate<Ops>(lights, p, n, spec, cut, specular));
           }
         }
         if (i + W <= w) {
