@@ -134,6 +134,27 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
                               std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
   const Model& model = *g.model;
   const int attrs = view.shading == Shading::flat ? 0 : view.shading == Shading::gouraud ? 1 : 3;
+  // Flat: triangles whose records are stored but whose color waits for the batch light.
+  struct PendingFlat {
+    std::uint32_t first, end;  // records [first, end) of the sink
+    Color8 color;
+  };
+  const bool flat_mode = view.shading == Shading::flat;
+  LightBatch flat;
+  PendingFlat pending[LightBatch::kMax];
+  auto flush_flat = [&] {
+    if (flat.count == 0) return;
+    view.light_batch(*view.lights, g.specular, g.specular_cut, flat);
+    for (int i = 0; i < flat.count; ++i) {
+      const std::uint32_t rgba = pack_rgba(pending[i].color, flat.out[i]);
+      for (std::uint32_t r = pending[i].first; r < pending[i].end; ++r) sink.store.rgba[sink.first + r] = rgba;
+    }
+    flat.count = 0;
+  };
+  auto queue_flat = [&](std::uint32_t records_end) {
+    pending[flat.count].end = records_end;
+    if (++flat.count == LightBatch::kMax) flush_flat();
+  };
   std::uint32_t t = begin;
   for (; t < end; ++t) {
     if (sink.capacity - sink.count < std::uint32_t(2 * kMaxPiecesPerTriangle)) break;
@@ -197,7 +218,14 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       float n3[3][3];
       for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], n3[k]);
       for (int r = 0; r < 3; ++r) n[r] = n3[0][r] + n3[1][r] + n3[2][r];
-      mat.rgba = pack_rgba(tri.color, illuminate1(view, c, n, g.specular));
+      // Lit later with the rest of the batch; the records' colors are patched then.
+      for (int r = 0; r < 3; ++r) {
+        flat.p[r][flat.count] = c[r];
+        flat.n[r][flat.count] = n[r];
+      }
+      // Field by field: a temporary struct copied here stalls on store forwarding.
+      pending[flat.count].first = sink.count;
+      pending[flat.count].color = tri.color;
     } else if (view.shading == Shading::gouraud) {
       for (int k = 0; k < 3; ++k) cv[k].attr[0] = corner_light(view, g, *cv3[k], tri.position[k], tri.normal[k], cache);
     } else {
@@ -212,6 +240,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       PlaneSet planes;
       if (!make_planes(sv, attrs, planes)) { ++counts.culled; continue; }
       store_triangle(snapped, planes, mat, sink);
+      if (flat_mode) queue_flat(sink.count);
       continue;
     }
     ClipVertex poly[4];
@@ -233,7 +262,9 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       written += emit_triangle(sx, sy, planes, mat, view.width, view.height, sink);
     }
     if (written == 0) ++counts.culled;
+    else if (flat_mode) queue_flat(sink.count);
   }
+  flush_flat();
   return t;
 }
 

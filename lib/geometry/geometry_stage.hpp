@@ -10,6 +10,7 @@
 
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
+#include "geometry/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/triangle_emit.hpp"
 
@@ -19,6 +20,7 @@ struct ViewSetup {
   int width, height;
   Shading shading;
   const simd::LightSet* lights;
+  LightBatchFn light_batch;  // flat lighting, many triangles at a time
 };
 
 // A model position in camera space, and when in front of the near plane and inside the

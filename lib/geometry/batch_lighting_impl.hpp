@@ -1,0 +1,36 @@
+// The batch lighting loop, written once over a lane layout (see batch_lighting.hpp).
+#pragma once
+
+#include "facet/scene.hpp"
+#include "geometry/batch_lighting.hpp"
+#include "tile/simd_traits.hpp"
+
+namespace facet::pipeline {
+
+template <class Ops>
+struct BatchLightingImpl {
+  static void run(const simd::LightSet& lights, float specular, float cut, LightBatch& b) {
+    using F = typename Ops::F;
+    constexpr int L = Ops::lanes;
+    static_assert(LightBatch::kMax % L == 0);
+    // Unused lanes get a harmless point and normal (results discarded).
+    for (int i = b.count; i < (b.count + L - 1) / L * L; ++i) {
+      b.p[0][i] = b.p[1][i] = 0.0f;
+      b.p[2][i] = 1.0f;
+      b.n[0][i] = b.n[1][i] = 0.0f;
+      b.n[2][i] = -1.0f;
+    }
+    for (int i = 0; i < b.count; i += L) {
+      const F p[3] = {Ops::load(b.p[0] + i), Ops::load(b.p[1] + i), Ops::load(b.p[2] + i)};
+      F n[3] = {Ops::load(b.n[0] + i), Ops::load(b.n[1] + i), Ops::load(b.n[2] + i)};
+      // Normalize in IEEE sqrt and divide (as the one-lane path did), zero stays zero.
+      const F len = Ops::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      const F inv = Ops::select(len > F(0.0f), F(1.0f) / len, F(0.0f));
+      for (auto& c : n) c = c * inv;
+      const F intensity = simd::illuminate<Ops>(lights, p, n, F(specular), F(cut), specular != kMatte);
+      Ops::store(b.out + i, intensity);
+    }
+  }
+};
+
+}  // namespace facet::pipeline
