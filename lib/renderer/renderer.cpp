@@ -86,6 +86,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   bins.allocate(blocks, max_tiles);
   chunks.assign(max_chunks, GeometryChunk{});
   vertex_caches = std::vector<VertexCache>(max_chunks);
+  vertex_cache_owner.assign(max_chunks, ~std::uint64_t(0));
   depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
   tile_epoch.assign(std::size_t(max_tiles), 0u);
   tile_counts.assign(std::size_t(max_tiles), TileCounts{});
@@ -98,7 +99,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
        shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
-  n += vertex_caches.capacity() * sizeof(VertexCache);
+  n += vertex_caches.capacity() * sizeof(VertexCache) + vertex_cache_owner.capacity() * sizeof(std::uint64_t);
   return n;
 }
 
@@ -153,6 +154,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   const int tiles_x = tiles_for(width), tiles_y = tiles_for(height), tiles = tiles_x * tiles_y;
   if (++m.epoch == 0) {
     std::fill(m.tile_epoch.begin(), m.tile_epoch.end(), 0u);
+    std::fill(m.vertex_cache_owner.begin(), m.vertex_cache_owner.end(), ~std::uint64_t(0));
     m.epoch = 1;
   }
   const simd::LightSet lights = lights_in_camera_space(scene);
@@ -220,33 +222,45 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     stats.geometry_ms += ms_since(tg);
 
     // Triangle phase in waves of chunks, each into its own slice; binned in order.
+    // Slices start at the full chunk size (every triangle visible, unclipped) and then
+    // shrink to twice the most records any chunk of the previous wave wrote, so that
+    // chunks of mostly culled triangles do not leave the store mostly gaps (each gap
+    // brings a flush closer). A chunk that outgrows its slice stops early; the wave's
+    // later chunks are then redone, and the next wave goes back to full slices.
+    const std::uint64_t owner = std::uint64_t(m.epoch) << 32 | std::uint64_t(ii);
+    std::uint32_t slice = m.slice_capacity;
     std::uint32_t tri = 0;
     while (tri < ntri) {
       const auto tw = std::chrono::steady_clock::now();
-      if (m.store_capacity - store_used < m.slice_capacity) {
+      if (m.store_capacity - store_used < slice) {
         run_tiles(false);
         store_used = 0;
       }
-      const std::uint32_t room = (m.store_capacity - store_used) / m.slice_capacity;
+      const std::uint32_t room = (m.store_capacity - store_used) / slice;
       const std::uint32_t wanted = (ntri - tri + m.chunk_triangles - 1) / m.chunk_triangles;
       const std::uint32_t nchunks = std::min({room, wanted, m.max_chunks});
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         ch.begin = tri + c * m.chunk_triangles;
         ch.end = std::min(ntri, ch.begin + m.chunk_triangles);
-        ch.sink = TriangleSink{m.raster.data(), m.store, store_used + c * m.slice_capacity, m.slice_capacity, 0};
+        ch.sink = TriangleSink{m.raster.data(), m.store, store_used + c * slice, slice, 0};
         ch.counts = ChunkCounts{};
       }
       const auto tgeo = std::chrono::steady_clock::now();
       m.pool->for_each(int(nchunks), [&](int c) {
         GeometryChunk& ch = m.chunks[c];
         VertexCache& cache = m.vertex_caches[c];
-        cache.clear();
+        if (m.vertex_cache_owner[c] != owner) {
+          cache.clear();
+          m.vertex_cache_owner[c] = owner;
+        }
         ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, ch.sink, ch.counts);
       });
       stats.geometry_ms += ms_since(tgeo);
       const auto tb = std::chrono::steady_clock::now();
       double flush_ms = 0;
+      std::uint32_t most = 0;
+      bool overflowed = false;
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         stats.triangles_culled += ch.counts.culled;
@@ -261,10 +275,17 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
             flush_ms += stats.tile_ms - before;
           }
         }
-        store_used = ch.sink.first + m.slice_capacity;
+        store_used = ch.sink.first + ch.sink.count;
+        most = std::max(most, ch.sink.count);
         tri = ch.stop;
-        if (ch.stop < ch.end) break;  // slice ran full: later chunks are redone from here
+        if (ch.stop < ch.end) {  // slice ran full: later chunks are redone from here
+          overflowed = true;
+          break;
+        }
       }
+      const std::uint32_t least = std::min<std::uint32_t>(64 + 2 * kMaxPiecesPerTriangle, m.slice_capacity);
+      slice = overflowed ? m.slice_capacity
+                         : std::clamp<std::uint32_t>(2 * most + 2 * kMaxPiecesPerTriangle, least, m.slice_capacity);
       stats.binning_ms += ms_since(tb) - flush_ms;
       (void)tw;
     }

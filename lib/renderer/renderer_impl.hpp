@@ -46,6 +46,10 @@ struct Renderer::Impl {
 
   // One vertex cache per chunk of a wave (fixed size: nothing grows with the scene).
   std::vector<pipeline::VertexCache> vertex_caches;
+  // What each cache's entries belong to, (epoch << 32) | instance: entries stay valid for
+  // every chunk of the same instance in the same frame, so a cache is cleared only when
+  // it moves to another instance or frame.
+  std::vector<std::uint64_t> vertex_cache_owner;
 
   Status configure(const RendererSettings& s);
   std::size_t memory_bytes() const;
