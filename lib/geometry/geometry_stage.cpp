@@ -1,5 +1,6 @@
 #include "geometry/geometry_stage.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -109,6 +110,71 @@ inline const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGe
   return v;
 }
 
+// Transforms and projects the positions [lo, lo + n) of the model into their cache slots,
+// n <= kBlock, with the same float operations in the same order as camera_vertex (so a
+// vertex's value does not depend on which path computed it), in structure-of-arrays
+// loops the compiler vectorizes; rounding to the sub-pixel grid stays per vertex.
+void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, int n, VertexCache& cache) {
+  constexpr int kBlock = 64;
+  const InstanceTransform& xf = g.transform;
+  const Vec3* pos = g.model->positions.data() + lo;
+  alignas(16) float x[kBlock], y[kBlock], z[kBlock], c0[kBlock], c1[kBlock], c2[kBlock], iz[kBlock], sx[kBlock],
+      sy[kBlock];
+  for (int i = 0; i < n; ++i) {
+    x[i] = pos[i].x;
+    y[i] = pos[i].y;
+    z[i] = pos[i].z;
+  }
+  const float h = float(view.height), half_w = 0.5f * float(view.width), half_h = 0.5f * h;
+  for (int i = 0; i < n; ++i) {
+    c0[i] = xf.m[0][0] * x[i] + xf.m[0][1] * y[i] + xf.m[0][2] * z[i] + xf.t[0];
+    c1[i] = xf.m[1][0] * x[i] + xf.m[1][1] * y[i] + xf.m[1][2] * z[i] + xf.t[1];
+    c2[i] = xf.m[2][0] * x[i] + xf.m[2][1] * y[i] + xf.m[2][2] * z[i] + xf.t[2];
+  }
+  for (int i = 0; i < n; ++i) {
+    iz[i] = 1.0f / c2[i];
+    sx[i] = half_w + c0[i] * iz[i] * h;
+    sy[i] = half_h - c1[i] * iz[i] * h;
+  }
+  const float limit = float(kGuardLimitPixels);
+  for (int i = 0; i < n; ++i) {
+    const std::uint32_t index = lo + std::uint32_t(i);
+    const std::uint32_t slot = index & (VertexCache::kSlots - 1);
+    CameraVertex& v = cache.vertex[slot];
+    cache.vertex_tag[slot] = index;
+    v.p[0] = c0[i];
+    v.p[1] = c1[i];
+    v.p[2] = c2[i];
+    v.X = v.Y = CameraVertex::kNotProjected;
+    if (!(c2[i] >= 1.0f)) continue;
+    v.iz = iz[i];
+    v.sx = sx[i];
+    v.sy = sy[i];
+    if (!(v.sx >= -limit && v.sx <= limit && v.sy >= -limit && v.sy <= limit)) continue;
+    v.X = round_to_int(double(v.sx) * kSubpixelScale);
+    v.Y = round_to_int(double(v.sy) * kSubpixelScale);
+  }
+}
+
+// When the chunk's corners span at most kSlots consecutive positions (meshes generated or
+// stored in strips, like the sphere), projects them all up front in blocks; triangles
+// then find every corner in the cache. Otherwise corners are projected on first use.
+void project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin, std::uint32_t end,
+                            VertexCache& cache) {
+  if (begin >= end) return;
+  std::uint32_t lo = UINT32_MAX, hi = 0;
+  const Triangle* tris = g.model->triangles.data();
+  for (std::uint32_t t = begin; t < end; ++t) {
+    for (int k = 0; k < 3; ++k) {
+      lo = std::min(lo, tris[t].position[k]);
+      hi = std::max(hi, tris[t].position[k]);
+    }
+  }
+  if (hi - lo >= VertexCache::kSlots) return;
+  for (std::uint32_t base = lo; base <= hi; base += 64)
+    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), cache);
+}
+
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
   const Vec3& n = g.model->normals[index];
   const InstanceTransform& xf = g.transform;
@@ -155,6 +221,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     pending[flat.count].end = records_end;
     if (++flat.count == LightBatch::kMax) flush_flat();
   };
+  project_chunk_vertices(view, g, begin, end, cache);
   std::uint32_t t = begin;
   for (; t < end; ++t) {
     if (sink.capacity - sink.count < std::uint32_t(2 * kMaxPiecesPerTriangle)) break;
