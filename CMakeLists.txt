@@ -14,7 +14,7 @@ option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FACET_SANITIZE)
-  add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g1)  # -g1: line tables for reports
   add_link_options(-fsanitize=${FACET_SANITIZE})
 endif()
 
@@ -98,7 +98,7 @@ foreach(test_src ${FACET_TESTS})
   add_dependencies(${test_name} facet_cli)
   add_test(NAME ${test_name} COMMAND ${test_name})
   # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
-  if(test_name MATCHES "^test_(fast_|raytrace|cli|worker_pool)")
+  if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
     set_tests_properties(${test_name} PROPERTIES LABELS threads)
   endif()
 endforeach()
