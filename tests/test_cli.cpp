@@ -377,3 +377,15 @@ TEST_CASE("--help works for the program and each subcommand") {
   CHECK(none.exit_code == 2);
   CHECK(none.err.rfind("facet: ", 0) == 0);
 }
+
+TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a usage error") {
+  TempDir dir;
+  const Run scalar = run_facet(dir, "render --isa scalar --size 32x32 --frames 1 --json");
+  INFO(scalar.err);
+  REQUIRE(scalar.exit_code == 0);
+  CHECK(nlohmann::json::parse(scalar.out)["isa"] == "scalar");
+  const Run bad = run_facet(dir, "render --isa mmx --size 32x32");
+  CHECK(bad.exit_code == 2);
+  CHECK(contains(bad.err, "facet: "));
+  CHECK(contains(bad.err, "--isa"));
+}

@@ -48,7 +48,7 @@ class ReferenceBackend final : public RenderBackend {
 
 }  // namespace
 
-Status make_backend(const std::string& name, int threads, int width, int height,
+Status make_backend(const std::string& name, int threads, const std::string& isa, int width, int height,
                     std::unique_ptr<RenderBackend>& out) {
   if (name == "reference") {
     out = std::make_unique<ReferenceBackend>();
@@ -61,6 +61,12 @@ Status make_backend(const std::string& name, int threads, int width, int height,
   settings.max_width = width;
   settings.max_height = height;
   settings.threads = threads;
+  settings.isa = Isa::automatic;
+  for (Isa candidate : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512})
+    if (isa == to_string(candidate)) settings.isa = candidate;
+  if (settings.isa == Isa::automatic && isa != "auto")
+    return Status::error(StatusCode::invalid_argument,
+                         "unknown ISA '" + isa + "' (expected auto, scalar, sse4.2, avx2 or avx512)");
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
     s.message = "cannot create the fast renderer: " + s.message +

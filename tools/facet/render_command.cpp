@@ -19,6 +19,7 @@ struct RenderOptions {
   std::string shading = "phong";
   std::string renderer = "fast";
   int threads = 0;
+  std::string isa = "auto";
   std::string out;
   int frames = 0;
   bool json = false;
@@ -99,7 +100,7 @@ int run_render(const RenderOptions& o) {
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, scene.width, scene.height, backend); !s.ok())
+  if (Status s = make_backend(o.renderer, o.threads, o.isa, scene.width, scene.height, backend); !s.ok())
     return report(s);
 
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
@@ -138,6 +139,12 @@ Command add_render_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str()
       ->check(CLI::Range(0, 1024).description(""));
+  app->add_option("--isa", options->isa,
+                  "kernels of the fast renderer: auto (the best this CPU has), scalar (one lane), "
+                  "sse4.2, avx2 or avx512")
+      ->type_name("NAME")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");
