@@ -11,8 +11,6 @@ namespace facet::pipeline {
 
 namespace {
 
-using Ops = simd::Lane1Ops;
-
 std::uint32_t pack_rgba(const Color8& c, float intensity) {
   auto channel = [&](std::uint8_t v) {
     const float x = std::floor(float(v) * intensity + 0.5f);
@@ -23,14 +21,6 @@ std::uint32_t pack_rgba(const Color8& c, float intensity) {
 
 std::uint32_t material_rgba(const Color8& c) {
   return std::uint32_t(c.r) | std::uint32_t(c.g) << 8 | std::uint32_t(c.b) << 16 | 0xff000000u;
-}
-
-float illuminate1(const ViewSetup& view, const float p[3], const float n_in[3], float specular) {
-  const float len = std::sqrt(n_in[0] * n_in[0] + n_in[1] * n_in[1] + n_in[2] * n_in[2]);
-  const float inv = len > 0 ? 1.0f / len : 0.0f;
-  const Ops::F P[3] = {p[0], p[1], p[2]};
-  const Ops::F N[3] = {n_in[0] * inv, n_in[1] * inv, n_in[2] * inv};
-  return simd::illuminate<Ops>(*view.lights, P, N, specular, simd::specular_cut(specular), specular != kMatte).v;
 }
 
 // A clip-space vertex: camera position and the attributes that travel with it.
@@ -159,20 +149,53 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
 // When the chunk's corners span at most kSlots consecutive positions (meshes generated or
 // stored in strips, like the sphere), projects them all up front in blocks; triangles
 // then find every corner in the cache. Otherwise corners are projected on first use.
+void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]);
+
+// Gouraud, when every corner of the chunk pairs position i with normal i (smooth meshes
+// like the sphere): lights positions [lo, hi] (already projected into the cache) in SIMD
+// batches and fills the light cache, instead of one corner at a time on first use.
+void light_chunk_corners(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, std::uint32_t hi,
+                         VertexCache& cache) {
+  LightBatch batch;
+  for (std::uint32_t base = lo; base <= hi; base += LightBatch::kMax) {
+    const int n = int(std::min<std::uint32_t>(LightBatch::kMax, hi - base + 1));
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t slot = (base + std::uint32_t(i)) & (VertexCache::kSlots - 1);
+      float nc[3];
+      camera_normal(g, base + std::uint32_t(i), nc);
+      for (int r = 0; r < 3; ++r) {
+        batch.p[r][i] = cache.vertex[slot].p[r];
+        batch.n[r][i] = nc[r];
+      }
+    }
+    batch.count = n;
+    view.light_batch(*view.lights, g.specular, g.specular_cut, batch);
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t index = base + std::uint32_t(i);
+      const std::uint32_t slot = index & (VertexCache::kSlots - 1);
+      cache.light_position[slot] = cache.light_normal[slot] = index;
+      cache.light[slot] = batch.out[i];
+    }
+  }
+}
+
 void project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin, std::uint32_t end,
                             VertexCache& cache) {
   if (begin >= end) return;
   std::uint32_t lo = UINT32_MAX, hi = 0;
+  bool paired = true;  // normal index == position index at every corner
   const Triangle* tris = g.model->triangles.data();
   for (std::uint32_t t = begin; t < end; ++t) {
     for (int k = 0; k < 3; ++k) {
       lo = std::min(lo, tris[t].position[k]);
       hi = std::max(hi, tris[t].position[k]);
+      paired &= tris[t].normal[k] == tris[t].position[k];
     }
   }
   if (hi - lo >= VertexCache::kSlots) return;
   for (std::uint32_t base = lo; base <= hi; base += 64)
     project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), cache);
+  if (view.shading == Shading::gouraud && paired) light_chunk_corners(view, g, lo, hi, cache);
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
@@ -185,9 +208,18 @@ float corner_light(const ViewSetup& view, const InstanceGeometry& g, const Camer
                    std::uint32_t normal, VertexCache& cache) {
   const std::uint32_t slot = position & (VertexCache::kSlots - 1);
   if (cache.light_position[slot] == position && cache.light_normal[slot] == normal) return cache.light[slot];
+  // Through the batch path with one point, so a corner's light is the same bits whether
+  // it was lit here or up front with its chunk (light_chunk_corners).
+  LightBatch one;
+  one.count = 1;
   float n[3];
   camera_normal(g, normal, n);
-  const float intensity = illuminate1(view, v.p, n, g.specular);
+  for (int r = 0; r < 3; ++r) {
+    one.p[r][0] = v.p[r];
+    one.n[r][0] = n[r];
+  }
+  view.light_batch(*view.lights, g.specular, g.specular_cut, one);
+  const float intensity = one.out[0];
   cache.light_position[slot] = position;
   cache.light_normal[slot] = normal;
   cache.light[slot] = intensity;
