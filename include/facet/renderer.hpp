@@ -30,7 +30,8 @@ struct RendererSettings {
   int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)
   int max_height = 1080;
   int threads = 0;        // 0 = all cores; 1 = no worker threads at all
-  // Memory for triangle setup data and bins together. A frame needing more is flushed.
+  // Memory for triangle setup data (136 B a triangle) and bins (a quarter of it) together.
+  // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;
 };
@@ -62,8 +63,10 @@ class Renderer {
 
   // Renders `scene` into `color` (and 1/z into `depth`, instance index + 1 into `ids`,
   // when given; same size as color). Errors: capacity_exceeded when the view is larger
-  // than max_width x max_height, invalid_argument for a malformed view. The scene must
-  // have passed validate(). Cost: O(triangles + covered pixels) / threads.
+  // than max_width x max_height or the scene has more than 16 point or 16 directional
+  // lights; invalid_argument for a malformed view. Nothing is written on error. The scene
+  // must have passed validate(). Cost: O(triangles + covered pixels) / threads; no heap
+  // allocation after the renderer's first frame.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
                 const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
 
