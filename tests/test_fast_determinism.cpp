@@ -119,6 +119,64 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
   }
 }
 
+// Small triangles first, then triangles covering the whole view: the first chunks of a
+// wave bin within the pool, a later one finds it dry.
+Scene small_then_huge_triangles() {
+  Scene scene;
+  scene.name = "small-then-huge";
+  Model m;
+  m.name = "layers";
+  m.normals.push_back({0, 0, -1});
+  auto add = [&](float cx, float cy, float z, float half, std::uint8_t shade) {
+    const std::uint32_t p = std::uint32_t(m.positions.size());
+    m.positions.push_back({cx - half, cy - half, z});
+    m.positions.push_back({cx, cy + half, z});
+    m.positions.push_back({cx + half, cy - half, z});
+    m.triangles.push_back({{p, p + 1, p + 2}, {0, 0, 0}, {shade, std::uint8_t(255 - shade), 128}});
+  };
+  for (int k = 0; k < 1200; ++k)  // ~4 px each at 2160 rows, scattered over the view
+    add(-1.5f + 3.0f * float(k % 40) / 40.0f, -0.8f + 1.6f * float(k / 40) / 30.0f, 5.0f - 0.0001f * float(k), 0.01f,
+        std::uint8_t(k * 7));
+  for (int k = 0; k < 400; ++k)  // each covers every tile; nearer ones win
+    add(0.0f, 0.0f, 6.0f - 0.001f * float(k), 20.0f, std::uint8_t(k * 13));
+  compute_bounds(m);
+  scene.models.push_back(std::move(m));
+  scene.instances.push_back(facet::Instance{});
+  scene.instances.back().specular = 50;
+  scene.lights.push_back({facet::LightType::ambient, 0.2f, {}});
+  scene.lights.push_back({facet::LightType::point, 0.8f, {1, 1, 0}});
+  return scene;
+}
+
+TEST_CASE("a bin pool that runs dry while chunks bin in parallel gives the pixels of a big budget") {
+  // Geometry chunks bin their own records into local chains in parallel; when the shared
+  // block pool runs dry mid-wave the renderer splices what was binned, flushes, and bins
+  // the rest of the wave serially (the dry chunk's remaining records, then every later
+  // chunk's). At 3840x2160 (2040 tiles) a 1 MiB budget holds 2041 blocks: 62 whole-view
+  // triangles fill it.
+  const int width = facet::test::kSanitized ? 1920 : 3840, height = facet::test::kSanitized ? 1080 : 2160;
+  const Scene scene = small_then_huge_triangles();
+  REQUIRE(facet::validate(scene).ok());
+  RendererSettings big = settings_for(width, height, 1);
+  auto big_r = make_renderer(big);
+  FrameStats big_stats;
+  const FrameBuffers reference = render_frame(*big_r, scene, Shading::phong, width, height, &big_stats);
+  CHECK(big_stats.flushes == 0);
+  for (int threads : {1, 2, 3, 8}) {
+    RendererSettings s = settings_for(width, height, threads);
+    s.bin_budget_bytes = std::size_t(1) << 20;
+    auto r = make_renderer(s);
+    for (int run = 0; run < 2; ++run) {
+      FrameStats stats;
+      const FrameBuffers fb = render_frame(*r, scene, Shading::phong, width, height, &stats);
+      INFO("threads ", threads, " run ", run, ": ", stats.flushes, " flushes");
+      CHECK(stats.flushes > 5);
+      CHECK(stats.triangles_binned == big_stats.triangles_binned);
+      CHECK_MESSAGE(fb.identical(reference), fb.differing_pixels(reference), " pixels differ");
+    }
+  }
+}
+
 TEST_CASE("a view larger than the capacity is refused and nothing is written") {
   auto r = make_renderer(settings_for(600, 400, 2));
   const Scene& scene = facet::test::builtin_scene("spheres", 15);

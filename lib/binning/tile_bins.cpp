@@ -2,11 +2,18 @@
 
 namespace facet::pipeline {
 
+void LocalBins::allocate(int max_tiles) {
+  head.assign(std::size_t(max_tiles), TileBins::kNone);
+  tail.assign(std::size_t(max_tiles), TileBins::kNone);
+  touched.assign(std::size_t(max_tiles), 0u);
+  touched_count = 0;
+}
+
 void TileBins::allocate(std::size_t blocks, int max_tiles) {
   pool_.assign(blocks, BinBlock{});
   head_.assign(std::size_t(max_tiles), kNone);
   tail_.assign(std::size_t(max_tiles), kNone);
-  used_ = 0;
+  used_.store(0, std::memory_order_relaxed);
 }
 
 void TileBins::reset(int tiles_x, int tiles_y) {
@@ -14,7 +21,17 @@ void TileBins::reset(int tiles_x, int tiles_y) {
   tiles_y_ = tiles_y;
   const int n = tiles_x * tiles_y;
   for (int i = 0; i < n; ++i) head_[i] = tail_[i] = kNone;
-  used_ = 0;
+  used_.store(0, std::memory_order_relaxed);
+}
+
+std::uint32_t TileBins::take_block() {
+  // Relaxed is enough: the pool's memory is published to the tile stage by the pool's
+  // fork/join, and each block index is handed to exactly one caller.
+  const std::uint32_t b = used_.fetch_add(1, std::memory_order_relaxed);
+  if (b >= pool_.size()) return kNone;
+  pool_[b].count = 0;
+  pool_[b].next = kNone;
+  return b;
 }
 
 std::uint32_t TileBins::bin(const RasterRecord& r, std::uint32_t index, std::uint32_t resume) {
@@ -26,10 +43,8 @@ std::uint32_t TileBins::bin(const RasterRecord& r, std::uint32_t index, std::uin
     const int tile = (ty0 + int(k) / w) * tiles_x_ + tx0 + int(k) % w;
     std::uint32_t b = tail_[tile];
     if (b == kNone || pool_[b].count == BinBlock::kEntries) {
-      if (used_ == pool_.size()) return k;
-      const std::uint32_t nb = used_++;
-      pool_[nb].count = 0;
-      pool_[nb].next = kNone;
+      const std::uint32_t nb = take_block();
+      if (nb == kNone) return k;
       if (b == kNone) head_[tile] = nb;
       else pool_[b].next = nb;
       tail_[tile] = nb;
@@ -38,6 +53,61 @@ std::uint32_t TileBins::bin(const RasterRecord& r, std::uint32_t index, std::uin
     pool_[b].entry[pool_[b].count++] = index;
   }
   return kNone;
+}
+
+bool TileBins::bin_local(LocalBins& local, const RasterRecord* raster, std::uint32_t first, std::uint32_t count,
+                         LocalBinStop& stop) {
+  std::uint32_t* head = local.head.data();
+  std::uint32_t* tail = local.tail.data();
+  for (std::uint32_t n = 0; n < count; ++n) {
+    const std::uint32_t index = first + n;
+    const RasterRecord& r = raster[index];
+    const int tx0 = r.x0 / kTileSize, tx1 = r.x1 / kTileSize;
+    const int ty0 = r.y0 / kTileSize, ty1 = r.y1 / kTileSize;
+    std::uint32_t k = 0;
+    for (int ty = ty0; ty <= ty1; ++ty) {
+      for (int tx = tx0; tx <= tx1; ++tx, ++k) {
+        const int tile = ty * tiles_x_ + tx;
+        std::uint32_t b = tail[tile];
+        if (b == kNone || pool_[b].count == BinBlock::kEntries) {
+          const std::uint32_t nb = take_block();
+          if (nb == kNone) {
+            stop = LocalBinStop{n, k};
+            return false;
+          }
+          if (b == kNone) {
+            head[tile] = nb;
+            local.touched[local.touched_count++] = std::uint32_t(tile);
+          } else {
+            pool_[b].next = nb;
+          }
+          tail[tile] = nb;
+          b = nb;
+        }
+        pool_[b].entry[pool_[b].count++] = index;
+      }
+    }
+  }
+  return true;
+}
+
+void TileBins::stitch(LocalBins& local) {
+  for (std::uint32_t k = 0; k < local.touched_count; ++k) {
+    const std::uint32_t tile = local.touched[k];
+    if (tail_[tile] == kNone) head_[tile] = local.head[tile];
+    else pool_[tail_[tile]].next = local.head[tile];
+    tail_[tile] = local.tail[tile];
+    local.head[tile] = local.tail[tile] = kNone;
+  }
+  local.touched_count = 0;
+}
+
+void TileBins::discard(LocalBins& local) {
+  for (std::uint32_t k = 0; k < local.touched_count; ++k) {
+    const std::uint32_t tile = local.touched[k];
+    local.head[tile] = local.tail[tile] = kNone;
+  }
+  local.touched_count = 0;
 }
 
 }  // namespace facet::pipeline

@@ -85,6 +85,8 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   store.id = shade_words.data() + records;
   bins.allocate(blocks, max_tiles);
   chunks.assign(max_chunks, GeometryChunk{});
+  local_bins.resize(max_chunks);
+  for (LocalBins& lb : local_bins) lb.allocate(max_tiles);
   vertex_caches = std::vector<VertexCache>(max_chunks);
   vertex_cache_owner.assign(max_chunks, ~std::uint64_t(0));
   depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
@@ -98,6 +100,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   std::size_t n = sizeof(Impl);
   n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
        shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
+  for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
   n += vertex_caches.capacity() * sizeof(VertexCache) + vertex_cache_owner.capacity() * sizeof(std::uint64_t);
   return n;
@@ -255,31 +258,49 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           m.vertex_cache_owner[c] = owner;
         }
         ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, ch.sink, ch.counts);
+        // Binned by the thread that just wrote the records, while they are in its cache.
+        ch.binned = m.bins.bin_local(m.local_bins[c], m.raster.data(), ch.sink.first, ch.sink.count, ch.bin_stop);
       });
       stats.geometry_ms += ms_since(tgeo);
+      // Splice the chunks' bins in submission order. When a chunk found the pool dry, the
+      // rest of the wave is binned serially after a flush: the chunk's remaining records,
+      // then every later chunk's records (their local bins pointed into the flushed pool).
       const auto tb = std::chrono::steady_clock::now();
       double flush_ms = 0;
+      auto flush = [&] {
+        const double before = stats.tile_ms;
+        run_tiles(false);
+        flush_ms += stats.tile_ms - before;
+      };
+      auto bin_serially = [&](std::uint32_t first, std::uint32_t end, std::uint32_t resume) {
+        for (std::uint32_t index = first; index < end; ++index, resume = 0)
+          while ((resume = m.bins.bin(m.raster[index], index, resume)) != TileBins::kNone) flush();
+      };
       std::uint32_t most = 0;
-      bool overflowed = false;
+      bool overflowed = false, dry = false;
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         stats.triangles_culled += ch.counts.culled;
         stats.triangles_clipped += ch.counts.clipped;
         stats.triangles_binned += ch.sink.count;
-        for (std::uint32_t k = 0; k < ch.sink.count; ++k) {
-          const std::uint32_t index = ch.sink.first + k;
-          std::uint32_t resume = 0;
-          while ((resume = m.bins.bin(m.raster[index], index, resume)) != TileBins::kNone) {
-            const double before = stats.tile_ms;
-            run_tiles(false);
-            flush_ms += stats.tile_ms - before;
+        const std::uint32_t sink_end = ch.sink.first + ch.sink.count;
+        if (dry) {
+          bin_serially(ch.sink.first, sink_end, 0);
+        } else {
+          m.bins.stitch(m.local_bins[c]);
+          if (!ch.binned) {
+            dry = true;
+            for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
+            flush();
+            bin_serially(ch.sink.first + ch.bin_stop.records, sink_end, ch.bin_stop.resume);
           }
         }
-        store_used = ch.sink.first + ch.sink.count;
+        store_used = sink_end;
         most = std::max(most, ch.sink.count);
         tri = ch.stop;
         if (ch.stop < ch.end) {  // slice ran full: later chunks are redone from here
           overflowed = true;
+          for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
           break;
         }
       }

@@ -20,6 +20,8 @@ struct GeometryChunk {
   std::uint32_t begin, end, stop;
   pipeline::TriangleSink sink;
   pipeline::ChunkCounts counts;
+  bool binned;                    // every record of the sink is in the chunk's LocalBins
+  pipeline::LocalBinStop bin_stop;  // otherwise where the pool ran dry
 };
 
 struct Renderer::Impl {
@@ -37,6 +39,7 @@ struct Renderer::Impl {
   pipeline::ShadeStore store;
   pipeline::TileBins bins;
   std::vector<GeometryChunk> chunks;
+  std::vector<pipeline::LocalBins> local_bins;  // one per chunk of a wave
 
   // Tile state across flushes: tile-major 1/z, and the frame in which each tile was cleared.
   std::vector<float> depth;
