@@ -3,6 +3,9 @@
 
 namespace facet::pipeline {
 
-TileKernel tile_kernel_avx2() { return &TileKernelImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>::run; }
+using KernelAvx2 = TileKernelImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>;
+
+TileKernel tile_kernel_avx2() { return &KernelAvx2::run; }
+TilePasses tile_passes_avx2() { return {&KernelAvx2::rasterize, &KernelAvx2::shade_tile}; }
 
 }  // namespace facet::pipeline

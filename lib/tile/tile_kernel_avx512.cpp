@@ -6,6 +6,9 @@
 
 namespace facet::pipeline {
 
-TileKernel tile_kernel_avx512() { return &TileKernelImpl<simd::XsimdOps<xsimd::avx512bw>>::run; }
+using KernelAvx512 = TileKernelImpl<simd::XsimdOps<xsimd::avx512bw>>;
+
+TileKernel tile_kernel_avx512() { return &KernelAvx512::run; }
+TilePasses tile_passes_avx512() { return {&KernelAvx512::rasterize, &KernelAvx512::shade_tile}; }
 
 }  // namespace facet::pipeline

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <type_traits>
 
@@ -23,13 +24,23 @@
 
 namespace facet::pipeline {
 
+// Smallest (triangle, tile) rectangle, in pixels, that takes the 8x8 block level.
+// FACET_TILE_BLOCK_MIN overrides it (measurement only; temporary).
+inline int block_threshold_pixels() {
+  static const int v = std::getenv("FACET_TILE_BLOCK_MIN") ? std::atoi(std::getenv("FACET_TILE_BLOCK_MIN")) : 256;
+  return v;
+}
+inline int tile_experiment(const char* name, int fallback) {
+  return std::getenv(name) ? std::atoi(std::getenv(name)) : fallback;
+}
+
 template <class Ops>
 struct TileKernelImpl {
   using F = typename Ops::F;
   using I = typename Ops::I;
   static constexpr int W = Ops::lanes;
   static constexpr int T = kTileSize;
-  static constexpr std::uint32_t kNone = 0xffffffffu;
+  static constexpr std::uint32_t kNone = TileScratch::kNoWinner;
 
   // RGBA8 from the material color (packed, alpha 255) and the illumination.
   static I shade(I rgba, F intensity) {
@@ -50,7 +61,19 @@ struct TileKernelImpl {
     }
   }
 
+  // Both passes with the scratch on the stack (16 KiB, no allocation): the renderer's entry.
   static void run(const TileFrame& f, int tile, TileCounts& counts) {
+    TileScratch scratch;
+    rasterize(f, tile, scratch);
+    shade_tile(f, tile, scratch, counts);
+  }
+
+  // Large triangles go through the 8x8 block level when their (triangle, tile) rectangle
+  // has at least this many pixels (see block_threshold_pixels()).
+  static int block_threshold() { return block_threshold_pixels(); }
+
+  // Pass 1: coverage and depth, triangles in submission order.
+  static void rasterize(const TileFrame& f, int tile, TileScratch& s) {
     const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
     const int w = std::min(T, f.width - ox), h = std::min(T, f.height - oy);
     float* depth = f.depth + std::size_t(tile) * T * T;
@@ -59,18 +82,27 @@ struct TileKernelImpl {
       clear_tile(f, depth, ox, oy, w, h);
       f.tile_epoch[tile] = f.epoch;
     }
-    if (f.bins->tile_empty(tile)) return;
-
     // Winner rows are reset to kNone lazily, as triangles reach them: rows [cy0, cy1].
-    alignas(64) std::uint32_t winner[T * T];
+    std::uint32_t* winner = s.winner;
     int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;  // rectangle of possibly changed pixels
+    s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
+    if (f.bins->tile_empty(tile)) return;
     const I lane = Ops::lane_index();
+    const F lane_f = Ops::to_float(lane);
+    const int block_min = block_threshold();
+    static const int prefetch = tile_experiment("FACET_TILE_PREFETCH", 0);
+    static const bool cls32 = tile_experiment("FACET_TILE_CLS32", 0) != 0;
 
-    // Pass 1: coverage and depth, triangles in submission order.
     for (std::uint32_t b = f.bins->head(tile); b != TileBins::kNone; b = f.bins->block(b).next) {
       const BinBlock& block = f.bins->block(b);
       for (std::uint32_t e = 0; e < block.count; ++e) {
         const std::uint32_t t = block.entry[e];
+        if (prefetch > 0 && e + prefetch < block.count) {
+          const char* p = reinterpret_cast<const char*>(f.raster + block.entry[e + prefetch]);
+          __builtin_prefetch(p);
+          __builtin_prefetch(p + sizeof(RasterRecord) - 1);
+          __builtin_prefetch(p + 64);
+        }
         const RasterRecord& r = f.raster[t];
         const int x0 = std::max(r.x0 - ox, 0), x1 = std::min(r.x1 - ox, w - 1);
         const int y0 = std::max(r.y0 - oy, 0), y1 = std::min(r.y1 - oy, h - 1);
@@ -83,6 +115,23 @@ struct TileKernelImpl {
         const std::int64_t Y1 = std::int64_t(oy + y1) * kSubpixelScale + kSubpixelScale / 2;
         std::int32_t ea[3], eb[3], eq[3];
         bool reject = false;
+        if (cls32) {
+          for (int k = 0; k < 3; ++k) {
+            const EdgeSetup& es = r.edge[k];
+            const std::int64_t q = (es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits;
+            const std::int32_t a = es.a, b = es.b;
+            const std::int64_t alo = a >= 0 ? a * (x0 - xs) : a * (x1 - xs);
+            const std::int64_t ahi = a >= 0 ? a * (x1 - xs) : a * (x0 - xs);
+            const std::int64_t bspan = std::int64_t(b) * (y1 - y0);
+            const std::int64_t lo = q + alo + std::min<std::int64_t>(bspan, 0);
+            const std::int64_t hi = q + ahi + std::max<std::int64_t>(bspan, 0);
+            if (hi < 0) { reject = true; break; }
+            if (lo >= 0) { ea[k] = eb[k] = eq[k] = 0; continue; }
+            ea[k] = a;
+            eb[k] = b;
+            eq[k] = std::int32_t(q);
+          }
+        } else {
         for (int k = 0; k < 3; ++k) {
           const EdgeSetup& es = r.edge[k];
           const std::int64_t lo = es.c + (es.a >= 0 ? es.a * X0 : es.a * X1) + (es.b >= 0 ? es.b * Y0 : es.b * Y1);
@@ -92,6 +141,7 @@ struct TileKernelImpl {
           ea[k] = es.a;
           eb[k] = es.b;
           eq[k] = std::int32_t((es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits);
+        }
         }
         if (reject) continue;
         if (cy1 < 0) {
@@ -107,40 +157,116 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
-        const I ea_lane[3] = {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane};
-        const I tri = I(std::int32_t(t));
-        const I col_lo(x0), col_hi(x1);
-        const F zdx(float(r.inv_z_dx));
-        const F lane_f = Ops::to_float(lane);
-        for (int j = y0; j <= y1; ++j) {
-          const float row_z = float(r.inv_z_c + r.inv_z_dy * (double(oy + j - r.y0) + 0.5) +
-                                    r.inv_z_dx * (double(ox + xs - r.x0) + 0.5));
-          std::int32_t row_e[3];
-          for (int k = 0; k < 3; ++k)
-            row_e[k] = std::int32_t(std::uint32_t(eq[k]) + std::uint32_t(eb[k]) * std::uint32_t(j - y0));
-          for (int i = xs; i <= x1; i += W) {
-            const std::int32_t di = i - xs;
-            const I e0 = I(std::int32_t(std::uint32_t(row_e[0]) + std::uint32_t(ea[0]) * std::uint32_t(di))) + ea_lane[0];
-            const I e1 = I(std::int32_t(std::uint32_t(row_e[1]) + std::uint32_t(ea[1]) * std::uint32_t(di))) + ea_lane[1];
-            const I e2 = I(std::int32_t(std::uint32_t(row_e[2]) + std::uint32_t(ea[2]) * std::uint32_t(di))) + ea_lane[2];
-            const I col = I(i) + lane;
-            const auto inside = ((e0 | e1 | e2) >= I(0)) & (col >= col_lo) & (col_hi >= col);
-            if (!Ops::any(inside)) continue;
-            const F z = Ops::fma(zdx, lane_f + F(float(di)), F(row_z));
-            const I zb = Ops::as_int(z);  // 1/z > 0: float order == int order of the bits
-            std::int32_t* dp = depth_bits + j * T + i;
-            const I d = Ops::load(dp);
-            const auto pass = inside & (zb > d);
-            Ops::store(dp, Ops::select(pass, zb, d));
-            std::uint32_t* wp = winner + j * T + i;
-            Ops::store(wp, Ops::select(pass, tri, Ops::load(wp)));
-          }
+        const Span sp{ea, eb, eq, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
+                      F(float(r.inv_z_dx)), lane_f, xs, y0, depth_bits, winner};
+        // 1/z at the row's first vector, in double (see RasterRecord).
+        auto row_z = [&](int j) {
+          return float(r.inv_z_c + r.inv_z_dy * (double(oy + j - r.y0) + 0.5) + r.inv_z_dx * (double(ox + xs - r.x0) + 0.5));
+        };
+        if ((x1 - x0 + 1) * (y1 - y0 + 1) >= block_min) {
+          rasterize_blocks(sp, x0, x1, y0, y1, row_z);
+        } else {
+          for (int j = y0; j <= y1; ++j) sp.template row<true>(j, xs, x1, row_z(j));
         }
       }
     }
-    if (cx1 < 0) return;
+    s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
+  }
 
-    // Pass 2: shade each pixel whose winner changed, once; write the caller's view.
+  // One (triangle, tile) rectangle's stepped edges and the depth/winner targets.
+  struct Span {
+    const std::int32_t *ea, *eb, *eq;
+    I ea_lane[3];
+    I lane, tri, col_lo, col_hi;
+    F zdx, lane_f;
+    int xs, y0;
+    std::int32_t* depth_bits;
+    std::uint32_t* winner;
+
+    // Vectors [i_begin, i_end] (i_begin - xs a multiple of W) of row j, whose first vector
+    // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
+    // three edges (a trivially accepted block): the depth test only, no edge math.
+    template <bool kEdges>
+    void row(int j, int i_begin, int i_end, float z_row) const {
+      std::int32_t row_e[3];
+      if constexpr (kEdges)
+        for (int k = 0; k < 3; ++k)
+          row_e[k] = std::int32_t(std::uint32_t(eq[k]) + std::uint32_t(eb[k]) * std::uint32_t(j - y0));
+      const F zr(z_row);
+      for (int i = i_begin; i <= i_end; i += W) {
+        const std::int32_t di = i - xs;
+        const I col = I(i) + lane;
+        auto inside = (col >= col_lo) & (col_hi >= col);
+        if constexpr (kEdges) {
+          const I e0 = I(std::int32_t(std::uint32_t(row_e[0]) + std::uint32_t(ea[0]) * std::uint32_t(di))) + ea_lane[0];
+          const I e1 = I(std::int32_t(std::uint32_t(row_e[1]) + std::uint32_t(ea[1]) * std::uint32_t(di))) + ea_lane[1];
+          const I e2 = I(std::int32_t(std::uint32_t(row_e[2]) + std::uint32_t(ea[2]) * std::uint32_t(di))) + ea_lane[2];
+          inside = ((e0 | e1 | e2) >= I(0)) & inside;
+          if (!Ops::any(inside)) continue;
+        }
+        const F z = Ops::fma(zdx, lane_f + F(float(di)), zr);
+        const I zb = Ops::as_int(z);  // 1/z > 0: float order == int order of the bits
+        std::int32_t* dp = depth_bits + j * T + i;
+        const I d = Ops::load(dp);
+        const auto pass = inside & (zb > d);
+        Ops::store(dp, Ops::select(pass, zb, d));
+        std::uint32_t* wp = winner + j * T + i;
+        Ops::store(wp, Ops::select(pass, tri, Ops::load(wp)));
+      }
+    }
+  };
+
+  // The block level (hierarchical half-space test) over rectangle [x0, x1] x [y0, y1]:
+  // blocks of kBlockH rows by kBlockW columns aligned to the tile (8x8, or one vector wide
+  // when a vector has more than 8 lanes: a row of a block is then whole vectors). Each
+  // stepped edge is classified over the block's part of the rectangle from its corners:
+  // e(i, j) = q + a i + b j is linear, so its extremes are at corners, and E >= 0 iff
+  // e >= 0 (header comment), so the classification is exact in the same int32 values the
+  // per-pixel test uses (|e| < 2^30 inside the rectangle). Edges accepted over the whole
+  // rectangle have a = b = q = 0: e = 0 accepts every block.
+  static constexpr int kBlockH = 8;
+  static constexpr int kBlockW = W > 8 ? W : 8;
+
+  template <class RowZ>
+  static void rasterize_blocks(const Span& sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
+    float z_rows[T];
+    for (int j = y0; j <= y1; ++j) z_rows[j] = row_z(j);
+    for (int by = y0 & ~(kBlockH - 1); by <= y1; by += kBlockH) {
+      const int j0 = std::max(by, y0), j1 = std::min(by + kBlockH - 1, y1);
+      for (int bx = x0 & ~(kBlockW - 1); bx <= x1; bx += kBlockW) {
+        const int i0 = std::max(bx, x0), i1 = std::min(bx + kBlockW - 1, x1);
+        bool accept = true, reject = false;
+        for (int k = 0; k < 3; ++k) {
+          const std::int32_t a = sp.ea[k], b = sp.eb[k];
+          const std::uint32_t ilo = std::uint32_t(a >= 0 ? i0 - sp.xs : i1 - sp.xs);
+          const std::uint32_t ihi = std::uint32_t(a >= 0 ? i1 - sp.xs : i0 - sp.xs);
+          const std::uint32_t jlo = std::uint32_t(b >= 0 ? j0 - y0 : j1 - y0);
+          const std::uint32_t jhi = std::uint32_t(b >= 0 ? j1 - y0 : j0 - y0);
+          const std::int32_t lo = std::int32_t(std::uint32_t(sp.eq[k]) + std::uint32_t(a) * ilo + std::uint32_t(b) * jlo);
+          const std::int32_t hi = std::int32_t(std::uint32_t(sp.eq[k]) + std::uint32_t(a) * ihi + std::uint32_t(b) * jhi);
+          reject = reject || hi < 0;
+          accept = accept && lo >= 0;
+        }
+        if (reject) continue;
+        const int ib = std::max(bx, sp.xs);  // first vector of the block inside the rectangle's vectors
+        if (accept) {
+          for (int j = j0; j <= j1; ++j) sp.template row<false>(j, ib, i1, z_rows[j]);
+        } else {
+          for (int j = j0; j <= j1; ++j) sp.template row<true>(j, ib, i1, z_rows[j]);
+        }
+      }
+    }
+  }
+
+  // Pass 2: shade each pixel whose winner changed, once; write the caller's view.
+  static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
+    const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
+    if (cx1 < 0) return;
+    const std::uint32_t* winner = scratch.winner;
+    const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
+    const int w = std::min(T, f.width - ox);
+    const float* depth = f.depth + std::size_t(tile) * T * T;
+    const I lane = Ops::lane_index();
     const ShadeStore s = f.store;  // by value: the pointers stay in registers
     const simd::LightSet& lights = *f.lights;
     const bool any_directed = lights.points + lights.directionals > 0;

@@ -3,6 +3,9 @@
 
 namespace facet::pipeline {
 
-TileKernel tile_kernel_scalar() { return &TileKernelImpl<simd::Lane1Ops>::run; }
+using KernelScalar = TileKernelImpl<simd::Lane1Ops>;
+
+TileKernel tile_kernel_scalar() { return &KernelScalar::run; }
+TilePasses tile_passes_scalar() { return {&KernelScalar::rasterize, &KernelScalar::shade_tile}; }
 
 }  // namespace facet::pipeline

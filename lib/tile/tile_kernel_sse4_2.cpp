@@ -3,6 +3,9 @@
 
 namespace facet::pipeline {
 
-TileKernel tile_kernel_sse4_2() { return &TileKernelImpl<simd::XsimdOps<xsimd::sse4_2>>::run; }
+using KernelSse42 = TileKernelImpl<simd::XsimdOps<xsimd::sse4_2>>;
+
+TileKernel tile_kernel_sse4_2() { return &KernelSse42::run; }
+TilePasses tile_passes_sse4_2() { return {&KernelSse42::rasterize, &KernelSse42::shade_tile}; }
 
 }  // namespace facet::pipeline

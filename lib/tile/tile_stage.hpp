@@ -1,8 +1,11 @@
-// Tile stage: one call per (tile, pass) rasterizes the tile's bin in submission order.
-//   pass 1: per triangle, coverage (32-bit edge steps) and the strict 1/z test against
-//           the tile's depth; the winner's triangle index goes to a tile visibility buffer;
-//   pass 2: every pixel whose winner changed is shaded exactly once (shade data gathered
-//           by index), packed to RGBA8 and written to the caller's view (resolve).
+// Tile stage: one call per (tile, flush) rasterizes the tile's bin in submission order.
+//   pass 1 (rasterize): per triangle, coverage (32-bit edge steps, 8x8 blocks for large
+//           triangles) and the strict 1/z test against the tile's depth; the winner's
+//           triangle index goes to a tile visibility buffer (TileScratch);
+//   pass 2 (shade): every pixel whose winner changed is shaded exactly once (shade data
+//           gathered by index), packed to RGBA8 and written to the caller's view (resolve).
+// The renderer calls the TileKernel (both passes, scratch on the stack); the passes are
+// also exposed one by one (TilePasses) so benchmarks can time each alone.
 // Kernels are templates over the lane layout, instantiated per ISA in their own files.
 #pragma once
 
@@ -37,7 +40,26 @@ struct TileCounts {
   std::uint64_t fragments = 0;
 };
 
+// Pass 1's output and pass 2's input for one tile: the winning triangle per pixel and the
+// rectangle of pixels whose winner may have changed. Rows [cy0, cy1] of `winner` are valid
+// (kNoWinner where no triangle won); cx1 < 0 means pass 1 changed nothing.
+struct TileScratch {
+  static constexpr std::uint32_t kNoWinner = 0xffffffffu;
+  alignas(64) std::uint32_t winner[kTileSize * kTileSize];
+  int cx0, cx1, cy0, cy1;
+};
+
 using TileKernel = void (*)(const TileFrame& frame, int tile, TileCounts& counts);
+// Pass 1 alone: clears the tile on its first touch this frame (frame.tile_epoch), then
+// coverage and depth of the tile's bin into `scratch`. Pass 2 alone: reads `scratch` and
+// the tile's depth (both unchanged), writes the caller's color and id views.
+using TileRasterFn = void (*)(const TileFrame& frame, int tile, TileScratch& scratch);
+using TileShadeFn = void (*)(const TileFrame& frame, int tile, const TileScratch& scratch, TileCounts& counts);
+
+struct TilePasses {
+  TileRasterFn rasterize;
+  TileShadeFn shade;
+};
 
 // The kernel built for `isa` (scalar, sse4_2, avx2, avx512; the caller checks support).
 TileKernel tile_kernel(Isa isa);
@@ -46,5 +68,13 @@ TileKernel tile_kernel_scalar();
 TileKernel tile_kernel_sse4_2();
 TileKernel tile_kernel_avx2();
 TileKernel tile_kernel_avx512();
+
+// The two passes built for `isa`; rasterize then shade with one scratch == the TileKernel.
+TilePasses tile_passes(Isa isa);
+
+TilePasses tile_passes_scalar();
+TilePasses tile_passes_sse4_2();
+TilePasses tile_passes_avx2();
+TilePasses tile_passes_avx512();
 
 }  // namespace facet::pipeline

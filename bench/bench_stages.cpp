@@ -1,0 +1,357 @@
+// Each stage of the fast path alone (issue 3, "Speed"), single-threaded, over the built-in
+// `spheres` scene: the cost of one stage without the others, the worker pool or flushes.
+//
+// Stages:
+//   geometry  pipeline::setup_triangles over every visible instance in chunks of 4096
+//             triangles, into one triangle store big enough for the whole frame;
+//   binning   TileBins::reset + TileBins::bin of every stored record (records prepared once
+//             by the geometry stage, outside the timed loop);
+//   raster    tile pass 1 (TilePasses::rasterize: tile clear, coverage, 1/z, winners) over
+//             every non-empty tile (bins prepared outside the timed loop), no shading;
+//   shade     tile pass 2 (TilePasses::shade) over every tile from per-tile scratches that
+//             pass 1 filled once outside the timed loop (pass 2 only reads them and the
+//             depth, so every iteration does the same work).
+// The kernels are those of the best ISA this CPU has (the label names it).
+//
+// Names:   stage/<stage>/spheres/<mode>/<W>x<H>/divs=<d>/threads=1
+// Default: with no --benchmark_filter, a short subset runs (all four stages, Phong,
+//          600x600 and 1920x1080, divs 15 and 150: 16 benchmarks, well under a minute).
+// Full matrix (108 benchmarks: 4 stages x 3 modes x 3 sizes x divs 15/150/700; sphere(700)
+//          takes seconds to build and ~1 GiB of triangle store):
+//          bench_stages --benchmark_filter=all
+// Examples:
+//          bench_stages --benchmark_filter='stage/raster/'
+//          bench_stages --benchmark_filter='/phong/1920x1080/divs=700/'
+//
+// Time is the benchmark thread's CPU time (the stage runs on it alone; the machine may be
+// shared). Counters (rates, per CPU second of the stage): triangles/s = input triangles of
+// the visible instances (geometry) or stored records (binning, raster); pixels/s = pixels
+// shaded (shade). Also: records and bin entries per frame (binning, raster), pixels per
+// frame (shade).
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "binning/tile_bins.hpp"
+#include "facet/builtin_scenes.hpp"
+#include "facet/renderer.hpp"
+#include "geometry/batch_lighting.hpp"
+#include "geometry/camera_space.hpp"
+#include "geometry/geometry_stage.hpp"
+#include "tile/tile_stage.hpp"
+
+namespace {
+
+using namespace facet;
+using namespace facet::pipeline;
+
+constexpr const char* kDefaultFilter = "^stage/[a-z]+/spheres/phong/(600x600|1920x1080)/divs=(15|150)/";
+constexpr std::uint32_t kChunkTriangles = 4096;  // as the renderer's chunks
+
+enum class Stage { geometry, binning, raster, shade };
+const char* to_string(Stage s) {
+  switch (s) {
+    case Stage::geometry: return "geometry";
+    case Stage::binning: return "binning";
+    case Stage::raster: return "raster";
+    default: return "shade";
+  }
+}
+
+struct Config {
+  Shading shading;
+  int width, height, divs;
+  bool operator==(const Config&) const = default;
+};
+
+Isa best_isa() {
+  for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4_2})
+    if (isa_supported(isa)) return isa;
+  return Isa::scalar;
+}
+
+int tiles_for(int pixels) { return (pixels + kTileSize - 1) / kTileSize; }
+
+// One frame's worth of every stage's input and output, as the renderer lays them out
+// (Renderer::Impl::configure), but with a store big enough that nothing ever flushes.
+struct Frame {
+  Config config{};
+  Isa isa = Isa::scalar;
+  Scene scene;
+  simd::LightSet lights{};
+  ViewSetup view{};
+  std::vector<InstanceGeometry> instances;
+  std::uint64_t triangles_in = 0;
+  std::uint32_t capacity = 0, records = 0;
+  std::vector<RasterRecord> raster;
+  std::vector<float> shade_floats;
+  std::vector<std::uint32_t> shade_words;
+  ShadeStore store;
+  std::unique_ptr<VertexCache> cache = std::make_unique<VertexCache>();
+  TileBins bins;
+  std::uint64_t bin_entries = 0;
+  int tiles_x = 0, tiles_y = 0;
+  std::vector<float> depth;
+  std::vector<std::uint32_t> tile_epoch;
+  std::vector<std::uint8_t> color;
+  TileFrame tf{};
+  TilePasses passes{};
+  std::vector<TileScratch> scratch;  // shade: one per tile
+  bool scratch_ready = false;
+
+  // The geometry stage over the whole scene into records [0, records). False when the
+  // store ran full (cannot happen with the capacity chosen below unless clipping explodes).
+  bool run_geometry() {
+    std::uint32_t used = 0;
+    for (const InstanceGeometry& g : instances) {
+      cache->clear();  // per instance, as the renderer does
+      const std::uint32_t ntri = std::uint32_t(g.model->triangles.size());
+      for (std::uint32_t begin = 0; begin < ntri;) {
+        const std::uint32_t end = std::min(ntri, begin + kChunkTriangles);
+        TriangleSink sink{raster.data(), store, used, capacity - used, 0};
+        ChunkCounts counts;
+        const std::uint32_t stop = setup_triangles(view, g, begin, end, *cache, sink, counts);
+        used += sink.count;
+        if (stop == begin && sink.count == 0 && begin < end) return false;
+        begin = stop;
+      }
+    }
+    records = used;
+    return true;
+  }
+
+  // Bins every record; false when the pool ran dry.
+  bool run_binning() {
+    bins.reset(tiles_x, tiles_y);
+    for (std::uint32_t i = 0; i < records; ++i)
+      if (bins.bin(raster[i], i, 0) != TileBins::kNone) return false;
+    return true;
+  }
+};
+
+// The frame for `c`, prepared once and kept while benchmarks of the same config follow.
+Frame* prepare(const Config& c, std::string& error) {
+  static std::unique_ptr<Frame> current;
+  if (current && current->config == c) return current.get();
+  // Keep the scene when only the mode or the size change (sphere(700) takes seconds).
+  Scene kept;
+  const bool same_scene = current && current->config.divs == c.divs;
+  if (same_scene) kept = std::move(current->scene);
+  current.reset();
+  current = std::make_unique<Frame>();
+  Frame& f = *current;
+  f.config = c;
+  if (same_scene) {
+    f.scene = std::move(kept);
+  } else if (const Status st = make_builtin_scene("spheres", c.divs, f.scene); !st.ok()) {
+    error = "make_builtin_scene: " + st.message;
+    current.reset();
+    return nullptr;
+  }
+  f.isa = best_isa();
+  f.lights = lights_in_camera_space(f.scene);
+  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, light_batch(f.isa)};
+
+  // The visible instances, culled as Renderer::render does.
+  std::uint64_t chunks = 0;
+  for (std::size_t ii = 0; ii < f.scene.instances.size(); ++ii) {
+    const Instance& inst = f.scene.instances[ii];
+    const Model& model = f.scene.models[inst.model];
+    const InstanceTransform xf = instance_to_camera(f.scene.camera, inst);
+    float center[3];
+    const Vec3& bc = model.bounds_center;
+    for (int r = 0; r < 3; ++r) center[r] = xf.m[r][0] * bc.x + xf.m[r][1] * bc.y + xf.m[r][2] * bc.z + xf.t[r];
+    if (model.triangles.empty() || sphere_outside_frustum(center, model.bounds_radius * inst.scale, c.width, c.height))
+      continue;
+    f.instances.push_back(
+        InstanceGeometry{&model, xf, std::uint32_t(ii + 1), inst.specular, simd::specular_cut(inst.specular)});
+    f.triangles_in += model.triangles.size();
+    chunks += (model.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+  }
+
+  // Store: every input triangle once, plus room for near-clip pieces and each chunk's
+  // stop margin (setup_triangles stops with fewer than 2 * kMaxPiecesPerTriangle free).
+  const std::uint64_t capacity = f.triangles_in + (chunks + 1) * 4 * kMaxPiecesPerTriangle + 1024;
+  auto fail = [&](const char* why) -> Frame* {
+    error = why;
+    current.reset();
+    return nullptr;
+  };
+  if (capacity > (std::uint64_t(1) << 30)) return fail("scene too large for the bench's store");
+  f.capacity = std::uint32_t(capacity);
+  f.raster.assign(capacity, RasterRecord{});
+  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
+  f.shade_floats.assign(capacity * kFloatArrays, 0.0f);
+  f.shade_words.assign(capacity * kWordArrays, 0u);
+  float* fp = f.shade_floats.data();
+  f.store.ref_x = fp; fp += capacity;
+  f.store.ref_y = fp; fp += capacity;
+  for (int k = 0; k < ShadeStore::kPlanes; ++k) {
+    f.store.plane_c[k] = fp; fp += capacity;
+    f.store.plane_dx[k] = fp; fp += capacity;
+    f.store.plane_dy[k] = fp; fp += capacity;
+  }
+  f.store.specular = fp; fp += capacity;
+  f.store.specular_cut = fp;
+  f.store.rgba = f.shade_words.data();
+  f.store.id = f.shade_words.data() + capacity;
+  if (!f.run_geometry()) return fail("geometry: the bench's triangle store ran full");
+
+  // Bins: enough blocks for every (record, tile) pair of the frame at once.
+  f.tiles_x = tiles_for(c.width);
+  f.tiles_y = tiles_for(c.height);
+  const int tiles = f.tiles_x * f.tiles_y;
+  for (std::uint32_t i = 0; i < f.records; ++i) {
+    const RasterRecord& r = f.raster[i];
+    f.bin_entries += std::uint64_t(r.x1 / kTileSize - r.x0 / kTileSize + 1) * (r.y1 / kTileSize - r.y0 / kTileSize + 1);
+  }
+  f.bins.allocate(std::size_t(f.bin_entries / BinBlock::kEntries) + std::size_t(tiles) + 1, tiles);
+  if (!f.run_binning()) return fail("binning: the bench's bin pool ran dry");
+
+  f.depth.assign(std::size_t(tiles) * kTileSize * kTileSize, 0.0f);
+  f.tile_epoch.assign(std::size_t(tiles), 0u);
+  f.color.assign(std::size_t(c.width) * c.height * 4, 0);
+  TileFrame& tf = f.tf;
+  tf.raster = f.raster.data();
+  tf.store = f.store;
+  tf.bins = &f.bins;
+  tf.depth = f.depth.data();
+  tf.tile_epoch = f.tile_epoch.data();
+  tf.epoch = 0;
+  tf.color = f.color.data();
+  tf.color_pitch = std::ptrdiff_t(c.width) * 4;
+  tf.ids = nullptr;
+  tf.ids_pitch = 0;
+  tf.width = c.width;
+  tf.height = c.height;
+  tf.tiles_x = f.tiles_x;
+  tf.shading = c.shading;
+  tf.lights = &f.lights;
+  tf.background = std::uint32_t(f.scene.background.r) | std::uint32_t(f.scene.background.g) << 8 |
+                  std::uint32_t(f.scene.background.b) << 16;
+  f.passes = tile_passes(f.isa);
+  return &f;
+}
+
+// Pass 1 over every tile into its own scratch, once: the shade stage's input.
+void prepare_scratch(Frame& f) {
+  if (f.scratch_ready) return;
+  const int tiles = f.tiles_x * f.tiles_y;
+  f.scratch.resize(std::size_t(tiles));
+  ++f.tf.epoch;
+  for (int tile = 0; tile < tiles; ++tile) f.passes.rasterize(f.tf, tile, f.scratch[std::size_t(tile)]);
+  f.scratch_ready = true;
+}
+
+void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
+  std::string error;
+  Frame* frame = prepare(c, error);
+  if (!frame) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  Frame& f = *frame;
+  const int tiles = f.tiles_x * f.tiles_y;
+  using benchmark::Counter;
+  double triangles = 0, pixels = 0;
+  switch (stage) {
+    case Stage::geometry:
+      for (auto _ : state) {
+        if (!f.run_geometry()) {
+          state.SkipWithError("geometry: the store ran full");
+          break;
+        }
+        benchmark::DoNotOptimize(f.raster.data());
+        benchmark::ClobberMemory();
+        triangles += double(f.triangles_in);
+      }
+      break;
+    case Stage::binning:
+      for (auto _ : state) {
+        if (!f.run_binning()) {
+          state.SkipWithError("binning: the pool ran dry");
+          break;
+        }
+        benchmark::ClobberMemory();
+        triangles += double(f.records);
+      }
+      break;
+    case Stage::raster: {
+      const auto owned = std::make_unique<TileScratch>();
+      TileScratch& scratch = *owned;
+      for (auto _ : state) {
+        ++f.tf.epoch;  // every tile is cleared on its first touch, as in a frame
+        for (int tile = 0; tile < tiles; ++tile) {
+          if (f.bins.tile_empty(tile)) continue;
+          f.passes.rasterize(f.tf, tile, scratch);
+          benchmark::DoNotOptimize(scratch.cx1);
+        }
+        benchmark::ClobberMemory();
+        triangles += double(f.records);
+      }
+      break;
+    }
+    case Stage::shade: {
+      prepare_scratch(f);
+      for (auto _ : state) {
+        TileCounts counts;
+        for (int tile = 0; tile < tiles; ++tile) f.passes.shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
+        benchmark::DoNotOptimize(f.color.data());
+        benchmark::ClobberMemory();
+        pixels += double(counts.fragments);
+      }
+      state.counters["pixels/s"] = Counter(pixels, Counter::kIsRate);
+      state.counters["pixels"] = Counter(pixels, Counter::kAvgIterations);
+      break;
+    }
+  }
+  if (stage != Stage::shade) state.counters["triangles/s"] = Counter(triangles, Counter::kIsRate);
+  if (stage == Stage::binning || stage == Stage::raster) {
+    state.counters["records"] = Counter(double(f.records));
+    state.counters["bin_entries"] = Counter(double(f.bin_entries));
+  }
+  state.SetLabel(facet::to_string(f.isa));
+}
+
+void register_matrix() {
+  const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+  const std::pair<int, int> sizes[] = {{600, 600}, {1920, 1080}, {3840, 2160}};
+  const int divs_list[] = {15, 150, 700};
+  const Stage stages[] = {Stage::geometry, Stage::binning, Stage::raster, Stage::shade};
+  // Registered so that benchmarks sharing a prepared frame (same divs, size, mode) run
+  // one after another: each frame is prepared once.
+  for (int divs : divs_list)
+    for (auto [w, h] : sizes)
+      for (Shading mode : modes)
+        for (Stage stage : stages) {
+          char name[160];
+          std::snprintf(name, sizeof name, "stage/%s/spheres/%s/%dx%d/divs=%d/threads=1", to_string(stage),
+                        facet::to_string(mode), w, h, divs);
+          const Config c{mode, w, h, divs};
+          benchmark::RegisterBenchmark(name, [stage, c](benchmark::State& s) { bench_stage(s, stage, c); })
+              ->Unit(benchmark::kMillisecond);
+        }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_matrix();
+  std::vector<char*> args(argv, argv + argc);
+  bool has_filter = false;
+  for (int i = 1; i < argc; ++i)
+    has_filter = has_filter || std::string_view(argv[i]).starts_with("--benchmark_filter");
+  std::string default_filter = std::string("--benchmark_filter=") + kDefaultFilter;
+  if (!has_filter) args.push_back(default_filter.data());
+  int count = static_cast<int>(args.size());
+  benchmark::Initialize(&count, args.data());
+  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
