@@ -48,6 +48,9 @@ struct FrameStats {
   std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)
   std::uint64_t fragments_shaded = 0;    // pixels shaded (visible after depth)
   std::uint32_t flushes = 0;             // tile-stage passes beyond the first
+  // Wall-clock stage split. Binning runs inside the geometry tasks (each chunk bins its own
+  // triangles), so geometry_ms includes it; binning_ms is the serial part: splicing the
+  // chunks' bins in order, and binning after a flush when the bin pool ran dry mid-wave.
   double geometry_ms = 0, binning_ms = 0, tile_ms = 0, resolve_ms = 0;
 };
 

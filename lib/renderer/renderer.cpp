@@ -62,11 +62,12 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   kernel = tile_kernel(chosen);
 
   store_capacity = std::uint32_t(records);
-  // Chunks of 4096 triangles (fewer when the budget is small), at most 4 per thread in a
-  // wave: enough to balance the load, few enough that the per-chunk vertex caches stay small.
+  // Chunks of 4096 triangles (fewer when the budget is small), up to 16 per thread in a
+  // wave: the wave ends at a barrier, where threads idle for about half a chunk, so many
+  // chunks per wave keep that idle share small.
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
   slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
-  max_chunks = std::clamp<std::uint32_t>(store_capacity / slice_capacity, 1, 4 * std::uint32_t(pool->threads()));
+  max_chunks = std::clamp<std::uint32_t>(store_capacity / slice_capacity, 1, 16 * std::uint32_t(pool->threads()));
   raster.assign(records, RasterRecord{});
   constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
   shade_floats.assign(records * kFloatArrays, 0.0f);
@@ -87,8 +88,8 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   chunks.assign(max_chunks, GeometryChunk{});
   local_bins.resize(max_chunks);
   for (LocalBins& lb : local_bins) lb.allocate(max_tiles);
-  vertex_caches = std::vector<VertexCache>(max_chunks);
-  vertex_cache_owner.assign(max_chunks, ~std::uint64_t(0));
+  vertex_caches = std::vector<VertexCache>(std::size_t(pool->threads()));
+  vertex_cache_owner.assign(std::size_t(pool->threads()), ~std::uint64_t(0));
   depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
   tile_epoch.assign(std::size_t(max_tiles), 0u);
   tile_counts.assign(std::size_t(max_tiles), TileCounts{});
@@ -250,16 +251,23 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
         ch.counts = ChunkCounts{};
       }
       const auto tgeo = std::chrono::steady_clock::now();
-      m.pool->for_each(int(nchunks), [&](int c) {
+      m.pool->for_each_worker(int(nchunks), [&](int c, int worker) {
         GeometryChunk& ch = m.chunks[c];
-        VertexCache& cache = m.vertex_caches[c];
-        if (m.vertex_cache_owner[c] != owner) {
+        VertexCache& cache = m.vertex_caches[worker];
+        if (m.vertex_cache_owner[worker] != owner) {
           cache.clear();
-          m.vertex_cache_owner[c] = owner;
+          m.vertex_cache_owner[worker] = owner;
         }
-        ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, ch.sink, ch.counts);
+        // Counters on the stack, not in the shared chunk array, while the chunk runs.
+        TriangleSink sink = ch.sink;
+        ChunkCounts counts;
+        LocalBinStop bin_stop;
+        ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, sink, counts);
         // Binned by the thread that just wrote the records, while they are in its cache.
-        ch.binned = m.bins.bin_local(m.local_bins[c], m.raster.data(), ch.sink.first, ch.sink.count, ch.bin_stop);
+        ch.binned = m.bins.bin_local(m.local_bins[c], m.raster.data(), sink.first, sink.count, bin_stop);
+        ch.sink = sink;
+        ch.counts = counts;
+        ch.bin_stop = bin_stop;
       });
       stats.geometry_ms += ms_since(tgeo);
       // Splice the chunks' bins in submission order. When a chunk found the pool dry, the

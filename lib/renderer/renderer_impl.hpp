@@ -15,8 +15,8 @@
 namespace facet {
 
 // One geometry work item: triangles [begin, end) of the current instance into its own
-// slice of the store.
-struct GeometryChunk {
+// slice of the store. Cache-line aligned: neighbouring chunks run on different cores.
+struct alignas(64) GeometryChunk {
   std::uint32_t begin, end, stop;
   pipeline::TriangleSink sink;
   pipeline::ChunkCounts counts;
@@ -47,11 +47,12 @@ struct Renderer::Impl {
   std::vector<pipeline::TileCounts> tile_counts;
   std::uint32_t epoch = 0;
 
-  // One vertex cache per chunk of a wave (fixed size: nothing grows with the scene).
+  // One vertex cache per pool thread (fixed size: nothing grows with the scene). Entries
+  // are keyed by position index and hold the same bits whichever chunk computed them, so a
+  // thread reuses its cache across the chunks it runs.
   std::vector<pipeline::VertexCache> vertex_caches;
-  // What each cache's entries belong to, (epoch << 32) | instance: entries stay valid for
-  // every chunk of the same instance in the same frame, so a cache is cleared only when
-  // it moves to another instance or frame.
+  // What each cache's entries belong to, (epoch << 32) | instance: cleared only when the
+  // thread moves to another instance or frame.
   std::vector<std::uint64_t> vertex_cache_owner;
 
   Status configure(const RendererSettings& s);

@@ -27,7 +27,7 @@ WorkerPool::~WorkerPool() = default;
 
 WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
   // The caller takes part in every loop, so threads - 1 workers.
-  for (int t = 1; t < threads_; ++t) workers_.emplace_back([this] { worker_loop(); });
+  for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
 }
 
 WorkerPool::~WorkerPool() {
@@ -41,7 +41,7 @@ WorkerPool::~WorkerPool() {
 
 // Every worker takes part in every generation (it copies the loop under the lock and
 // reports back), so no worker from an old loop can touch the next one's state.
-void WorkerPool::worker_loop() {
+void WorkerPool::worker_loop(int worker) {
   std::uint64_t seen = 0;
   for (;;) {
     std::unique_lock lock(mutex_);
@@ -52,7 +52,7 @@ void WorkerPool::worker_loop() {
     const void* body = body_;
     const int count = count_;
     lock.unlock();
-    for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i);
+    for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i, worker);
     lock.lock();
     if (++finished_ == int(workers_.size())) done_.notify_all();
   }
@@ -69,7 +69,7 @@ void WorkerPool::run_erased(int count, ErasedBody fn, const void* body) {
     ++generation_;
   }
   wake_.notify_all();
-  for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i);
+  for (int i = next_.fetch_add(1); i < count; i = next_.fetch_add(1)) fn(body, i, 0);
   std::unique_lock lock(mutex_);
   done_.wait(lock, [&] { return finished_ == int(workers_.size()); });
 }

@@ -46,17 +46,27 @@ class WorkerPool {
   // returns when all calls are done. Iterations must not depend on each other.
   template <class Body>
   void for_each(int count, const Body& body) {
+    for_each_worker(count, [&](int i, int) { body(i); });
+  }
+
+  // As for_each, calling body(i, worker) where worker in [0, threads()) names the pool
+  // thread running the call: no two calls with the same worker run at once, so per-worker
+  // scratch needs no locking.
+  template <class Body>
+  void for_each_worker(int count, const Body& body) {
     if (threads_ == 1 || count <= 1) {
-      for (int i = 0; i < count; ++i) body(i);
+      for (int i = 0; i < count; ++i) body(i, 0);
       return;
     }
 #if FACET_TSAN
-    run_erased(count, [](const void* b, int i) { (*static_cast<const Body*>(b))(i); }, &body);
+    run_erased(count, [](const void* b, int i, int worker) { (*static_cast<const Body*>(b))(i, worker); }, &body);
 #else
     arena_->execute([&] {
       tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
                         [&](const tbb::blocked_range<int>& r) {
-                          for (int i = r.begin(); i != r.end(); ++i) body(i);
+                          // Inside the arena the slot index is in [0, threads_).
+                          const int worker = tbb::this_task_arena::current_thread_index();
+                          for (int i = r.begin(); i != r.end(); ++i) body(i, worker);
                         },
                         tbb::simple_partitioner());
     });
@@ -66,9 +76,9 @@ class WorkerPool {
  private:
   int threads_;
 #if FACET_TSAN
-  using ErasedBody = void (*)(const void*, int);
+  using ErasedBody = void (*)(const void*, int, int);
   void run_erased(int count, ErasedBody fn, const void* body);
-  void worker_loop();
+  void worker_loop(int worker);
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
