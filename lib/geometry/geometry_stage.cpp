@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <type_traits>
 
 #include "tile/illumination.hpp"
 #include "tile/simd_traits.hpp"
@@ -146,44 +147,57 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
   }
 }
 
-// When the chunk's corners span at most kSlots consecutive positions (meshes generated or
-// stored in strips, like the sphere), projects them all up front in blocks; triangles
-// then find every corner in the cache. Otherwise corners are projected on first use.
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]);
 
 // Gouraud, when every corner of the chunk pairs position i with normal i (smooth meshes
-// like the sphere): lights positions [lo, hi] (already projected into the cache) in SIMD
-// batches and fills the light cache, instead of one corner at a time on first use.
-void light_chunk_corners(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, std::uint32_t hi,
-                         VertexCache& cache) {
+// like the sphere): lights the corners of the triangles that survived the cull (already
+// projected into the cache) in SIMD batches and fills the light cache, instead of one
+// corner at a time on first use; corners only culled triangles use are never lit. A
+// corner's light is the same bits in any batch (lanes are independent).
+void light_kept_corners(const ViewSetup& view, const InstanceGeometry& g, const std::uint32_t* keep,
+                        std::uint32_t kept, VertexCache& cache) {
   LightBatch batch;
-  for (std::uint32_t base = lo; base <= hi; base += LightBatch::kMax) {
-    const int n = int(std::min<std::uint32_t>(LightBatch::kMax, hi - base + 1));
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t slot = (base + std::uint32_t(i)) & (VertexCache::kSlots - 1);
-      float nc[3];
-      camera_normal(g, base + std::uint32_t(i), nc);
-      for (int r = 0; r < 3; ++r) {
-        batch.p[r][i] = cache.vertex[slot].p[r];
-        batch.n[r][i] = nc[r];
-      }
-    }
-    batch.count = n;
+  std::uint32_t batch_slot[LightBatch::kMax];
+  auto flush = [&] {
     view.light_batch(*view.lights, g.specular, g.specular_cut, batch);
-    for (int i = 0; i < n; ++i) {
-      const std::uint32_t index = base + std::uint32_t(i);
+    for (int i = 0; i < batch.count; ++i) cache.light[batch_slot[i]] = batch.out[i];
+    batch.count = 0;
+  };
+  const Triangle* tris = g.model->triangles.data();
+  for (std::uint32_t i = 0; i < kept; ++i) {
+    for (int k = 0; k < 3; ++k) {
+      const std::uint32_t index = tris[keep[i]].position[k];
       const std::uint32_t slot = index & (VertexCache::kSlots - 1);
+      if (cache.light_position[slot] == index && cache.light_normal[slot] == index) continue;  // lit or queued
       cache.light_position[slot] = cache.light_normal[slot] = index;
-      cache.light[slot] = batch.out[i];
+      float nc[3];
+      camera_normal(g, index, nc);
+      const int n = batch.count;
+      for (int r = 0; r < 3; ++r) {
+        batch.p[r][n] = cache.vertex[slot].p[r];
+        batch.n[r][n] = nc[r];
+      }
+      batch_slot[n] = slot;
+      if (++batch.count == LightBatch::kMax) flush();
     }
   }
+  if (batch.count) flush();
 }
 
-void project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin, std::uint32_t end,
-                            VertexCache& cache) {
-  if (begin >= end) return;
+struct ChunkCorners {
+  bool cached = false;  // every corner's position is in its cache slot
+  bool paired = true;   // normal index == position index at every corner
+};
+
+// When the chunk's corners span at most kSlots consecutive positions (meshes generated or
+// stored in strips, like the sphere), projects them all up front in blocks; triangles
+// then find every corner in the cache. Otherwise corners are projected on first use.
+ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
+                                    std::uint32_t end, VertexCache& cache) {
+  ChunkCorners out;
+  if (begin >= end) return out;
   std::uint32_t lo = UINT32_MAX, hi = 0;
-  bool paired = true;  // normal index == position index at every corner
+  bool paired = true;
   const Triangle* tris = g.model->triangles.data();
   for (std::uint32_t t = begin; t < end; ++t) {
     for (int k = 0; k < 3; ++k) {
@@ -192,10 +206,12 @@ void project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, st
       paired &= tris[t].normal[k] == tris[t].position[k];
     }
   }
-  if (hi - lo >= VertexCache::kSlots) return;
+  out.paired = paired;
+  if (hi - lo >= VertexCache::kSlots) return out;
   for (std::uint32_t base = lo; base <= hi; base += 64)
     project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), cache);
-  if (view.shading == Shading::gouraud && paired) light_chunk_corners(view, g, lo, hi, cache);
+  out.cached = true;
+  return out;
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
@@ -253,10 +269,8 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     pending[flat.count].end = records_end;
     if (++flat.count == LightBatch::kMax) flush_flat();
   };
-  project_chunk_vertices(view, g, begin, end, cache);
-  std::uint32_t t = begin;
-  for (; t < end; ++t) {
-    if (sink.capacity - sink.count < std::uint32_t(2 * kMaxPiecesPerTriangle)) break;
+  // One triangle from its corners to its records (or to nothing: culled).
+  auto set_up = [&](std::uint32_t t) {
     const Triangle& tri = model.triangles[t];
     // Pointers into the direct-mapped cache, or copies when two corners share a slot (a
     // later corner would evict an earlier one).
@@ -291,15 +305,15 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
         snapped.X[k] = cv3[k]->X;
         snapped.Y[k] = cv3[k]->Y;
       }
-      if (!snapped_visible(snapped, view.width, view.height)) { ++counts.culled; continue; }
+      if (!snapped_visible(snapped, view.width, view.height)) { ++counts.culled; return; }
     } else {
       // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
       const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
       const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
       const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
                   cz = e1[0] * e2[1] - e1[1] * e2[0];
-      if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; continue; }
-      if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; continue; }
+      if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; return; }
+      if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; return; }
     }
 
     TriangleMaterial mat{material_rgba(tri.color), g.specular, g.specular_cut, g.id};
@@ -337,10 +351,10 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
         sv[k] = {cv3[k]->sx, cv3[k]->sy, cv3[k]->iz, {cv[k].attr[0], cv[k].attr[1], cv[k].attr[2]}};
       }
       PlaneSet planes;
-      if (!make_planes(sv, attrs, planes)) { ++counts.culled; continue; }
+      if (!make_planes(sv, attrs, planes)) { ++counts.culled; return; }
       store_triangle(snapped, planes, mat, sink);
       if (flat_mode) queue_flat(sink.count);
-      continue;
+      return;
     }
     ClipVertex poly[4];
     int n = 3;
@@ -353,7 +367,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     ScreenVertex sv[4];
     for (int k = 0; k < n; ++k) sv[k] = project(view, poly[k]);
     PlaneSet planes;
-    if (!make_planes(sv, attrs, planes)) { ++counts.culled; continue; }
+    if (!make_planes(sv, attrs, planes)) { ++counts.culled; return; }
     int written = 0;
     for (int k = 1; k + 1 < n; ++k) {
       const double sx[3] = {sv[0].sx, sv[k].sx, sv[k + 1].sx};
@@ -362,9 +376,92 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     }
     if (written == 0) ++counts.culled;
     else if (flat_mode) queue_flat(sink.count);
+  };
+
+  // A survivor of the cull, every corner in its slot (no tag checks, no evictions): when
+  // all three are projected, straight to planes and records with the same float and
+  // double operations as set_up's projected branch; otherwise through set_up.
+  auto set_up_cached = [&](std::uint32_t t, auto mode) {
+    constexpr Shading kMode = decltype(mode)::value;
+    constexpr int kAttrs = kMode == Shading::flat ? 0 : kMode == Shading::gouraud ? 1 : 3;
+    constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
+    const Triangle& tri = model.triangles[t];
+    const CameraVertex* v[3] = {&cache.vertex[tri.position[0] & kMask], &cache.vertex[tri.position[1] & kMask],
+                                &cache.vertex[tri.position[2] & kMask]};
+    if (v[0]->X == CameraVertex::kNotProjected || v[1]->X == CameraVertex::kNotProjected ||
+        v[2]->X == CameraVertex::kNotProjected) {
+      set_up(t);
+      return;
+    }
+    SnappedTriangle snapped;
+    for (int k = 0; k < 3; ++k) {
+      snapped.X[k] = v[k]->X;
+      snapped.Y[k] = v[k]->Y;
+    }
+    // True (the cull kept it); sets the pixel box.
+    if (!snapped_visible(snapped, view.width, view.height)) return;
+    ScreenVertex sv[3];
+    for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
+    if constexpr (kMode == Shading::flat) {
+      float n3[3][3];
+      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], n3[k]);
+      for (int r = 0; r < 3; ++r) {
+        flat.p[r][flat.count] = (v[0]->p[r] + v[1]->p[r] + v[2]->p[r]) * (1.0f / 3.0f);
+        flat.n[r][flat.count] = n3[0][r] + n3[1][r] + n3[2][r];
+      }
+    } else if constexpr (kMode == Shading::gouraud) {
+      for (int k = 0; k < 3; ++k) sv[k].attr[0] = corner_light(view, g, *v[k], tri.position[k], tri.normal[k], cache);
+    } else {
+      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], sv[k].attr);
+    }
+    PlaneSet planes;
+    if (!make_planes(sv, kAttrs, planes)) { ++counts.culled; return; }
+    if constexpr (kMode == Shading::flat) {
+      pending[flat.count].first = sink.count;
+      pending[flat.count].color = tri.color;
+    }
+    store_triangle(snapped, planes, TriangleMaterial{material_rgba(tri.color), g.specular, g.specular_cut, g.id}, sink);
+    if constexpr (kMode == Shading::flat) queue_flat(sink.count);
+  };
+
+  const ChunkCorners corners = project_chunk_vertices(view, g, begin, end, cache);
+  const std::uint32_t room = std::uint32_t(2 * kMaxPiecesPerTriangle);
+  if (!corners.cached) {
+    std::uint32_t t = begin;
+    for (; t < end && sink.capacity - sink.count >= room; ++t) set_up(t);
+    flush_flat();
+    return t;
+  }
+  // Every corner is in the cache: cull a block at a time (SIMD), then set up the
+  // survivors in order. Triangles the cull drops count as culled only up to where the
+  // sink fills (the caller redoes the rest).
+  const TriangleCullFn cull = view.triangle_cull ? view.triangle_cull : triangle_cull_scalar();
+  std::uint32_t keep[kCullBlock];
+  for (std::uint32_t block = begin; block < end; block += kCullBlock) {
+    const std::uint32_t block_end = std::min(end, block + kCullBlock);
+    const std::uint32_t kept =
+        cull(model.triangles.data(), block, block_end, cache.vertex, view.width, view.height, keep);
+    if (view.shading == Shading::gouraud && corners.paired) light_kept_corners(view, g, keep, kept, cache);
+    // The shading mode as a compile-time constant, so that each mode gets its own loop.
+    auto walk = [&](auto mode) {
+      for (std::uint32_t i = 0; i < kept; ++i) {
+        if (sink.capacity - sink.count < room) return i;
+        set_up_cached(keep[i], mode);
+      }
+      return kept;
+    };
+    const std::uint32_t done = flat_mode ? walk(std::integral_constant<Shading, Shading::flat>{})
+                               : view.shading == Shading::gouraud ? walk(std::integral_constant<Shading, Shading::gouraud>{})
+                                                                  : walk(std::integral_constant<Shading, Shading::phong>{});
+    if (done < kept) {
+      counts.culled += keep[done] - block - done;
+      flush_flat();
+      return keep[done];
+    }
+    counts.culled += block_end - block - kept;
   }
   flush_flat();
-  return t;
+  return end;
 }
 
 }  // namespace facet::pipeline

@@ -12,6 +12,7 @@
 #include "facet/shading.hpp"
 #include "geometry/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
+#include "geometry/triangle_cull.hpp"
 #include "geometry/triangle_emit.hpp"
 
 namespace facet::pipeline {
@@ -21,6 +22,8 @@ struct ViewSetup {
   Shading shading;
   const simd::LightSet* lights;
   LightBatchFn light_batch;  // flat lighting, many triangles at a time
+  // Culls a chunk's triangles many at a time before set-up (nullptr: the scalar build).
+  TriangleCullFn triangle_cull = nullptr;
 };
 
 // A model position in camera space, and when in front of the near plane and inside the

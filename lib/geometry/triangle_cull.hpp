@@ -1,0 +1,33 @@
+// The chunk-wide cull before triangle set-up: when every corner of a chunk is already in
+// its vertex-cache slot (project_chunk_vertices' fast case), decides for many triangles at
+// once what snapped_visible decides for one (positive snapped area, a pixel center inside
+// the view), so that the per-triangle set-up loop only walks the survivors. One build per
+// ISA (triangle_cull_<isa>.cpp), picked with the tile kernel's ISA like batch lighting;
+// the scalar build calls snapped_visible itself.
+#pragma once
+
+#include <cstdint>
+
+#include "facet/renderer.hpp"
+#include "facet/scene.hpp"
+
+namespace facet::pipeline {
+
+struct CameraVertex;
+
+// Writes to keep[0, n) the indices t in [begin, end) (end - begin <= kCullBlock), in
+// increasing order, of the triangles to set up: those with a corner not projected
+// (X == kNotProjected: left to the clipping path) and those snapped_visible accepts;
+// returns n. Position i of every corner must be in slot i & (kSlots - 1) of `slots`.
+using TriangleCullFn = std::uint32_t (*)(const Triangle* tris, std::uint32_t begin, std::uint32_t end,
+                                         const CameraVertex* slots, int width, int height, std::uint32_t* keep);
+
+constexpr std::uint32_t kCullBlock = 4096;
+
+TriangleCullFn triangle_cull(Isa isa);
+TriangleCullFn triangle_cull_scalar();
+TriangleCullFn triangle_cull_sse4_2();
+TriangleCullFn triangle_cull_avx2();
+TriangleCullFn triangle_cull_avx512();
+
+}  // namespace facet::pipeline

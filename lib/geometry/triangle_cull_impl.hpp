@@ -1,0 +1,105 @@
+// The SIMD triangle cull, written once over an xsimd architecture (see triangle_cull.hpp).
+// Exactly snapped_visible's decision, in int32 lanes:
+//   - facing: area = a d - b c with a = X1 - X0, d = Y2 - Y0, b = X2 - X0, c = Y1 - Y0.
+//     Snapped coordinates lie in [-2^22, 2^22), so |a|..|d| < 2^23 and the products reach
+//     2^46: too wide for int32 lanes, so each factor is split as v = 2^12 vh + vl with
+//     vl = v & 4095 in [0, 4096) and vh = v >> 12 in [-2^11, 2^11), and
+//       area = 2^24 H + 2^12 M + L,  H = ah dh - bh ch,
+//       M = ah dl + al dh - bh cl - bl ch,  L = al dl - bl cl,
+//     every term below 2^25 in magnitude. Carrying L and then M down to [0, 4096)
+//     (arithmetic shifts are floor divisions) leaves area > 0 <=> H > 0 or (H == 0 and
+//     M or L nonzero): exact, no rounding anywhere.
+//   - pixel centers: the same ceil/floor of (min - 128) / 256 and (max - 128) / 256 as
+//     snapped_visible, clamped to the view, all within int32.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "geometry/geometry_stage.hpp"
+#include "geometry/triangle_cull.hpp"
+#include "tile/simd_traits.hpp"
+
+namespace facet::pipeline {
+
+// The corner indices and the snapped coordinates are gathered as 32-bit words.
+static_assert(sizeof(Triangle) == 7 * sizeof(std::uint32_t) && offsetof(Triangle, position) == 0);
+static_assert(sizeof(CameraVertex) == 8 * sizeof(std::int32_t) && offsetof(CameraVertex, X) == 6 * 4 &&
+              offsetof(CameraVertex, Y) == 7 * 4);
+
+template <class Arch>
+struct TriangleCullImpl {
+  using Ops = simd::XsimdOps<Arch>;
+  using I = typename Ops::I;
+  using M = typename I::batch_bool_type;
+  static constexpr int L = Ops::lanes;
+
+  static unsigned lane_bits(M m) {
+#if defined(__AVX512F__)
+    if constexpr (L == 16) return unsigned(__mmask16(m));
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (L == 8) return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
+    else
+#endif
+    return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m)));
+  }
+
+  // a d - b c > 0, exactly, for |a|, |b|, |c|, |d| < 2^23.
+  static M area_positive(I a, I d, I b, I c) {
+    const I low(4095);
+    const I ah = a >> 12, dh = d >> 12, bh = b >> 12, ch = c >> 12;
+    const I al = a & low, dl = d & low, bl = b & low, cl = c & low;
+    I hi = ah * dh - bh * ch;
+    I mid = ah * dl + al * dh - bh * cl - bl * ch;
+    I lo = al * dl - bl * cl;
+    mid = mid + (lo >> 12);
+    lo = lo & low;
+    hi = hi + (mid >> 12);
+    mid = mid & low;
+    return (hi > I(0)) | ((hi == I(0)) & ((mid | lo) != I(0)));
+  }
+
+  static std::uint32_t run(const Triangle* tris, std::uint32_t begin, std::uint32_t end, const CameraVertex* slots,
+                           int width, int height, std::uint32_t* keep) {
+    const auto* tri_words = reinterpret_cast<const std::uint32_t*>(tris);
+    const auto* vertex_words = reinterpret_cast<const std::uint32_t*>(slots);
+    const I lane = Ops::lane_index();
+    const I slot_mask(std::int32_t(VertexCache::kSlots - 1));
+    const I not_projected(CameraVertex::kNotProjected);
+    const I zero(0), last_x(width - 1), last_y(height - 1);
+    std::uint32_t kept = 0;
+    for (std::uint32_t t = begin; t < end; t += L) {
+      const I index = I(std::int32_t(t)) + lane;
+      const M valid = index < I(std::int32_t(end));
+      // Lanes past the end read triangle t again (in bounds) and are dropped below.
+      const I word = xsimd::select(valid, index, I(std::int32_t(t))) * I(7);
+      I X[3], Y[3];
+      for (int k = 0; k < 3; ++k) {
+        const I slot = Ops::gather(tri_words, word + I(k)) & slot_mask;
+        const I at = slot << 3;
+        X[k] = Ops::gather(vertex_words, at + I(6));
+        Y[k] = Ops::gather(vertex_words, at + I(7));
+      }
+      const M unprojected = (X[0] == not_projected) | (X[1] == not_projected) | (X[2] == not_projected);
+      // Wrapping differences in unprojected lanes are discarded: those lanes are kept.
+      const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0]);
+      const I min_x = xsimd::min(X[0], xsimd::min(X[1], X[2])), max_x = xsimd::max(X[0], xsimd::max(X[1], X[2]));
+      const I min_y = xsimd::min(Y[0], xsimd::min(Y[1], Y[2])), max_y = xsimd::max(Y[0], xsimd::max(Y[1], Y[2]));
+      const I px0 = xsimd::max(zero, (min_x + I(127)) >> kSubpixelBits);
+      const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
+      const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
+      const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
+      const M covers = (px0 <= px1) & (py0 <= py1);
+      unsigned bits = lane_bits(valid & (unprojected | (front & covers)));
+      while (bits) {
+        keep[kept++] = t + std::uint32_t(__builtin_ctz(bits));
+        bits &= bits - 1;
+      }
+    }
+    return kept;
+  }
+};
+
+}  // namespace facet::pipeline

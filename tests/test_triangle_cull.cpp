@@ -1,0 +1,253 @@
+// The geometry stage's chunk cull (lib/geometry/triangle_cull*) against snapped_visible,
+// triangle by triangle, for every ISA build this CPU runs: the kept lists must be equal
+// (same triangles, same order). Triangles are random and adversarial: zero area (repeated
+// corners, collinear), areas of +-1 with coordinates near +-2^22 (products near 2^46),
+// bounding boxes one subpixel off a pixel center, the view's edges, corners not projected.
+#include <doctest/doctest.h>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "facet/renderer.hpp"
+#include "geometry/geometry_stage.hpp"
+#include "geometry/triangle_cull.hpp"
+
+using namespace facet;
+using namespace facet::pipeline;
+
+namespace {
+
+constexpr std::int32_t kLo = -(1 << 22), kHi = (1 << 22) - 1;  // snapped coordinate range
+constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
+
+void check(const struct CullCase& c, int w, int h, const char* what);
+
+// Triangles over a vertex table of kSlots slots, three fresh slots each; corner position
+// indices are slot + kSlots * r for random r, so the cull must mask them to slots. When
+// the table is full, the triangles so far are checked and a new table begins.
+struct CullCase {
+  int w, h;
+  const char* what;
+  std::vector<CameraVertex> slots = std::vector<CameraVertex>(VertexCache::kSlots);
+  std::vector<Triangle> tris;
+  std::uint32_t next_slot = 0;
+  std::uint64_t checked = 0;
+  std::mt19937 rng{12345};
+
+  CullCase(int width, int height, const char* name) : w(width), h(height), what(name) {}
+  void finish() {
+    if (tris.empty()) return;
+    check(*this, w, h, what);
+    checked += tris.size();
+    tris.clear();
+    next_slot = 0;
+  }
+
+  std::uint32_t vertex(std::int32_t x, std::int32_t y) {
+    const std::uint32_t slot = next_slot++;
+    CameraVertex& v = slots[slot];
+    v = CameraVertex{};
+    v.X = x;
+    v.Y = y;
+    return slot + VertexCache::kSlots * std::uniform_int_distribution<std::uint32_t>(0, 1000)(rng);
+  }
+  void add(std::int32_t x0, std::int32_t y0, std::int32_t x1, std::int32_t y1, std::int32_t x2, std::int32_t y2) {
+    if (next_slot + 3 > VertexCache::kSlots) finish();
+    Triangle t;
+    t.position[0] = vertex(x0, y0);
+    t.position[1] = vertex(x1, y1);
+    t.position[2] = vertex(x2, y2);
+    for (int k = 0; k < 3; ++k) t.normal[k] = t.position[k];
+    tris.push_back(t);
+  }
+  // Both windings, so that every case is tried front- and back-facing.
+  void add_both(std::int32_t x0, std::int32_t y0, std::int32_t x1, std::int32_t y1, std::int32_t x2,
+                std::int32_t y2) {
+    add(x0, y0, x1, y1, x2, y2);
+    add(x0, y0, x2, y2, x1, y1);
+  }
+};
+
+std::int32_t clamp_snapped(std::int64_t v) { return std::int32_t(std::clamp<std::int64_t>(v, kLo, kHi)); }
+
+// The definition: snapped_visible per triangle, or kept when a corner is not projected.
+std::vector<std::uint32_t> expected(const CullCase& c, std::uint32_t begin, std::uint32_t end, int w, int h) {
+  std::vector<std::uint32_t> keep;
+  for (std::uint32_t t = begin; t < end; ++t) {
+    SnappedTriangle s;
+    bool projected = true;
+    for (int k = 0; k < 3; ++k) {
+      const CameraVertex& v = c.slots[c.tris[t].position[k] & kMask];
+      projected &= v.X != CameraVertex::kNotProjected;
+      s.X[k] = v.X;
+      s.Y[k] = v.Y;
+    }
+    if (!projected || snapped_visible(s, w, h)) keep.push_back(t);
+  }
+  return keep;
+}
+
+struct CullBuild {
+  const char* name;
+  Isa isa;
+  TriangleCullFn fn;
+};
+
+std::vector<CullBuild> builds() {
+  std::vector<CullBuild> out{{"scalar", Isa::scalar, triangle_cull_scalar()}};
+  if (isa_supported(Isa::sse4_2)) out.push_back({"sse4.2", Isa::sse4_2, triangle_cull_sse4_2()});
+  if (isa_supported(Isa::avx2)) out.push_back({"avx2", Isa::avx2, triangle_cull_avx2()});
+  if (isa_supported(Isa::avx512)) out.push_back({"avx512", Isa::avx512, triangle_cull_avx512()});
+  return out;
+}
+
+// Runs every build over [begin, end) in blocks of at most kCullBlock and compares.
+void check(const CullCase& c, int w, int h, const char* what) {
+  const std::uint32_t n = std::uint32_t(c.tris.size());
+  // Ranges that start and end off any lane boundary, and the whole set.
+  const std::uint32_t starts[] = {0, 1, 3, 7, 13};
+  for (const CullBuild& b : builds()) {
+    for (std::uint32_t start : starts) {
+      if (start >= n) continue;
+      for (std::uint32_t end : {n, n - (n - start) / 3}) {
+        std::vector<std::uint32_t> got;
+        std::vector<std::uint32_t> keep(kCullBlock);
+        for (std::uint32_t block = start; block < end; block += kCullBlock) {
+          const std::uint32_t block_end = std::min(end, block + kCullBlock);
+          const std::uint32_t kept = b.fn(c.tris.data(), block, block_end, c.slots.data(), w, h, keep.data());
+          REQUIRE(kept <= block_end - block);
+          got.insert(got.end(), keep.begin(), keep.begin() + kept);
+        }
+        const std::vector<std::uint32_t> want = expected(c, start, end, w, h);
+        INFO(what, ", ", b.name, ", triangles [", start, ", ", end, ") of ", w, "x", h);
+        REQUIRE(got.size() == want.size());
+        CHECK(got == want);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TEST_CASE("triangle cull: every ISA build keeps exactly what snapped_visible keeps") {
+  const int sizes[][2] = {{600, 600}, {1920, 1080}, {1, 1}, {3840, 2160}};
+  for (const auto& size : sizes) {
+    const int w = size[0], h = size[1];
+    CullCase c(w, h, "");
+    std::uniform_int_distribution<std::int32_t> anywhere(kLo, kHi);
+    std::uniform_int_distribution<std::int32_t> near_x(-2048, w * 256 + 2048), near_y(-2048, h * 256 + 2048);
+    std::uniform_int_distribution<std::int32_t> small(-600, 600), bit(0, 1), tiny(-2, 2);
+
+    SUBCASE("random") {
+      c.what = "random";
+      for (int i = 0; i < 3000; ++i)
+        c.add(anywhere(c.rng), anywhere(c.rng), anywhere(c.rng), anywhere(c.rng), anywhere(c.rng), anywhere(c.rng));
+      for (int i = 0; i < 6000; ++i) {  // small triangles in and around the view: mostly between centers
+        const std::int32_t x = near_x(c.rng), y = near_y(c.rng);
+        c.add(x, y, x + small(c.rng), y + small(c.rng), x + small(c.rng), y + small(c.rng));
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
+    SUBCASE("zero area: repeated corners and collinear") {
+      c.what = "zero area";
+      for (int i = 0; i < 2000; ++i) {
+        const std::int32_t x = near_x(c.rng), y = near_y(c.rng), dx = small(c.rng), dy = small(c.rng);
+        c.add_both(x, y, x, y, x + dx, y + dy);
+        c.add_both(x, y, x + dx, y + dy, x + dx, y + dy);
+        c.add_both(x, y, x + dx, y + dy, clamp_snapped(x + 3 * std::int64_t(dx)), clamp_snapped(y + 3 * std::int64_t(dy)));
+        c.add_both(x, y, x, y, x, y);
+      }
+      // Collinear across the whole range: (X0, Y0) + k (a, b).
+      for (int i = 0; i < 2000; ++i) {
+        const std::int32_t a = std::uniform_int_distribution<std::int32_t>(-(1 << 21), 1 << 21)(c.rng);
+        const std::int32_t b = std::uniform_int_distribution<std::int32_t>(-(1 << 21), 1 << 21)(c.rng);
+        const std::int32_t x0 = clamp_snapped(-2 * std::int64_t(a)), y0 = clamp_snapped(-2 * std::int64_t(b));
+        c.add_both(x0, y0, x0 + a, y0 + b, clamp_snapped(x0 + 3 * std::int64_t(a)), clamp_snapped(y0 + 3 * std::int64_t(b)));
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
+    SUBCASE("huge coordinates: areas of 0 and +-1 with products near 2^46") {
+      c.what = "huge";
+      // Consecutive Fibonacci numbers: F(n+1) F(n-1) - F(n)^2 = (-1)^n, F(34) ~ 2^22.4.
+      std::int64_t fib[40] = {0, 1};
+      for (int i = 2; i < 40; ++i) fib[i] = fib[i - 1] + fib[i - 2];
+      for (int n = 20; n <= 34; ++n) {
+        const auto a = std::int32_t(fib[n]), b = std::int32_t(fib[n - 1]), d = std::int32_t(fib[n - 2]);
+        // Edges (a, b) and (b, d): area a d - b b = +-1.
+        for (std::int32_t x0 : {kLo, kLo + 1, -a / 2, kHi - a})
+          for (std::int32_t y0 : {kLo, kLo + 7, -b / 2, kHi - b}) {
+            c.add_both(x0, y0, x0 + a, y0 + b, x0 + b, y0 + d);
+            c.add_both(x0, y0, x0 + a, y0 + b, x0 + b + tiny(c.rng), y0 + d + tiny(c.rng));
+          }
+      }
+      // The extremes of the range: edges of 2^23 - 1 in each direction.
+      for (std::int32_t t : {-2, -1, 0, 1, 2}) {
+        c.add_both(kLo, kLo, kHi, kLo, kHi, kHi + std::min(t, 0));
+        c.add_both(kLo, kLo, kHi, kHi, kHi + std::min(t, 0), kHi - 1 + std::min(t, 0));
+        c.add_both(kLo, kHi, kHi, kLo, kLo - std::min(t, 0), kLo + 1);
+        c.add_both(kLo, kLo, kHi, kHi + std::min(t, 0), kHi, kHi);
+      }
+      // Nearly collinear long edges: area a d - b c within a few units of zero.
+      std::uniform_int_distribution<std::int32_t> edge(1 << 20, (1 << 23) - 1);
+      for (int i = 0; i < 4000; ++i) {
+        const std::int32_t a = edge(c.rng), b = edge(c.rng) / 2, cc = edge(c.rng) / 2;
+        const std::int64_t d0 = (std::int64_t(b) * cc) / a + tiny(c.rng);
+        if (d0 >= (1 << 23)) continue;
+        const std::int32_t x0 = kLo + bit(c.rng), y0 = kLo + bit(c.rng);
+        c.add_both(x0, y0, x0 + a, y0 + cc, x0 + b, y0 + std::int32_t(d0));
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
+    SUBCASE("bounding boxes one subpixel off a pixel center, and the view's edges") {
+      c.what = "bounding boxes";
+      // Pixel p's center is at 256 p + 128. A box [256 p + 129, 256 p + 383] holds none.
+      std::uniform_int_distribution<std::int32_t> px(-3, w + 2), py(-3, h + 2);
+      for (int i = 0; i < 4000; ++i) {
+        const std::int32_t cx = 256 * px(c.rng) + 128, cy = 256 * py(c.rng) + 128;
+        const std::int32_t lo_x = cx + tiny(c.rng), hi_x = cx + 256 * bit(c.rng) + tiny(c.rng);
+        const std::int32_t lo_y = cy + tiny(c.rng), hi_y = cy + 256 * bit(c.rng) + tiny(c.rng);
+        c.add_both(lo_x, lo_y, hi_x, lo_y, lo_x, hi_y);
+        c.add_both(lo_x, hi_y, hi_x, lo_y, hi_x, hi_y);
+        c.add_both(lo_x, lo_y, hi_x, hi_y, lo_x + 1, hi_y);
+      }
+      // Whole-view and off-view boxes.
+      const std::int32_t W = 256 * w, H = 256 * h;
+      for (std::int32_t t : {-129, -128, -127, 126, 127, 128, 129}) {
+        c.add_both(t, t, W - t, t, t, H - t);
+        c.add_both(W + t, 0, W + t + 300, 0, W + t, 300);
+        c.add_both(0, H + t, 300, H + t, 0, H + t + 300);
+        c.add_both(t - 300, 0, t, 0, t, 300);
+        c.add_both(0, t - 300, 0, t, 300, t);
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
+    SUBCASE("corners not projected go to the clipping path") {
+      c.what = "not projected";
+      constexpr std::int32_t np = CameraVertex::kNotProjected;
+      for (int i = 0; i < 3000; ++i) {
+        const std::int32_t x = near_x(c.rng), y = near_y(c.rng);
+        std::int32_t xs[3] = {x, x + small(c.rng), x + small(c.rng)};
+        const std::int32_t ys[3] = {y, y + small(c.rng), y + small(c.rng)};
+        const int mask = std::uniform_int_distribution<int>(0, 7)(c.rng);  // 0: all projected
+        for (int k = 0; k < 3; ++k)
+          if (mask & (1 << k)) xs[k] = np;
+        c.add(xs[0], ys[0], xs[1], ys[1], xs[2], ys[2]);
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
+  }
+}
+
+TEST_CASE("triangle cull: the dispatcher returns the build of each ISA") {
+  CHECK((triangle_cull(Isa::scalar) == triangle_cull_scalar()));
+  CHECK((triangle_cull(Isa::sse4_2) == triangle_cull_sse4_2()));
+  CHECK((triangle_cull(Isa::avx2) == triangle_cull_avx2()));
+  CHECK((triangle_cull(Isa::avx512) == triangle_cull_avx512()));
+}
