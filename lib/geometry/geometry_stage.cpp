@@ -127,7 +127,21 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     sx[i] = half_w + c0[i] * iz[i] * h;
     sy[i] = half_h - c1[i] * iz[i] * h;
   }
+  // Snapping without branches, the same integers as round_to_int(double(sx) * 256): v =
+  // 256 sx is exact in float, and inside the guard band |v| <= 256 * 16383 < 2^22, where
+  // |v| + 0.5 is exact as well, so truncating it is floor(|v| + 0.5): round half away
+  // from zero. Outside, 0 is converted instead (no out-of-range conversion).
   const float limit = float(kGuardLimitPixels);
+  alignas(16) std::int32_t X[kBlock], Y[kBlock];
+  for (int i = 0; i < n; ++i) {
+    const bool inside = c2[i] >= 1.0f && sx[i] >= -limit && sx[i] <= limit && sy[i] >= -limit && sy[i] <= limit;
+    const float vx = sx[i] * float(kSubpixelScale), vy = sy[i] * float(kSubpixelScale);
+    const auto rx = std::int32_t((inside ? std::fabs(vx) : 0.0f) + 0.5f);
+    const auto ry = std::int32_t((inside ? std::fabs(vy) : 0.0f) + 0.5f);
+    X[i] = inside ? (vx >= 0.0f ? rx : -rx) : CameraVertex::kNotProjected;
+    Y[i] = inside ? (vy >= 0.0f ? ry : -ry) : CameraVertex::kNotProjected;
+  }
+  // sx, sy, iz are meaningless where X == kNotProjected (nothing reads them there).
   for (int i = 0; i < n; ++i) {
     const std::uint32_t index = lo + std::uint32_t(i);
     const std::uint32_t slot = index & (VertexCache::kSlots - 1);
@@ -136,14 +150,11 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     v.p[0] = c0[i];
     v.p[1] = c1[i];
     v.p[2] = c2[i];
-    v.X = v.Y = CameraVertex::kNotProjected;
-    if (!(c2[i] >= 1.0f)) continue;
     v.iz = iz[i];
     v.sx = sx[i];
     v.sy = sy[i];
-    if (!(v.sx >= -limit && v.sx <= limit && v.sy >= -limit && v.sy <= limit)) continue;
-    v.X = round_to_int(double(v.sx) * kSubpixelScale);
-    v.Y = round_to_int(double(v.sy) * kSubpixelScale);
+    v.X = X[i];
+    v.Y = Y[i];
   }
 }
 
