@@ -6,10 +6,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 #include <random>
 #include <vector>
 
+#include "facet/raytrace.hpp"
 #include "facet/reference.hpp"
+#include "facet/renderer.hpp"
 #include "reference/raster_triangle.hpp"
 #include "reference_test_helpers.hpp"
 
@@ -612,10 +615,23 @@ TEST_CASE("bad views and bad scenes are refused with a clear status") {
   std::vector<float> depth(16 * 16);
   std::vector<std::uint32_t> ids(16 * 16);
   const ColorView good{rgba.data(), 16, 16, 64};
+  // Every renderer checks views with the same check_views(), so all three say the same.
+  std::unique_ptr<facet::Renderer> fast;
+  facet::RendererSettings small;
+  small.max_width = small.max_height = 64;
+  small.threads = 1;
+  small.bin_budget_bytes = std::size_t(1) << 20;
+  REQUIRE(facet::Renderer::create(small, fast).ok());
   const auto refused = [&](const ColorView& c, const DepthView& d, const IdView& i, const char* message) {
     const Status st = render_reference(s, Shading::flat, c, d, i);
     CHECK(st.code == StatusCode::invalid_argument);
     CHECK(st.message == message);
+    const Status traced = facet::raytrace(s, {}, c, d, i);
+    CHECK(traced.code == StatusCode::invalid_argument);
+    CHECK(traced.message == message);
+    const Status rendered = fast->render(s, Shading::flat, c, d, i);
+    CHECK(rendered.code == StatusCode::invalid_argument);
+    CHECK(rendered.message == message);
   };
   refused({nullptr, 16, 16, 64}, {}, {}, "color view has no pixels");
   refused({rgba.data(), 0, 16, 64}, {}, {}, "color view size must be positive, got 0x16");

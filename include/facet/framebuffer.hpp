@@ -4,6 +4,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "facet/status.hpp"
+
 namespace facet {
 
 // RGBA8 pixels, row 0 at the top. `pitch_bytes` >= 4 * width. Alpha is 255 where a
@@ -39,5 +41,11 @@ struct IdView {
 inline bool fits(const ColorView& v) {
   return v.pixels && v.width > 0 && v.height > 0 && v.pitch_bytes >= 4 * std::ptrdiff_t(v.width);
 }
+
+// Checks a set of views as every renderer takes them: the color view fits (pixels, positive
+// size, pitch >= 4 * width); the depth and id views, when given (non-null), have the color
+// view's size and a pitch of at least their width. invalid_argument names what is wrong,
+// e.g. "depth view is 16x8, color view is 16x16".
+Status check_views(const ColorView& color, const DepthView& depth, const IdView& ids);
 
 }  // namespace facet

@@ -21,16 +21,6 @@ constexpr int kMaxReflectionDepth = 64;
 
 Status bad(std::string msg) { return Status::error(StatusCode::invalid_argument, std::move(msg)); }
 
-Status validate_views(const ColorView& color, const DepthView& depth, const IdView& ids) {
-  if (!fits(color)) return bad("raytrace: color view is empty or its pitch is below 4 * width");
-  if (depth.inv_z && (depth.width != color.width || depth.height != color.height ||
-                      depth.pitch_floats < depth.width))
-    return bad("raytrace: depth view must match the color view's size, with pitch >= width");
-  if (ids.ids && (ids.width != color.width || ids.height != color.height || ids.pitch < ids.width))
-    return bad("raytrace: id view must match the color view's size, with pitch >= width");
-  return Status::success();
-}
-
 Status validate_options(const RaytraceOptions& o) {
   if (o.samples_per_axis < 1 || o.samples_per_axis > kMaxSamplesPerAxis)
     return bad("raytrace: samples_per_axis must be in [1, 64], got " + std::to_string(o.samples_per_axis));
@@ -102,7 +92,7 @@ class ImageTracer {
 
 Status raytrace(const Scene& scene, const RaytraceOptions& options, const ColorView& color,
                 const DepthView& depth, const IdView& ids) {
-  if (Status st = validate_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate_options(options); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
   const RayScene ray_scene = raytrace_detail::build_ray_scene(scene);

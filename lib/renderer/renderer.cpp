@@ -137,8 +137,7 @@ std::size_t Renderer::memory_bytes() const { return impl_->memory_bytes(); }
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth_view,
                         const IdView& ids, FrameStats* stats_out) {
   Impl& m = *impl_;
-  if (!fits(color))
-    return Status::error(StatusCode::invalid_argument, "color view is malformed (null pixels, size or pitch)");
+  if (Status st = check_views(color, depth_view, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
     return Status::error(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize " +
                                                            std::to_string(kMaxFramebufferSize));
@@ -147,11 +146,6 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
                          "view " + std::to_string(color.width) + "x" + std::to_string(color.height) +
                              " exceeds the renderer's capacity max_width x max_height = " +
                              std::to_string(m.settings.max_width) + "x" + std::to_string(m.settings.max_height));
-  if (depth_view.inv_z && (depth_view.width != color.width || depth_view.height != color.height ||
-                           depth_view.pitch_floats < depth_view.width))
-    return Status::error(StatusCode::invalid_argument, "depth view must match the color view");
-  if (ids.ids && (ids.width != color.width || ids.height != color.height || ids.pitch < ids.width))
-    return Status::error(StatusCode::invalid_argument, "id view must match the color view");
 
   FrameStats stats;
   const int width = color.width, height = color.height;
