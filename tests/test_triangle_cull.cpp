@@ -113,7 +113,7 @@ void check(const CullCase& c, int w, int h, const char* what) {
       if (start >= n) continue;
       for (std::uint32_t end : {n, n - (n - start) / 3}) {
         std::vector<std::uint32_t> got;
-        std::vector<std::uint32_t> keep(kCullBlock);
+        std::vector<std::uint32_t> keep(kCullKeep);
         for (std::uint32_t block = start; block < end; block += kCullBlock) {
           const std::uint32_t block_end = std::min(end, block + kCullBlock);
           const std::uint32_t kept = b.fn(c.tris.data(), block, block_end, c.slots.data(), w, h, keep.data());

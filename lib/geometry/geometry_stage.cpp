@@ -447,7 +447,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
   // survivors in order. Triangles the cull drops count as culled only up to where the
   // sink fills (the caller redoes the rest).
   const TriangleCullFn cull = view.triangle_cull ? view.triangle_cull : triangle_cull_scalar();
-  std::uint32_t keep[kCullBlock];
+  std::uint32_t keep[kCullKeep];
   for (std::uint32_t block = begin; block < end; block += kCullBlock) {
     const std::uint32_t block_end = std::min(end, block + kCullBlock);
     const std::uint32_t kept =

@@ -18,11 +18,15 @@ struct CameraVertex;
 // Writes to keep[0, n) the indices t in [begin, end) (end - begin <= kCullBlock), in
 // increasing order, of the triangles to set up: those with a corner not projected
 // (X == kNotProjected: left to the clipping path) and those snapped_visible accepts;
-// returns n. Position i of every corner must be in slot i & (kSlots - 1) of `slots`.
+// returns n. keep must hold kCullKeep entries: the SIMD builds store whole vectors, up
+// to kCullLanes entries past n. Position i of every corner must be in slot
+// i & (kSlots - 1) of `slots`.
 using TriangleCullFn = std::uint32_t (*)(const Triangle* tris, std::uint32_t begin, std::uint32_t end,
                                          const CameraVertex* slots, int width, int height, std::uint32_t* keep);
 
 constexpr std::uint32_t kCullBlock = 4096;
+constexpr std::uint32_t kCullLanes = 16;  // the widest build's lanes
+constexpr std::uint32_t kCullKeep = kCullBlock + kCullLanes;
 
 TriangleCullFn triangle_cull(Isa isa);
 TriangleCullFn triangle_cull_scalar();

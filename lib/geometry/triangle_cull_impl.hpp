@@ -13,6 +13,7 @@
 //     snapped_visible, clamped to the view, all within int32.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 
@@ -21,11 +22,6 @@
 #include "tile/simd_traits.hpp"
 
 namespace facet::pipeline {
-
-// The corner indices and the snapped coordinates are gathered as 32-bit words.
-static_assert(sizeof(Triangle) == 7 * sizeof(std::uint32_t) && offsetof(Triangle, position) == 0);
-static_assert(sizeof(CameraVertex) == 8 * sizeof(std::int32_t) && offsetof(CameraVertex, X) == 6 * 4 &&
-              offsetof(CameraVertex, Y) == 7 * 4);
 
 template <class Arch>
 struct TriangleCullImpl {
@@ -46,6 +42,30 @@ struct TriangleCullImpl {
     return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m)));
   }
 
+  // Writes the lanes of `index` where `m` is set to out[0, count) and returns count,
+  // without a branch per kept lane (which mispredicts: about half the lanes survive at
+  // random); writes up to L entries.
+  static std::uint32_t compact(std::uint32_t* out, I index, M m) {
+#if defined(__AVX512F__)
+    if constexpr (L == 16) {
+      // Compress in a register, then store the whole vector (a compressing store to
+      // memory is microcoded and slow on some CPUs).
+      const __mmask16 k = m;
+      _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(k, index));
+      return std::uint32_t(__builtin_popcount(unsigned(k)));
+    }
+#endif
+    alignas(64) std::int32_t lanes[L];
+    index.store_aligned(lanes);
+    const unsigned bits = lane_bits(m);
+    std::uint32_t n = 0;
+    for (int i = 0; i < L; ++i) {
+      out[n] = std::uint32_t(lanes[i]);
+      n += (bits >> i) & 1u;
+    }
+    return n;
+  }
+
   // a d - b c > 0, exactly, for |a|, |b|, |c|, |d| < 2^23.
   static M area_positive(I a, I d, I b, I c) {
     const I low(4095);
@@ -61,41 +81,51 @@ struct TriangleCullImpl {
     return (hi > I(0)) | ((hi == I(0)) & ((mid | lo) != I(0)));
   }
 
+  // Corner coordinates of up to kStage triangles in structure-of-arrays form, filled by
+  // plain loads: on the CPUs measured, gathering them lane by lane (vpgatherdd) cost
+  // more than the whole cull of a triangle without them.
+  static constexpr std::uint32_t kStage = 256;
+  static_assert(kStage % L == 0);
+
   static std::uint32_t run(const Triangle* tris, std::uint32_t begin, std::uint32_t end, const CameraVertex* slots,
                            int width, int height, std::uint32_t* keep) {
-    const auto* tri_words = reinterpret_cast<const std::uint32_t*>(tris);
-    const auto* vertex_words = reinterpret_cast<const std::uint32_t*>(slots);
+    constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
     const I lane = Ops::lane_index();
-    const I slot_mask(std::int32_t(VertexCache::kSlots - 1));
     const I not_projected(CameraVertex::kNotProjected);
     const I zero(0), last_x(width - 1), last_y(height - 1);
+    alignas(64) std::int32_t sx[3][kStage], sy[3][kStage];
     std::uint32_t kept = 0;
-    for (std::uint32_t t = begin; t < end; t += L) {
-      const I index = I(std::int32_t(t)) + lane;
-      const M valid = index < I(std::int32_t(end));
-      // Lanes past the end read triangle t again (in bounds) and are dropped below.
-      const I word = xsimd::select(valid, index, I(std::int32_t(t))) * I(7);
-      I X[3], Y[3];
-      for (int k = 0; k < 3; ++k) {
-        const I slot = Ops::gather(tri_words, word + I(k)) & slot_mask;
-        const I at = slot << 3;
-        X[k] = Ops::gather(vertex_words, at + I(6));
-        Y[k] = Ops::gather(vertex_words, at + I(7));
+    for (std::uint32_t stage = begin; stage < end; stage += kStage) {
+      const std::uint32_t n = std::min(kStage, end - stage);
+      for (std::uint32_t i = 0; i < n; ++i) {
+        const Triangle& tri = tris[stage + i];
+        for (int k = 0; k < 3; ++k) {
+          const CameraVertex& v = slots[tri.position[k] & kMask];
+          sx[k][i] = v.X;
+          sy[k][i] = v.Y;
+        }
       }
-      const M unprojected = (X[0] == not_projected) | (X[1] == not_projected) | (X[2] == not_projected);
-      // Wrapping differences in unprojected lanes are discarded: those lanes are kept.
-      const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0]);
-      const I min_x = xsimd::min(X[0], xsimd::min(X[1], X[2])), max_x = xsimd::max(X[0], xsimd::max(X[1], X[2]));
-      const I min_y = xsimd::min(Y[0], xsimd::min(Y[1], Y[2])), max_y = xsimd::max(Y[0], xsimd::max(Y[1], Y[2]));
-      const I px0 = xsimd::max(zero, (min_x + I(127)) >> kSubpixelBits);
-      const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
-      const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
-      const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
-      const M covers = (px0 <= px1) & (py0 <= py1);
-      unsigned bits = lane_bits(valid & (unprojected | (front & covers)));
-      while (bits) {
-        keep[kept++] = t + std::uint32_t(__builtin_ctz(bits));
-        bits &= bits - 1;
+      for (std::uint32_t i = n; i % L != 0; ++i)  // the last vector's lanes past n
+        for (int k = 0; k < 3; ++k) sx[k][i] = sy[k][i] = 0;
+      for (std::uint32_t i = 0; i < n; i += L) {
+        const I index = I(std::int32_t(stage + i)) + lane;
+        const M valid = index < I(std::int32_t(end));
+        I X[3], Y[3];
+        for (int k = 0; k < 3; ++k) {
+          X[k] = I::load_aligned(sx[k] + i);  // lanes past n: zeros, dropped by `valid`
+          Y[k] = I::load_aligned(sy[k] + i);
+        }
+        const M unprojected = (X[0] == not_projected) | (X[1] == not_projected) | (X[2] == not_projected);
+        // Wrapping differences in unprojected lanes are discarded: those lanes are kept.
+        const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0]);
+        const I min_x = xsimd::min(X[0], xsimd::min(X[1], X[2])), max_x = xsimd::max(X[0], xsimd::max(X[1], X[2]));
+        const I min_y = xsimd::min(Y[0], xsimd::min(Y[1], Y[2])), max_y = xsimd::max(Y[0], xsimd::max(Y[1], Y[2]));
+        const I px0 = xsimd::max(zero, (min_x + I(127)) >> kSubpixelBits);
+        const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
+        const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
+        const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
+        const M covers = (px0 <= px1) & (py0 <= py1);
+        kept += compact(keep + kept, index, valid & (unprojected | (front & covers)));
       }
     }
     return kept;
