@@ -152,9 +152,10 @@ TEST_CASE("a bin pool that runs dry while chunks bin in parallel gives the pixel
   // Geometry chunks bin their own records into local chains in parallel; when the shared
   // block pool runs dry mid-wave the renderer splices what was binned, flushes, and bins
   // the rest of the wave serially (the dry chunk's remaining records, then every later
-  // chunk's). At 3840x2160 (2040 tiles) a 1 MiB budget holds 2041 blocks: 62 whole-view
-  // triangles fill it.
+  // chunk's). At 3840x2160 (2040 tiles) a 1 MiB budget holds 2041 blocks, at 1920x1080
+  // (510 tiles, sanitizer builds) 512 KiB holds 512: ~62 whole-view triangles fill either.
   const int width = facet::test::kSanitized ? 1920 : 3840, height = facet::test::kSanitized ? 1080 : 2160;
+  const std::size_t budget = facet::test::kSanitized ? std::size_t(512) << 10 : std::size_t(1) << 20;
   const Scene scene = small_then_huge_triangles();
   REQUIRE(facet::validate(scene).ok());
   RendererSettings big = settings_for(width, height, 1);
@@ -164,7 +165,7 @@ TEST_CASE("a bin pool that runs dry while chunks bin in parallel gives the pixel
   CHECK(big_stats.flushes == 0);
   for (int threads : {1, 2, 3, 8}) {
     RendererSettings s = settings_for(width, height, threads);
-    s.bin_budget_bytes = std::size_t(1) << 20;
+    s.bin_budget_bytes = budget;
     auto r = make_renderer(s);
     for (int run = 0; run < 2; ++run) {
       FrameStats stats;

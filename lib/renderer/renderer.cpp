@@ -160,7 +160,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     return Status::error(StatusCode::capacity_exceeded,
                          "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) +
                              " point and " + std::to_string(simd::LightSet::kMax) + " directional lights");
-  const ViewSetup view{width, height, shading, &lights, light_batch(m.isa)};
+  const ViewSetup view{width, height, shading, &lights, light_batch(m.isa), triangle_cull(m.isa)};
 
   TileFrame tf{};
   tf.raster = m.raster.data();
