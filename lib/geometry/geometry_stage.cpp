@@ -105,7 +105,10 @@ inline const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGe
 // n <= kBlock, with the same float operations in the same order as camera_vertex (so a
 // vertex's value does not depend on which path computed it), in structure-of-arrays
 // loops the compiler vectorizes; rounding to the sub-pixel grid stays per vertex.
-void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, int n, VertexCache& cache) {
+// With `normals`, also transforms normals [lo, lo + n) into cache.normal, with
+// camera_normal's operations in its order.
+void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, int n, bool normals,
+                   VertexCache& cache) {
   constexpr int kBlock = 64;
   const InstanceTransform& xf = g.transform;
   const Vec3* pos = g.model->positions.data() + lo;
@@ -155,6 +158,24 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     v.sy = sy[i];
     v.X = X[i];
     v.Y = Y[i];
+  }
+  if (!normals) return;
+  const Vec3* nrm = g.model->normals.data() + lo;
+  for (int i = 0; i < n; ++i) {
+    x[i] = nrm[i].x;
+    y[i] = nrm[i].y;
+    z[i] = nrm[i].z;
+  }
+  for (int i = 0; i < n; ++i) {
+    c0[i] = xf.n[0][0] * x[i] + xf.n[0][1] * y[i] + xf.n[0][2] * z[i];
+    c1[i] = xf.n[1][0] * x[i] + xf.n[1][1] * y[i] + xf.n[1][2] * z[i];
+    c2[i] = xf.n[2][0] * x[i] + xf.n[2][1] * y[i] + xf.n[2][2] * z[i];
+  }
+  for (int i = 0; i < n; ++i) {
+    float* out = cache.normal[(lo + std::uint32_t(i)) & (VertexCache::kSlots - 1)];
+    out[0] = c0[i];
+    out[1] = c1[i];
+    out[2] = c2[i];
   }
 }
 
@@ -219,8 +240,10 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
   }
   out.paired = paired;
   if (hi - lo >= VertexCache::kSlots) return out;
+  // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
+  const bool normals = paired && view.shading != Shading::gouraud;
   for (std::uint32_t base = lo; base <= hi; base += 64)
-    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), cache);
+    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), normals, cache);
   out.cached = true;
   return out;
 }
@@ -389,6 +412,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     else if (flat_mode) queue_flat(sink.count);
   };
 
+  bool paired = false;  // this chunk's corners pair position i with normal i (set below)
   // A survivor of the cull, every corner in its slot (no tag checks, no evictions): when
   // all three are projected, straight to planes and records with the same float and
   // double operations as set_up's projected branch; otherwise through set_up.
@@ -413,9 +437,20 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     if (!snapped_visible(snapped, view.width, view.height)) return;
     ScreenVertex sv[3];
     for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
+    // Corner normals: from the slots when paired (project_block transformed them).
+    auto corner_normal = [&](int k, float out[3]) {
+      if (paired) {
+        const float* n = cache.normal[tri.position[k] & kMask];
+        out[0] = n[0];
+        out[1] = n[1];
+        out[2] = n[2];
+      } else {
+        camera_normal(g, tri.normal[k], out);
+      }
+    };
     if constexpr (kMode == Shading::flat) {
       float n3[3][3];
-      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], n3[k]);
+      for (int k = 0; k < 3; ++k) corner_normal(k, n3[k]);
       for (int r = 0; r < 3; ++r) {
         flat.p[r][flat.count] = (v[0]->p[r] + v[1]->p[r] + v[2]->p[r]) * (1.0f / 3.0f);
         flat.n[r][flat.count] = n3[0][r] + n3[1][r] + n3[2][r];
@@ -423,7 +458,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
     } else if constexpr (kMode == Shading::gouraud) {
       for (int k = 0; k < 3; ++k) sv[k].attr[0] = corner_light(view, g, *v[k], tri.position[k], tri.normal[k], cache);
     } else {
-      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], sv[k].attr);
+      for (int k = 0; k < 3; ++k) corner_normal(k, sv[k].attr);
     }
     PlaneSet planes;
     if (!make_planes(sv, kAttrs, planes)) { ++counts.culled; return; }
@@ -436,6 +471,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
   };
 
   const ChunkCorners corners = project_chunk_vertices(view, g, begin, end, cache);
+  paired = corners.paired;
   const std::uint32_t room = std::uint32_t(2 * kMaxPiecesPerTriangle);
   if (!corners.cached) {
     std::uint32_t t = begin;

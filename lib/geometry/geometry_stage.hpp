@@ -56,6 +56,9 @@ struct VertexCache {
   CameraVertex vertex[kSlots];
   std::uint32_t light_position[kSlots], light_normal[kSlots];
   float light[kSlots];
+  // Camera-space normal i in slot i, valid for the chunk being set up when its corners are
+  // cached and pair position i with normal i (flat and Phong read it per corner).
+  float normal[kSlots][3];
   void clear();
 };
 
