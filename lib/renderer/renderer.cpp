@@ -62,12 +62,17 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   kernel = tile_kernel(chosen);
 
   store_capacity = std::uint32_t(records);
-  // Chunks of 4096 triangles (fewer when the budget is small), up to 16 per thread in a
-  // wave: the wave ends at a barrier, where threads idle for about half a chunk, so many
-  // chunks per wave keep that idle share small.
+  // Chunks of 4096 triangles (fewer when the budget is small).
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
   slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
-  max_chunks = std::clamp<std::uint32_t>(store_capacity / slice_capacity, 1, 16 * std::uint32_t(pool->threads()));
+  // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
+  // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
+  max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(pool->threads()), 64);
+  // Store blocks of at least one whole chunk, about 4 per thread: a thread's last block
+  // is left partly empty when the store runs out, so smaller blocks waste less of it.
+  store_block = std::max(slice_capacity, store_capacity / (4 * std::uint32_t(pool->threads())));
+  store_blocks = store_capacity / store_block;
+  store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
   raster.assign(records, RasterRecord{});
   constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
   shade_floats.assign(records * kFloatArrays, 0.0f);
@@ -97,12 +102,18 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   return Status::success();
 }
 
+void Renderer::Impl::reset_store() {
+  for (StoreCursor& c : store_cursors) c = StoreCursor{};
+  store_blocks_taken.store(0, std::memory_order_relaxed);
+}
+
 std::size_t Renderer::Impl::memory_bytes() const {
   std::size_t n = sizeof(Impl);
   n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
        shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
+  n += store_cursors.capacity() * sizeof(StoreCursor);
   n += vertex_caches.capacity() * sizeof(VertexCache) + vertex_cache_owner.capacity() * sizeof(std::uint64_t);
   return n;
 }
@@ -200,7 +211,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   };
 
   m.bins.reset(tiles_x, tiles_y);
-  std::uint32_t store_used = 0;
+  m.reset_store();
   for (std::size_t ii = 0; ii < scene.instances.size(); ++ii) {
     const auto tg = std::chrono::steady_clock::now();
     const Instance& inst = scene.instances[ii];
@@ -219,30 +230,21 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     const InstanceGeometry g{&model, xf, std::uint32_t(ii + 1), inst.specular, simd::specular_cut(inst.specular)};
     stats.geometry_ms += ms_since(tg);
 
-    // Triangle phase in waves of chunks, each into its own slice; binned in order.
-    // Slices start at the full chunk size (every triangle visible, unclipped) and then
-    // shrink to twice the most records any chunk of the previous wave wrote, so that
-    // chunks of mostly culled triangles do not leave the store mostly gaps (each gap
-    // brings a flush closer). A chunk that outgrows its slice stops early; the wave's
-    // later chunks are then redone, and the next wave goes back to full slices.
+    // Triangle phase in waves of chunks. Each chunk writes its records where its thread's
+    // current store block has room, and bins them itself; the splice below links the
+    // chunks' bins in submission order, which is all the tile stage's order depends on
+    // (where a record sits in the store does not matter). A chunk that cannot finish (the
+    // store ran out) stops early: the wave's later chunks are then dropped, what is binned
+    // is flushed, and the next wave starts from the stopped triangle with an empty store.
     const std::uint64_t owner = std::uint64_t(m.epoch) << 32 | std::uint64_t(ii);
-    std::uint32_t slice = m.slice_capacity;
     std::uint32_t tri = 0;
     while (tri < ntri) {
-      const auto tw = std::chrono::steady_clock::now();
-      if (m.store_capacity - store_used < slice) {
-        run_tiles(false);
-        store_used = 0;
-      }
-      const std::uint32_t room = (m.store_capacity - store_used) / slice;
       const std::uint32_t wanted = (ntri - tri + m.chunk_triangles - 1) / m.chunk_triangles;
-      const std::uint32_t nchunks = std::min({room, wanted, m.max_chunks});
+      const std::uint32_t nchunks = std::min(wanted, m.max_chunks);
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         ch.begin = tri + c * m.chunk_triangles;
         ch.end = std::min(ntri, ch.begin + m.chunk_triangles);
-        ch.sink = TriangleSink{m.raster.data(), m.store, store_used + c * slice, slice, 0};
-        ch.counts = ChunkCounts{};
       }
       const auto tgeo = std::chrono::steady_clock::now();
       m.pool->for_each_worker(int(nchunks), [&](int c, int worker) {
@@ -252,11 +254,18 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           cache.clear();
           m.vertex_cache_owner[worker] = owner;
         }
+        StoreCursor& cursor = m.store_cursors[worker];
+        if (cursor.end - cursor.next < m.slice_capacity) {
+          // A fresh block holds a whole chunk; without one, the chunk gets what is left.
+          const std::uint32_t block = m.store_blocks_taken.fetch_add(1, std::memory_order_relaxed);
+          if (block < m.store_blocks) cursor = StoreCursor{block * m.store_block, (block + 1) * m.store_block};
+        }
         // Counters on the stack, not in the shared chunk array, while the chunk runs.
-        TriangleSink sink = ch.sink;
+        TriangleSink sink{m.raster.data(), m.store, cursor.next, cursor.end - cursor.next, 0};
         ChunkCounts counts;
         LocalBinStop bin_stop;
         ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, sink, counts);
+        cursor.next += sink.count;
         // Binned by the thread that just wrote the records, while they are in its cache.
         ch.binned = m.bins.bin_local(m.local_bins[c], m.raster.data(), sink.first, sink.count, bin_stop);
         ch.sink = sink;
@@ -264,9 +273,10 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
         ch.bin_stop = bin_stop;
       });
       stats.geometry_ms += ms_since(tgeo);
-      // Splice the chunks' bins in submission order. When a chunk found the pool dry, the
-      // rest of the wave is binned serially after a flush: the chunk's remaining records,
-      // then every later chunk's records (their local bins pointed into the flushed pool).
+      // Splice the chunks' bins in submission order. When a chunk found the bin pool dry,
+      // the rest of the wave is binned serially after a flush: the chunk's remaining
+      // records, then every later chunk's (their local bins pointed into the flushed pool).
+      // Such a flush keeps the store: its records are still to be rasterized.
       const auto tb = std::chrono::steady_clock::now();
       double flush_ms = 0;
       auto flush = [&] {
@@ -278,8 +288,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
         for (std::uint32_t index = first; index < end; ++index, resume = 0)
           while ((resume = m.bins.bin(m.raster[index], index, resume)) != TileBins::kNone) flush();
       };
-      std::uint32_t most = 0;
-      bool overflowed = false, dry = false;
+      bool dry = false, stopped = false;
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         stats.triangles_culled += ch.counts.culled;
@@ -297,20 +306,18 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
             bin_serially(ch.sink.first + ch.bin_stop.records, sink_end, ch.bin_stop.resume);
           }
         }
-        store_used = sink_end;
-        most = std::max(most, ch.sink.count);
         tri = ch.stop;
-        if (ch.stop < ch.end) {  // slice ran full: later chunks are redone from here
-          overflowed = true;
+        if (ch.stop < ch.end) {  // out of store: later chunks are redone after a flush
+          stopped = true;
           for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
           break;
         }
       }
-      const std::uint32_t least = std::min<std::uint32_t>(64 + 2 * kMaxPiecesPerTriangle, m.slice_capacity);
-      slice = overflowed ? m.slice_capacity
-                         : std::clamp<std::uint32_t>(2 * most + 2 * kMaxPiecesPerTriangle, least, m.slice_capacity);
+      if (stopped) {
+        flush();
+        m.reset_store();
+      }
       stats.binning_ms += ms_since(tb) - flush_ms;
-      (void)tw;
     }
   }
   run_tiles(true);

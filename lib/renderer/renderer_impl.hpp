@@ -1,6 +1,7 @@
 // The renderer's state: every buffer, sized by create()/reserve() from the settings.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -24,6 +25,11 @@ struct alignas(64) GeometryChunk {
   pipeline::LocalBinStop bin_stop;  // otherwise where the pool ran dry
 };
 
+// A pool thread's place in the triangle store: records [next, end) of its current block.
+struct alignas(64) StoreCursor {
+  std::uint32_t next = 0, end = 0;
+};
+
 struct Renderer::Impl {
   RendererSettings settings;
   Isa isa = Isa::scalar;
@@ -33,6 +39,11 @@ struct Renderer::Impl {
   // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`.
   std::uint32_t store_capacity = 0;
   std::uint32_t chunk_triangles = 0, slice_capacity = 0, max_chunks = 0;
+  // The store is handed out in blocks of store_block records, one block at a time per
+  // thread (store_cursors), so chunks of mostly culled triangles leave no gaps.
+  std::uint32_t store_block = 0, store_blocks = 0;
+  std::atomic<std::uint32_t> store_blocks_taken{0};
+  std::vector<StoreCursor> store_cursors;  // per pool thread
   std::vector<pipeline::RasterRecord> raster;
   std::vector<float> shade_floats;
   std::vector<std::uint32_t> shade_words;
@@ -56,6 +67,7 @@ struct Renderer::Impl {
   std::vector<std::uint64_t> vertex_cache_owner;
 
   Status configure(const RendererSettings& s);
+  void reset_store();  // every block free again (after a flush that emptied the store)
   std::size_t memory_bytes() const;
 };
 
