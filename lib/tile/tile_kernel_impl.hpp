@@ -10,11 +10,15 @@
 // reject: the triangle is skipped). For an edge that changes sign over a rectangle at most
 // 64 pixels wide, |q + a i + b j| <= 64 (|a| + |b|) < 2^30, since the guard band bounds
 // |a|, |b| < 2^23: every intermediate fits int32.
+//
+// Three ways through a rectangle, all giving the same pixels: every edge accepted (inside
+// a big triangle): depth test only; a rectangle of at least kBlockMinPixels: the block
+// level (rasterize_blocks: blocks rejected, accepted or tested per pixel); otherwise per
+// pixel row by row.
 #pragma once
 
 #include <algorithm>
 #include <cstdint>
-#include <cstdlib>
 #include <cstring>
 #include <type_traits>
 
@@ -24,16 +28,6 @@
 
 namespace facet::pipeline {
 
-// Smallest (triangle, tile) rectangle, in pixels, that takes the 8x8 block level.
-// FACET_TILE_BLOCK_MIN overrides it (measurement only; temporary).
-inline int block_threshold_pixels() {
-  static const int v = std::getenv("FACET_TILE_BLOCK_MIN") ? std::atoi(std::getenv("FACET_TILE_BLOCK_MIN")) : 256;
-  return v;
-}
-inline int tile_experiment(const char* name, int fallback) {
-  return std::getenv(name) ? std::atoi(std::getenv(name)) : fallback;
-}
-
 template <class Ops>
 struct TileKernelImpl {
   using F = typename Ops::F;
@@ -41,6 +35,7 @@ struct TileKernelImpl {
   static constexpr int W = Ops::lanes;
   static constexpr int T = kTileSize;
   static constexpr std::uint32_t kNone = TileScratch::kNoWinner;
+  static constexpr std::uint32_t kRecordPrefetch = 4;
 
   // RGBA8 from the material color (packed, alpha 255) and the illumination.
   static I shade(I rgba, F intensity) {
@@ -68,9 +63,18 @@ struct TileKernelImpl {
     shade_tile(f, tile, scratch, counts);
   }
 
-  // Large triangles go through the 8x8 block level when their (triangle, tile) rectangle
-  // has at least this many pixels (see block_threshold_pixels()).
-  static int block_threshold() { return block_threshold_pixels(); }
+  // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. Measured
+  // on spheres divs 15 (1920x1080 and 3840x2160, where the floor and the big facets give
+  // large rectangles), thresholds 64 to 4096 against none, interleaved, medians:
+  //   AVX-512 (bench_stages raster, CPU ms): no threshold beat the plain path beyond the
+  //     machine's noise (+-15%); 128 to 2048 tended slower (1080p: 1.46 none, 1.67 at 128,
+  //     1.56 at 2048, 1.46 at 4096). With 16 lanes a vector's edge test is 4 instructions
+  //     next to the depth load/compare/store and winner store, so skipping it saves little.
+  //   scalar, SSE4.2 (facet render --isa, process CPU s over 11 frames, 4K flat): scalar
+  //     1.13 none, 1.11 at 256 and 1024, 1.09 at 4096; SSE4.2 0.72 none, 0.69 at 1024:
+  //     a small gain where a rejected block skips 64 (16) per-pixel iterations.
+  // So: 1024 pixels for up to 4 lanes; whole 64x64 rectangles only for 8 and 16 lanes.
+  static constexpr int kBlockMinPixels = W <= 4 ? 1024 : T * T;
 
   // Pass 1: coverage and depth, triangles in submission order.
   static void rasterize(const TileFrame& f, int tile, TileScratch& s) {
@@ -89,16 +93,18 @@ struct TileKernelImpl {
     if (f.bins->tile_empty(tile)) return;
     const I lane = Ops::lane_index();
     const F lane_f = Ops::to_float(lane);
-    const int block_min = block_threshold();
-    static const int prefetch = tile_experiment("FACET_TILE_PREFETCH", 0);
-    static const bool cls32 = tile_experiment("FACET_TILE_CLS32", 0) != 0;
 
     for (std::uint32_t b = f.bins->head(tile); b != TileBins::kNone; b = f.bins->block(b).next) {
       const BinBlock& block = f.bins->block(b);
       for (std::uint32_t e = 0; e < block.count; ++e) {
         const std::uint32_t t = block.entry[e];
-        if (prefetch > 0 && e + prefetch < block.count) {
-          const char* p = reinterpret_cast<const char*>(f.raster + block.entry[e + prefetch]);
+        // A tile's records are scattered over the store (strips of a mesh), and on sphere(700)
+        // most are cache misses; fetch them kRecordPrefetch entries ahead (all lines of the
+        // 80-byte record). Measured (bench_stages raster, CPU ms, median of 3): divs 700
+        // 1920x1080 29.7 -> 27.7, 600x600 10.1 -> 8.9; divs 150 unchanged; distance 2 and 8
+        // no better.
+        if (kRecordPrefetch > 0 && e + kRecordPrefetch < block.count) {
+          const char* p = reinterpret_cast<const char*>(f.raster + block.entry[e + kRecordPrefetch]);
           __builtin_prefetch(p);
           __builtin_prefetch(p + sizeof(RasterRecord) - 1);
           __builtin_prefetch(p + 64);
@@ -115,23 +121,6 @@ struct TileKernelImpl {
         const std::int64_t Y1 = std::int64_t(oy + y1) * kSubpixelScale + kSubpixelScale / 2;
         std::int32_t ea[3], eb[3], eq[3];
         bool reject = false;
-        if (cls32) {
-          for (int k = 0; k < 3; ++k) {
-            const EdgeSetup& es = r.edge[k];
-            const std::int64_t q = (es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits;
-            const std::int32_t a = es.a, b = es.b;
-            const std::int64_t alo = a >= 0 ? a * (x0 - xs) : a * (x1 - xs);
-            const std::int64_t ahi = a >= 0 ? a * (x1 - xs) : a * (x0 - xs);
-            const std::int64_t bspan = std::int64_t(b) * (y1 - y0);
-            const std::int64_t lo = q + alo + std::min<std::int64_t>(bspan, 0);
-            const std::int64_t hi = q + ahi + std::max<std::int64_t>(bspan, 0);
-            if (hi < 0) { reject = true; break; }
-            if (lo >= 0) { ea[k] = eb[k] = eq[k] = 0; continue; }
-            ea[k] = a;
-            eb[k] = b;
-            eq[k] = std::int32_t(q);
-          }
-        } else {
         for (int k = 0; k < 3; ++k) {
           const EdgeSetup& es = r.edge[k];
           const std::int64_t lo = es.c + (es.a >= 0 ? es.a * X0 : es.a * X1) + (es.b >= 0 ? es.b * Y0 : es.b * Y1);
@@ -141,7 +130,6 @@ struct TileKernelImpl {
           ea[k] = es.a;
           eb[k] = es.b;
           eq[k] = std::int32_t((es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits);
-        }
         }
         if (reject) continue;
         if (cy1 < 0) {
@@ -163,7 +151,10 @@ struct TileKernelImpl {
         auto row_z = [&](int j) {
           return float(r.inv_z_c + r.inv_z_dy * (double(oy + j - r.y0) + 0.5) + r.inv_z_dx * (double(ox + xs - r.x0) + 0.5));
         };
-        if ((x1 - x0 + 1) * (y1 - y0 + 1) >= block_min) {
+        if ((ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0) {
+          // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
+          for (int j = y0; j <= y1; ++j) sp.template row<false>(j, xs, x1, row_z(j));
+        } else if ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
           rasterize_blocks(sp, x0, x1, y0, y1, row_z);
         } else {
           for (int j = y0; j <= y1; ++j) sp.template row<true>(j, xs, x1, row_z(j));
@@ -186,32 +177,44 @@ struct TileKernelImpl {
     // Vectors [i_begin, i_end] (i_begin - xs a multiple of W) of row j, whose first vector
     // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
     // three edges (a trivially accepted block): the depth test only, no edge math.
-    template <bool kEdges>
+    // kMasked false: every vector lies inside [x0, x1] as well (no column mask either).
+    template <bool kEdges, bool kMasked = true>
     void row(int j, int i_begin, int i_end, float z_row) const {
-      std::int32_t row_e[3];
-      if constexpr (kEdges)
-        for (int k = 0; k < 3; ++k)
-          row_e[k] = std::int32_t(std::uint32_t(eq[k]) + std::uint32_t(eb[k]) * std::uint32_t(j - y0));
-      const F zr(z_row);
+      // Everything in locals first: the depth and winner stores are int32 stores, which
+      // the compiler must otherwise assume may change this struct's ints and the edge
+      // arrays it points to, and reload them after every store.
+      const std::int32_t a0 = ea[0], a1 = ea[1], a2 = ea[2], x_first = xs;
+      const I l0 = ea_lane[0], l1 = ea_lane[1], l2 = ea_lane[2], lanes = lane, lo = col_lo, hi = col_hi, id = tri;
+      const F dz = zdx, lf = lane_f, zr(z_row);
+      std::int32_t* const drow = depth_bits + j * T;
+      std::uint32_t* const wrow = winner + j * T;
+      std::int32_t r0 = 0, r1 = 0, r2 = 0;
+      if constexpr (kEdges) {
+        const std::uint32_t dj = std::uint32_t(j - y0);
+        r0 = std::int32_t(std::uint32_t(eq[0]) + std::uint32_t(eb[0]) * dj);
+        r1 = std::int32_t(std::uint32_t(eq[1]) + std::uint32_t(eb[1]) * dj);
+        r2 = std::int32_t(std::uint32_t(eq[2]) + std::uint32_t(eb[2]) * dj);
+      }
       for (int i = i_begin; i <= i_end; i += W) {
-        const std::int32_t di = i - xs;
-        const I col = I(i) + lane;
-        auto inside = (col >= col_lo) & (col_hi >= col);
+        const std::int32_t di = i - x_first;
+        const I col = I(i) + lanes;
+        auto inside = (col >= lo) & (hi >= col);
+        if constexpr (!kMasked) inside = decltype(inside)(true);
         if constexpr (kEdges) {
-          const I e0 = I(std::int32_t(std::uint32_t(row_e[0]) + std::uint32_t(ea[0]) * std::uint32_t(di))) + ea_lane[0];
-          const I e1 = I(std::int32_t(std::uint32_t(row_e[1]) + std::uint32_t(ea[1]) * std::uint32_t(di))) + ea_lane[1];
-          const I e2 = I(std::int32_t(std::uint32_t(row_e[2]) + std::uint32_t(ea[2]) * std::uint32_t(di))) + ea_lane[2];
+          const I e0 = I(std::int32_t(std::uint32_t(r0) + std::uint32_t(a0) * std::uint32_t(di))) + l0;
+          const I e1 = I(std::int32_t(std::uint32_t(r1) + std::uint32_t(a1) * std::uint32_t(di))) + l1;
+          const I e2 = I(std::int32_t(std::uint32_t(r2) + std::uint32_t(a2) * std::uint32_t(di))) + l2;
           inside = ((e0 | e1 | e2) >= I(0)) & inside;
           if (!Ops::any(inside)) continue;
         }
-        const F z = Ops::fma(zdx, lane_f + F(float(di)), zr);
+        const F z = Ops::fma(dz, lf + F(float(di)), zr);
         const I zb = Ops::as_int(z);  // 1/z > 0: float order == int order of the bits
-        std::int32_t* dp = depth_bits + j * T + i;
+        std::int32_t* dp = drow + i;
         const I d = Ops::load(dp);
         const auto pass = inside & (zb > d);
         Ops::store(dp, Ops::select(pass, zb, d));
-        std::uint32_t* wp = winner + j * T + i;
-        Ops::store(wp, Ops::select(pass, tri, Ops::load(wp)));
+        std::uint32_t* wp = wrow + i;
+        Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
       }
     }
   };
@@ -249,7 +252,9 @@ struct TileKernelImpl {
         }
         if (reject) continue;
         const int ib = std::max(bx, sp.xs);  // first vector of the block inside the rectangle's vectors
-        if (accept) {
+        if (accept && ib == i0 && (i1 + 1 - ib) % W == 0) {
+          for (int j = j0; j <= j1; ++j) sp.template row<false, false>(j, ib, i1, z_rows[j]);
+        } else if (accept) {
           for (int j = j0; j <= j1; ++j) sp.template row<false>(j, ib, i1, z_rows[j]);
         } else {
           for (int j = j0; j <= j1; ++j) sp.template row<true>(j, ib, i1, z_rows[j]);

@@ -1,0 +1,171 @@
+// The tile stage's two passes run one by one (TilePasses: rasterize into a TileScratch,
+// then shade) give the same tile depth, color and ids, bit for bit, as the renderer's
+// TileKernel (both passes in one call), on the built-in scenes, three modes and every ISA
+// this CPU supports. The triangles come from the geometry stage and one binning of the
+// whole frame (no flush), as bench_stages prepares them.
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "binning/tile_bins.hpp"
+#include "facet/renderer.hpp"
+#include "geometry/batch_lighting.hpp"
+#include "geometry/camera_space.hpp"
+#include "geometry/geometry_stage.hpp"
+#include "support/scene_cache.hpp"
+#include "tile/tile_stage.hpp"
+
+using namespace facet;
+using namespace facet::pipeline;
+
+namespace {
+
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+
+const char* isa_name(Isa isa) { return to_string(isa); }
+
+// Every stored triangle of one frame of `scene`, binned once.
+struct BinnedFrame {
+  std::vector<RasterRecord> raster;
+  std::vector<float> floats;
+  std::vector<std::uint32_t> words;
+  ShadeStore store;
+  TileBins bins;
+  simd::LightSet lights{};
+  int tiles_x = 0, tiles_y = 0;
+  std::uint32_t records = 0;
+
+  BinnedFrame(const Scene& scene, Shading mode, int width, int height, Isa isa) {
+    lights = lights_in_camera_space(scene);
+    const ViewSetup view{width, height, mode, &lights, light_batch(isa)};
+    std::size_t capacity = 1024;
+    for (const Instance& inst : scene.instances) capacity += scene.models[inst.model].triangles.size() + 64;
+    raster.assign(capacity, RasterRecord{});
+    constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2;
+    floats.assign(capacity * kFloatArrays, 0.0f);
+    words.assign(capacity * 2, 0u);
+    float* fp = floats.data();
+    store.ref_x = fp, fp += capacity;
+    store.ref_y = fp, fp += capacity;
+    for (int k = 0; k < ShadeStore::kPlanes; ++k) {
+      store.plane_c[k] = fp, fp += capacity;
+      store.plane_dx[k] = fp, fp += capacity;
+      store.plane_dy[k] = fp, fp += capacity;
+    }
+    store.specular = fp, fp += capacity;
+    store.specular_cut = fp;
+    store.rgba = words.data();
+    store.id = words.data() + capacity;
+    auto cache = std::make_unique<VertexCache>();
+    for (std::size_t ii = 0; ii < scene.instances.size(); ++ii) {
+      const Instance& inst = scene.instances[ii];
+      const Model& model = scene.models[inst.model];
+      const InstanceGeometry g{&model, instance_to_camera(scene.camera, inst), std::uint32_t(ii + 1), inst.specular,
+                               simd::specular_cut(inst.specular)};
+      cache->clear();
+      const std::uint32_t ntri = std::uint32_t(model.triangles.size());
+      for (std::uint32_t begin = 0; begin < ntri;) {
+        TriangleSink sink{raster.data(), store, records, std::uint32_t(capacity) - records, 0};
+        ChunkCounts counts;
+        const std::uint32_t stop = setup_triangles(view, g, begin, std::min(ntri, begin + 4096), *cache, sink, counts);
+        records += sink.count;
+        REQUIRE(stop > begin);
+        begin = stop;
+      }
+    }
+    tiles_x = (width + kTileSize - 1) / kTileSize;
+    tiles_y = (height + kTileSize - 1) / kTileSize;
+    std::size_t entries = 0;
+    for (std::uint32_t i = 0; i < records; ++i) {
+      const RasterRecord& r = raster[i];
+      entries += std::size_t(r.x1 / kTileSize - r.x0 / kTileSize + 1) * std::size_t(r.y1 / kTileSize - r.y0 / kTileSize + 1);
+    }
+    bins.allocate(entries / BinBlock::kEntries + std::size_t(tiles_x * tiles_y) + 1, tiles_x * tiles_y);
+    bins.reset(tiles_x, tiles_y);
+    std::uint32_t unbinned = 0;  // the pool is sized for every entry: none may be left over
+    for (std::uint32_t i = 0; i < records; ++i) unbinned += bins.bin(raster[i], i, 0) != TileBins::kNone;
+    REQUIRE(unbinned == 0);
+  }
+};
+
+// One target of the tile stage: tile depth, color and ids, pre-filled with a pattern.
+struct Target {
+  std::vector<float> depth;
+  std::vector<std::uint32_t> epoch;
+  std::vector<std::uint8_t> color;
+  std::vector<std::uint32_t> ids;
+  TileFrame tf{};
+  std::uint64_t fragments = 0;
+
+  Target(const BinnedFrame& f, const Scene& scene, Shading mode, int width, int height) {
+    const int tiles = f.tiles_x * f.tiles_y;
+    depth.assign(std::size_t(tiles) * kTileSize * kTileSize, -7.0f);
+    epoch.assign(std::size_t(tiles), 0u);
+    color.assign(std::size_t(width) * height * 4, 0x5A);
+    ids.assign(std::size_t(width) * height, 0xDEADBEEFu);
+    tf.raster = f.raster.data();
+    tf.store = f.store;
+    tf.bins = &f.bins;
+    tf.depth = depth.data();
+    tf.tile_epoch = epoch.data();
+    tf.epoch = 1;
+    tf.color = color.data();
+    tf.color_pitch = std::ptrdiff_t(width) * 4;
+    tf.ids = ids.data();
+    tf.ids_pitch = width;
+    tf.width = width;
+    tf.height = height;
+    tf.tiles_x = f.tiles_x;
+    tf.shading = mode;
+    tf.lights = &f.lights;
+    tf.background = std::uint32_t(scene.background.r) | std::uint32_t(scene.background.g) << 8 |
+                    std::uint32_t(scene.background.b) << 16;
+  }
+};
+
+}  // namespace
+
+TEST_CASE("rasterize then shade equals the tile kernel, bit for bit, on every supported ISA") {
+  struct Cell {
+    const char* scene;
+    int divs, width, height;
+  };
+  const Cell cells[] = {{"spheres", 15, 600, 600}, {"spheres", 150, 1000, 700}, {"shading", 15, 640, 480},
+                        {"close-light", 60, 333, 257}};
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+    if (!isa_supported(isa)) continue;
+    const TileKernel kernel = tile_kernel(isa);
+    const TilePasses passes = tile_passes(isa);
+    for (const Cell& c : cells) {
+      const Scene& scene = facet::test::builtin_scene(c.scene, c.divs);
+      for (Shading mode : kModes) {
+        INFO("isa ", isa_name(isa), ", ", c.scene, " divs ", c.divs, " ", c.width, "x", c.height, ", mode ",
+             to_string(mode));
+        const BinnedFrame f(scene, mode, c.width, c.height, isa);
+        REQUIRE(f.records > 0);
+        Target one(f, scene, mode, c.width, c.height), two(f, scene, mode, c.width, c.height);
+        auto scratch = std::make_unique<TileScratch>();
+        for (int tile = 0; tile < f.tiles_x * f.tiles_y; ++tile) {
+          TileCounts a, b;
+          kernel(one.tf, tile, a);
+          passes.rasterize(two.tf, tile, *scratch);
+          passes.shade(two.tf, tile, *scratch, b);
+          one.fragments += a.fragments;
+          two.fragments += b.fragments;
+        }
+        CHECK(one.fragments > 0);  // identical blank frames would prove nothing
+        CHECK(one.fragments == two.fragments);
+        CHECK(std::memcmp(one.depth.data(), two.depth.data(), one.depth.size() * sizeof(float)) == 0);
+        CHECK(one.color == two.color);
+        CHECK(one.ids == two.ids);
+        std::size_t background = 0;
+        for (std::uint32_t id : one.ids) background += id == 0;
+        CHECK(background > 0);  // the clear ran (pattern replaced)
+      }
+    }
+  }
+}
