@@ -7,33 +7,15 @@
 
 #include "facet/reference.hpp"
 #include "facet/scene.hpp"
+#include "support/frame_buffers.hpp"
 
 namespace facet::test {
 
-// A color, depth and id buffer of one size, with the views the renderers take.
-struct Canvas {
-  int width, height;
-  std::vector<std::uint8_t> rgba;
-  std::vector<float> inv_z;
-  std::vector<std::uint32_t> ids;
-
-  Canvas(int w, int h)
-      : width(w), height(h), rgba(std::size_t(w) * h * 4), inv_z(std::size_t(w) * h), ids(std::size_t(w) * h) {}
-
-  ColorView color() { return {rgba.data(), width, height, std::ptrdiff_t(width) * 4}; }
-  DepthView depth() { return {inv_z.data(), width, height, width}; }
-  IdView id_view() { return {ids.data(), width, height, width}; }
-
-  std::array<int, 4> pixel(int x, int y) const {
-    const std::uint8_t* p = &rgba[(std::size_t(y) * width + x) * 4];
-    return {p[0], p[1], p[2], p[3]};
-  }
-  bool covered(int x, int y) const { return rgba[(std::size_t(y) * width + x) * 4 + 3] == 255; }
-  float depth_at(int x, int y) const { return inv_z[std::size_t(y) * width + x]; }
-  std::uint32_t id_at(int x, int y) const { return ids[std::size_t(y) * width + x]; }
-
+// A frame rendered by the reference rasterizer.
+struct Canvas : FrameBuffers {
+  using FrameBuffers::FrameBuffers;
   Status render(const Scene& scene, Shading shading, ReferenceStats* stats = nullptr) {
-    return render_reference(scene, shading, color(), depth(), id_view(), stats);
+    return render_reference(scene, shading, color_view(), depth_view(), id_view(), stats);
   }
 };
 

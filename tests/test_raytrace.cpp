@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "facet/raytrace.hpp"
+#include "support/frame_buffers.hpp"
 
 namespace facet {  // found by argument-dependent lookup, so doctest can print colors
 bool operator==(Color8 a, Color8 b) { return a.r == b.r && a.g == b.g && a.b == b.b; }
@@ -17,23 +18,9 @@ using namespace facet;
 
 namespace {
 
-struct Image {
-  int width, height;
-  std::vector<std::uint8_t> rgba;
-  std::vector<float> inv_z;
-  std::vector<std::uint32_t> ids;
-  // Filled with junk so that the tests see what raytrace() writes.
-  Image(int w, int h)
-      : width(w), height(h), rgba(std::size_t(4 * w * h), 7), inv_z(std::size_t(w * h), -1),
-        ids(std::size_t(w * h), 99) {}
-  ColorView color() { return {rgba.data(), width, height, 4 * width}; }
-  DepthView depth() { return {inv_z.data(), width, height, width}; }
-  IdView id() { return {ids.data(), width, height, width}; }
-  Color8 rgb(int x, int y) const {
-    const std::uint8_t* p = &rgba[std::size_t(4 * (y * width + x))];
-    return {p[0], p[1], p[2]};
-  }
-  int alpha(int x, int y) const { return rgba[std::size_t(4 * (y * width + x) + 3)]; }
+// Buffers filled with junk, so that the tests see what raytrace() writes.
+struct Image : facet::test::FrameBuffers {
+  Image(int w, int h) : FrameBuffers(w, h) { fill(7, -1.0f, 99); }
 };
 
 std::uint32_t add_sphere(Scene& s, Vec3 center, float radius, Color8 color, float specular = kMatte,
@@ -82,21 +69,21 @@ TEST_CASE("a sphere at the image center has the hand-computed color, depth and i
   s.lights = {{LightType::ambient, 0.125f, {}}, {LightType::directional, 0.5f, {0, 0, -1}}};
   Image img(5, 5);
   SUBCASE("matte: I = 0.125 + 0.5 <N, L> = 0.625") {
-    REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+    REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{125, 63, 31});  // 62.5 rounds up, 31.25 down
   }
   SUBCASE("specular: R = V, so the term is the light's whole 0.5; I = 1.125") {
     s.instances[0].specular = 10;
-    REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+    REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{225, 113, 56});  // 112.5 rounds up, 56.25 down
   }
   SUBCASE("a point light at the camera: L = (0, 0, -2), diffuse 0.5; over 255 clamps") {
     s.lights = {{LightType::ambient, 1.0f, {}}, {LightType::point, 0.5f, {0, 0, 0}}};
-    REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+    REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{255, 150, 75});
   }
   CHECK(img.alpha(2, 2) == 255);
-  CHECK(img.inv_z[2 * 5 + 2] == doctest::Approx(0.5));  // z = 2
+  CHECK(img.depth[2 * 5 + 2] == doctest::Approx(0.5));  // z = 2
   CHECK(img.ids[2 * 5 + 2] == 1);
 }
 
@@ -106,11 +93,11 @@ TEST_CASE("a pixel that misses shows the background with alpha 0, depth 0 and id
   add_sphere(s, {0, 0, 3}, 1, {200, 100, 50});
   s.lights = {{LightType::ambient, 1.0f, {}}};
   Image img(5, 5);
-  REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+  REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
   // Corner pixel: direction (-0.4, 0.4, 1), 29.5 degrees off axis; the sphere spans 19.5.
   CHECK(img.rgb(0, 0) == Color8{10, 20, 30});
   CHECK(img.alpha(0, 0) == 0);
-  CHECK(img.inv_z[0] == 0);
+  CHECK(img.depth[0] == 0);
   CHECK(img.ids[0] == 0);
   CHECK(img.rgb(2, 2) == Color8{200, 100, 50});
 }
@@ -126,35 +113,35 @@ TEST_CASE("shadows: a blocker between P and a point light removes that light's t
   const std::uint32_t blocker = add_sphere(s, {1, 0, 4}, 0.3f, {0, 255, 0});  // on P + 0.5 L
   Image img(5, 5);
   RaytraceOptions o;
-  REQUIRE(raytrace(s, o, img.color()).ok());
+  REQUIRE(raytrace(s, o, img.color_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{72, 72, 72});  // 100 * 0.72426
   o.shadows = true;
-  REQUIRE(raytrace(s, o, img.color()).ok());
+  REQUIRE(raytrace(s, o, img.color_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{30, 30, 30});  // 100 * (0.2 + 0.1)
   SUBCASE("a mesh blocks too, whichever side the shadow ray meets") {
     s.instances[blocker].position = {0, 0, 1000};  // out of the way
     const std::uint32_t square = add_wall(s, 0, 0.3f, {0, 255, 0});
     s.instances[square].position = {1, 0, 4};  // faces -z; the shadow ray meets its back
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{30, 30, 30});
   }
   SUBCASE("a sphere beyond the light (t > 1 along L) casts no shadow") {
     s.instances[blocker].position = {3, 0, 2};  // P + 1.5 L
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{72, 72, 72});
   }
   SUBCASE("a directional light is blocked at any distance") {
     s.lights[1].intensity = 0;  // the point light off
     s.instances[blocker].position = {0, 0, 1000};  // behind the wall: not blocking -z light
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{30, 30, 30});
     s.lights[2].vector = {1, 0, -1};  // now toward (1, 0, -1): a sphere at P + 100 L blocks
     s.instances[blocker].position = {100, 0, -95};
     s.instances[blocker].scale = 1;
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{20, 20, 20});
     o.shadows = false;
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{27, 27, 27});  // 100 * (0.2 + 0.1 / sqrt(2))
   }
 }
@@ -169,25 +156,25 @@ TEST_CASE("reflections blend local * (1 - r) + reflected * r, to the given depth
   const std::uint32_t sphere = add_sphere(s, {0, 0, -3}, 1, {0, 0, 200});
   Image img(5, 5);
   RaytraceOptions o;
-  REQUIRE(raytrace(s, o, img.color(), {}, img.id()).ok());
+  REQUIRE(raytrace(s, o, img.color_view(), {}, img.id_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{100, 0, 0});
   o.reflections = true;
   o.reflection_depth = 1;
-  REQUIRE(raytrace(s, o, img.color(), {}, img.id()).ok());
+  REQUIRE(raytrace(s, o, img.color_view(), {}, img.id_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{50, 0, 50});
   CHECK(img.ids[2 * 5 + 2] == 1);  // the id is the primary hit's, the mirror
   o.reflection_depth = 0;
-  REQUIRE(raytrace(s, o, img.color()).ok());
+  REQUIRE(raytrace(s, o, img.color_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{100, 0, 0});
   SUBCASE("a reflective sphere reflects the mirror back: depth 2 sees three bounces") {
     s.instances[sphere].reflective = 0.5f;
     o.reflection_depth = 1;
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{50, 0, 50});
     o.reflection_depth = 2;
     // sphere: 0.5 * (0, 0, 100) + 0.5 * mirror local (100, 0, 0) = (50, 0, 50);
     // mirror: 0.5 * (100, 0, 0) + 0.5 * (50, 0, 50) = (75, 0, 25).
-    REQUIRE(raytrace(s, o, img.color()).ok());
+    REQUIRE(raytrace(s, o, img.color_view()).ok());
     CHECK(img.rgb(2, 2) == Color8{75, 0, 25});
   }
 }
@@ -198,14 +185,14 @@ TEST_CASE("near plane: nothing in front of z = 1 is seen, what is behind it is")
   add_sphere(s, {0, 0, 0.5f}, 0.2f, {255, 0, 0});  // z in [0.3, 0.7]
   add_sphere(s, {0, 0, 5}, 1, {0, 0, 255});
   Image img(5, 5);
-  REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+  REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{0, 0, 255});
   CHECK(img.ids[2 * 5 + 2] == 2);
-  CHECK(img.inv_z[2 * 5 + 2] == doctest::Approx(0.25));
+  CHECK(img.depth[2 * 5 + 2] == doctest::Approx(0.25));
   SUBCASE("a sphere cut by the near plane shows neither its front (clipped) nor its inside") {
     s.instances[0].position = {0, 0, 1};
     s.instances[0].scale = 0.5f;  // z in [0.5, 1.5]: the front cap is clipped away
-    REQUIRE(raytrace(s, {}, img.color(), {}, img.id()).ok());
+    REQUIRE(raytrace(s, {}, img.color_view(), {}, img.id_view()).ok());
     CHECK(img.ids[2 * 5 + 2] == 2);
   }
 }
@@ -226,16 +213,16 @@ TEST_CASE("a triangle mesh is shaded with normals interpolated by barycentric we
   Image img(5, 5);
   // N = 0.75 (0, 0, -1) + 0.25 (4, 0, -1) = (1, 0, -1): 45 degrees from the face normal.
   s.lights = {{LightType::directional, 1.0f, {0, 0, -1}}};
-  REQUIRE(raytrace(s, {}, img.color(), img.depth(), img.id()).ok());
+  REQUIRE(raytrace(s, {}, img.color_view(), img.depth_view(), img.id_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{180, 180, 180});  // 255 cos 45 = 180.3
-  CHECK(img.inv_z[2 * 5 + 2] == doctest::Approx(0.5));
+  CHECK(img.depth[2 * 5 + 2] == doctest::Approx(0.5));
   CHECK(img.ids[2 * 5 + 2] == 1);
   s.lights = {{LightType::directional, 1.0f, {1, 0, -1}}};  // along N: full light
-  REQUIRE(raytrace(s, {}, img.color()).ok());
+  REQUIRE(raytrace(s, {}, img.color_view()).ok());
   CHECK(img.rgb(2, 2) == Color8{255, 255, 255});
   SUBCASE("seen from behind, a triangle is culled like the rasterizer's back faces") {
     std::swap(s.models[0].triangles[0].position[1], s.models[0].triangles[0].position[2]);
-    REQUIRE(raytrace(s, {}, img.color()).ok());
+    REQUIRE(raytrace(s, {}, img.color_view()).ok());
     CHECK(img.alpha(2, 2) == 0);
   }
 }
@@ -245,13 +232,13 @@ TEST_CASE("the camera transform: moving and turning the camera moves the image")
   a.lights = {{LightType::ambient, 0.25f, {}}, {LightType::directional, 0.5f, {0, 1, -1}}};
   add_sphere(a, {0, 0, 3}, 1, {255, 255, 255}, 20);
   Image ia(5, 5), ib(5, 5);
-  REQUIRE(raytrace(a, {}, ia.color()).ok());
+  REQUIRE(raytrace(a, {}, ia.color_view()).ok());
   Scene b = a;  // everything turned 90 degrees about y and moved: the same view
   b.camera.position = {1, 2, 3};
   b.camera.orientation = rotation_y(90);  // camera forward +z becomes world (-1, 0, 0)
   b.instances[0].position = {1 - 3, 2, 3};
   b.lights[1].vector = {1, 1, 0};  // world image of camera-space (0, 1, -1)
-  REQUIRE(raytrace(b, {}, ib.color()).ok());
+  REQUIRE(raytrace(b, {}, ib.color_view()).ok());
   for (int y = 0; y < 5; ++y)
     for (int x = 0; x < 5; ++x) {
       const Color8 ca = ia.rgb(x, y), cb = ib.rgb(x, y);
@@ -268,12 +255,12 @@ TEST_CASE("supersampling averages an n x n grid; thread count does not change th
   Image one(50, 50), many(50, 50), fine(50, 50);
   RaytraceOptions o;
   o.threads = 1;
-  REQUIRE(raytrace(s, o, one.color()).ok());
+  REQUIRE(raytrace(s, o, one.color_view()).ok());
   o.threads = 0;
-  REQUIRE(raytrace(s, o, many.color()).ok());
-  CHECK(one.rgba == many.rgba);
+  REQUIRE(raytrace(s, o, many.color_view()).ok());
+  CHECK(one.color == many.color);
   o.samples_per_axis = 3;
-  REQUIRE(raytrace(s, o, fine.color()).ok());
+  REQUIRE(raytrace(s, o, fine.color_view()).ok());
   // The sphere's apparent radius is 50 tan(asin(1/3)) / 1 = 17.68 pixels, so on row 25
   // its left edge is at x = 7.33: pixel 7's center (7.5) and its sample columns 7.5 and
   // 7.83 hit, the column at 7.17 misses; a third of the samples show the background.
@@ -290,19 +277,19 @@ TEST_CASE("bad views, options or scenes are refused") {
   add_sphere(s, {0, 0, 3}, 1, {255, 0, 0});
   Image img(5, 5);
   CHECK(raytrace(s, {}, ColorView{}).code == StatusCode::invalid_argument);
-  CHECK(raytrace(s, {}, ColorView{img.rgba.data(), 5, 5, 19}).code == StatusCode::invalid_argument);
-  CHECK(raytrace(s, {}, ColorView{img.rgba.data(), 0, 5, 20}).code == StatusCode::invalid_argument);
-  CHECK(raytrace(s, {}, img.color(), DepthView{img.inv_z.data(), 4, 5, 5}).code == StatusCode::invalid_argument);
-  CHECK(raytrace(s, {}, img.color(), {}, IdView{img.ids.data(), 5, 5, 4}).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, {}, ColorView{img.color.data(), 5, 5, 19}).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, {}, ColorView{img.color.data(), 0, 5, 20}).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, {}, img.color_view(), DepthView{img.depth.data(), 4, 5, 5}).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, {}, img.color_view(), {}, IdView{img.ids.data(), 5, 5, 4}).code == StatusCode::invalid_argument);
   RaytraceOptions o;
   o.samples_per_axis = 0;
-  CHECK(raytrace(s, o, img.color()).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, o, img.color_view()).code == StatusCode::invalid_argument);
   o = {};
   o.threads = -1;
-  CHECK(raytrace(s, o, img.color()).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, o, img.color_view()).code == StatusCode::invalid_argument);
   o = {};
   o.reflection_depth = -1;
-  CHECK(raytrace(s, o, img.color()).code == StatusCode::invalid_argument);
+  CHECK(raytrace(s, o, img.color_view()).code == StatusCode::invalid_argument);
   s.instances[0].scale = 0;
-  CHECK(raytrace(s, {}, img.color()).code == StatusCode::invalid_scene);
+  CHECK(raytrace(s, {}, img.color_view()).code == StatusCode::invalid_scene);
 }

@@ -2,6 +2,7 @@
 // bit-exact comparison (memcmp, so 1/z must agree to the last bit, -0 and NaN included).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -17,6 +18,7 @@ struct FrameBuffers {
   std::vector<float> depth;
   std::vector<std::uint32_t> ids;
 
+  FrameBuffers() = default;
   FrameBuffers(int w, int h)
       : width(w), height(h), color(std::size_t(w) * h * 4), depth(std::size_t(w) * h),
         ids(std::size_t(w) * h) {}
@@ -27,6 +29,20 @@ struct FrameBuffers {
 
   // For compare_images: coverage from alpha (0 = background), no id plane.
   ImageView image() const { return {color.data(), width, height, std::ptrdiff_t(width) * 4}; }
+
+  // One pixel: RGBA, whether a triangle covers it (alpha 255), its 1/z and id.
+  std::array<int, 4> pixel(int x, int y) const {
+    const std::uint8_t* p = &color[(std::size_t(y) * width + x) * 4];
+    return {p[0], p[1], p[2], p[3]};
+  }
+  Color8 rgb(int x, int y) const {
+    const std::uint8_t* p = &color[(std::size_t(y) * width + x) * 4];
+    return {p[0], p[1], p[2]};
+  }
+  int alpha(int x, int y) const { return color[(std::size_t(y) * width + x) * 4 + 3]; }
+  bool covered(int x, int y) const { return alpha(x, y) == 255; }
+  float depth_at(int x, int y) const { return depth[std::size_t(y) * width + x]; }
+  std::uint32_t id_at(int x, int y) const { return ids[std::size_t(y) * width + x]; }
 
   void fill(std::uint8_t color_byte, float inv_z, std::uint32_t id) {
     std::memset(color.data(), color_byte, color.size());
