@@ -17,7 +17,8 @@
 // Default: with no --benchmark_filter, a short subset runs (all four stages, Phong,
 //          600x600 and 1920x1080, divs 15 and 150: 16 benchmarks, well under a minute).
 // Full matrix (108 benchmarks: 4 stages x 3 modes x 3 sizes x divs 15/150/700; sphere(700)
-//          takes seconds to build and ~1 GiB of triangle store):
+//          takes seconds to build, and the store holds every input triangle at once,
+//          ~140 bytes each: 0.4 GB at divs 700):
 //          bench_stages --benchmark_filter=all
 // Examples:
 //          bench_stages --benchmark_filter='stage/raster/'
