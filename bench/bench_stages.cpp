@@ -156,7 +156,7 @@ Frame* prepare(const Config& c, std::string& error) {
   }
   f.isa = best_isa();
   f.lights = lights_in_camera_space(f.scene);
-  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, light_batch(f.isa)};
+  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, light_batch(f.isa), triangle_cull(f.isa)};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;

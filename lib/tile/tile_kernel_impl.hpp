@@ -18,6 +18,7 @@
 #pragma once
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <type_traits>
@@ -145,11 +146,20 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
-        const Span sp{ea, eb, eq, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
+        const Span sp{{ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]}, {eq[0], eq[1], eq[2]}, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
                       F(float(r.inv_z_dx)), lane_f, xs, y0, depth_bits, winner};
-        // 1/z at the row's first vector, in double (see RasterRecord).
+        // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
+        // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
+        // how far depends on the inlining context, so with several call sites the plain
+        // expression could round differently per path. Both forms are the ones the single
+        // inlined expression compiled to before (fused twice with -mfma, unfused without).
         auto row_z = [&](int j) {
-          return float(r.inv_z_c + r.inv_z_dy * (double(oy + j - r.y0) + 0.5) + r.inv_z_dx * (double(ox + xs - r.x0) + 0.5));
+          const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
+#if defined(__FMA__)
+          return float(std::fma(r.inv_z_dx, x, std::fma(r.inv_z_dy, y, r.inv_z_c)));
+#else
+          return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
+#endif
         };
         if ((ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0) {
           // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
@@ -165,8 +175,10 @@ struct TileKernelImpl {
   }
 
   // One (triangle, tile) rectangle's stepped edges and the depth/winner targets.
+  // Plain values only (arrays copied, passed by value): no pointer into the caller's
+  // locals, so the compiler can keep the caller's copy in registers.
   struct Span {
-    const std::int32_t *ea, *eb, *eq;
+    std::int32_t ea[3], eb[3], eq[3];
     I ea_lane[3];
     I lane, tri, col_lo, col_hi;
     F zdx, lane_f;
@@ -231,7 +243,7 @@ struct TileKernelImpl {
   static constexpr int kBlockW = W > 8 ? W : 8;
 
   template <class RowZ>
-  static void rasterize_blocks(const Span& sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
+  static void rasterize_blocks(const Span sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
     float z_rows[T];
     for (int j = y0; j <= y1; ++j) z_rows[j] = row_z(j);
     for (int by = y0 & ~(kBlockH - 1); by <= y1; by += kBlockH) {
