@@ -219,6 +219,7 @@ TEST_CASE("bad arguments and bad scenes: exit 2, 'facet: ...' on stderr, no outp
       {"render --renderer slow", "slow"},
       {"render --divs 2", "--divs"},
       {"render --frames 0", "--frames"},
+      {"render --bin-budget 0", "--bin-budget"},
       {"render --no-such-option", "--no-such-option"},
       {"render --scene malformed.json", "malformed.json:"},
       {"raytrace --scene malformed.json", "malformed.json:"},
@@ -279,6 +280,19 @@ TEST_CASE("the default fast renderer: an image, or a clean error and no file") {
     CHECK(run.err.rfind("facet: cannot create the fast renderer: ", 0) == 0);
     CHECK(slurp(dir.path / "keep.png") == "not touched");
   }
+}
+
+TEST_CASE("render --bin-budget: a small budget flushes, the image is the same") {
+  TempDir dir;
+  const Run big = run_facet(dir, "render --size 600x600 --divs 150 --threads 2 --frames 1 --json --out big.png");
+  const Run small =
+      run_facet(dir, "render --size 600x600 --divs 150 --threads 2 --frames 1 --bin-budget 1 --json --out small.png");
+  INFO(big.err, small.err);
+  REQUIRE(big.exit_code == 0);
+  REQUIRE(small.exit_code == 0);
+  CHECK(nlohmann::json::parse(big.out)["flushes"] == 0);
+  CHECK(nlohmann::json::parse(small.out)["flushes"] > 0);
+  CHECK(slurp(dir.path / "big.png") == slurp(dir.path / "small.png"));
 }
 
 TEST_CASE("compare: an image against itself is exact; different images are not") {

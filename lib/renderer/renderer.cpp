@@ -107,6 +107,15 @@ void Renderer::Impl::reset_store() {
   store_blocks_taken.store(0, std::memory_order_relaxed);
 }
 
+std::uint64_t Renderer::Impl::chunks_sure_to_fit() const {
+  // A thread takes a fresh block when its own has no room for a chunk's worst case, so
+  // each cursor's remainder and each untaken block hold whole chunks independently.
+  std::uint64_t n = 0;
+  for (const StoreCursor& c : store_cursors) n += (c.end - c.next) / slice_capacity;
+  const std::uint32_t taken = std::min(store_blocks_taken.load(std::memory_order_relaxed), store_blocks);
+  return n + std::uint64_t(store_blocks - taken) * (store_block / slice_capacity);
+}
+
 std::size_t Renderer::Impl::memory_bytes() const {
   std::size_t n = sizeof(Impl);
   n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
@@ -239,8 +248,17 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     const std::uint64_t owner = std::uint64_t(m.epoch) << 32 | std::uint64_t(ii);
     std::uint32_t tri = 0;
     while (tri < ntri) {
+      // A wave only as large as the store is sure to hold (every chunk at its worst case),
+      // so that no chunk stops early and no finished work is thrown away: when not even
+      // one chunk is sure to fit, flush first.
+      std::uint64_t fit = m.chunks_sure_to_fit();
+      if (fit == 0) {
+        run_tiles(false);
+        m.reset_store();
+        fit = m.chunks_sure_to_fit();
+      }
       const std::uint32_t wanted = (ntri - tri + m.chunk_triangles - 1) / m.chunk_triangles;
-      const std::uint32_t nchunks = std::min(wanted, m.max_chunks);
+      const std::uint32_t nchunks = std::uint32_t(std::min<std::uint64_t>({wanted, m.max_chunks, fit}));
       for (std::uint32_t c = 0; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         ch.begin = tri + c * m.chunk_triangles;
@@ -307,7 +325,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           }
         }
         tri = ch.stop;
-        if (ch.stop < ch.end) {  // out of store: later chunks are redone after a flush
+        if (ch.stop < ch.end) {  // out of store (clipping made more records than planned)
           stopped = true;
           for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
           break;

@@ -68,6 +68,8 @@ struct Renderer::Impl {
 
   Status configure(const RendererSettings& s);
   void reset_store();  // every block free again (after a flush that emptied the store)
+  // How many chunks the store holds for certain, each at its worst case (slice_capacity).
+  std::uint64_t chunks_sure_to_fit() const;
   std::size_t memory_bytes() const;
 };
 

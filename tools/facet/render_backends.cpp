@@ -48,7 +48,8 @@ class ReferenceBackend final : public RenderBackend {
 
 }  // namespace
 
-Status make_backend(const std::string& name, int threads, const std::string& isa, int width, int height,
+Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
+                    int height,
                     std::unique_ptr<RenderBackend>& out) {
   if (name == "reference") {
     out = std::make_unique<ReferenceBackend>();
@@ -61,6 +62,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   settings.max_width = width;
   settings.max_height = height;
   settings.threads = threads;
+  settings.bin_budget_bytes = std::size_t(bin_budget_mib) << 20;
   settings.isa = Isa::automatic;
   for (Isa candidate : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512})
     if (isa == to_string(candidate)) settings.isa = candidate;

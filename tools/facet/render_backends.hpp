@@ -29,7 +29,8 @@ class RenderBackend {
 // `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores)
 // or "reference" (render_reference: single-threaded, holds no memory of its own).
 // Errors: invalid_argument for another name; facet::Renderer::create's statuses.
-Status make_backend(const std::string& name, int threads, const std::string& isa, int width, int height,
+Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
+                    int height,
                     std::unique_ptr<RenderBackend>& out);
 
 }  // namespace facet::cli

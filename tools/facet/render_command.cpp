@@ -20,6 +20,7 @@ struct RenderOptions {
   std::string renderer = "fast";
   int threads = 0;
   std::string isa = "auto";
+  int bin_budget_mib = 64;
   std::string out;
   int frames = 0;
   bool json = false;
@@ -100,7 +101,7 @@ int run_render(const RenderOptions& o) {
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, o.isa, scene.width, scene.height, backend); !s.ok())
+  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, backend); !s.ok())
     return report(s);
 
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
@@ -145,6 +146,12 @@ Command add_render_command(CLI::App& parent) {
       ->type_name("NAME")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
+  app->add_option("--bin-budget", options->bin_budget_mib,
+                  "MiB of the fast renderer's triangle records and bins (RendererSettings::bin_budget_bytes); "
+                  "a frame needing more is flushed in parts")
+      ->type_name("MIB")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 65536).description(""));
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");
