@@ -228,22 +228,25 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
                                     std::uint32_t end, VertexCache& cache) {
   ChunkCorners out;
   if (begin >= end) return out;
-  std::uint32_t lo = UINT32_MAX, hi = 0;
-  bool paired = true;
+  // One accumulator per corner, so the three min/max chains run side by side; "paired"
+  // as an OR of differences rather than a chain of compares.
+  std::uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0}, unpaired = 0;
   const Triangle* tris = g.model->triangles.data();
   for (std::uint32_t t = begin; t < end; ++t) {
+    const Triangle& tri = tris[t];
     for (int k = 0; k < 3; ++k) {
-      lo = std::min(lo, tris[t].position[k]);
-      hi = std::max(hi, tris[t].position[k]);
-      paired &= tris[t].normal[k] == tris[t].position[k];
+      lo[k] = std::min(lo[k], tri.position[k]);
+      hi[k] = std::max(hi[k], tri.position[k]);
+      unpaired |= tri.normal[k] ^ tri.position[k];
     }
   }
-  out.paired = paired;
-  if (hi - lo >= VertexCache::kSlots) return out;
+  out.paired = unpaired == 0;
+  const std::uint32_t lo_all = std::min({lo[0], lo[1], lo[2]}), hi_all = std::max({hi[0], hi[1], hi[2]});
+  if (hi_all - lo_all >= VertexCache::kSlots) return out;
   // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
-  const bool normals = paired && view.shading != Shading::gouraud;
-  for (std::uint32_t base = lo; base <= hi; base += 64)
-    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi - base + 1)), normals, cache);
+  const bool normals = out.paired && view.shading != Shading::gouraud;
+  for (std::uint32_t base = lo_all; base <= hi_all; base += 64)
+    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi_all - base + 1)), normals, cache);
   out.cached = true;
   return out;
 }
