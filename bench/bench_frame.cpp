@@ -15,8 +15,8 @@
 // Time is wall-clock (UseRealTime): the renderer's own oneTBB workers do the work, so the
 // benchmark thread's CPU time would undercount. Counters: triangles/s (triangles of the
 // instances not culled) and shaded pixels/s as rates, the stage split in ms per frame
-// (FrameStats; the public API has no way to run one stage alone, so there is no per-stage
-// benchmark), flushes per frame, and the renderer's memory. The label is the ISA in use.
+// (FrameStats; bench_stages runs each stage alone), flushes per frame, and the renderer's
+// memory. The label is the ISA in use.
 #include <benchmark/benchmark.h>
 
 #include <cstdio>

@@ -13,8 +13,9 @@
 # Defaults: scene spheres, modes flat gouraud phong, sizes 600x600 1920x1080 3840x2160,
 # divs 15 150 700, threads 1 2 (54 cells; divs 700 cells build a 2.9M-triangle scene each
 # run, so the full matrix takes several minutes). Needs only bash and python3.
-# The ISA comparison (SIMD vs scalar) is not here: the CLI has no ISA option; use
-# bench_frame --benchmark_filter='isa=' for it.
+# The ISA comparison (SIMD vs scalar) is not here: run `facet render --isa scalar|sse4.2|
+# avx2|avx512` on a cell, or bench_frame --benchmark_filter='isa='. Each stage alone:
+# bench_stages.
 set -euo pipefail
 
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
