@@ -45,6 +45,7 @@
 #include "geometry/camera_space.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "tile/tile_stage.hpp"
+#include "support/bench_main.hpp"
 
 namespace {
 
@@ -343,16 +344,5 @@ void register_matrix() {
 
 int main(int argc, char** argv) {
   register_matrix();
-  std::vector<char*> args(argv, argv + argc);
-  bool has_filter = false;
-  for (int i = 1; i < argc; ++i)
-    has_filter = has_filter || std::string_view(argv[i]).starts_with("--benchmark_filter");
-  std::string default_filter = std::string("--benchmark_filter=") + kDefaultFilter;
-  if (!has_filter) args.push_back(default_filter.data());
-  int count = static_cast<int>(args.size());
-  benchmark::Initialize(&count, args.data());
-  if (benchmark::ReportUnrecognizedArguments(count, args.data())) return 1;
-  benchmark::RunSpecifiedBenchmarks();
-  benchmark::Shutdown();
-  return 0;
+  return facet::bench::run_benchmarks(argc, argv, kDefaultFilter);
 }
