@@ -71,6 +71,17 @@ struct XsimdOps {
   template <class M, class V>
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
   static F fma(F a, F b, F c) { return xsimd::fma(a, b, c); }
+  // a * b + c rounded once wherever the ISA has FMA. xsimd 8.1 has no AVX-512 fma kernel
+  // (its generic a * b + c is fused or not as GCC's contraction decides per context), so
+  // AVX-512 calls the instruction. The tile stage's attribute planes use this: the form
+  // their pass-2 evaluation compiled to (fused) no matter where they are evaluated.
+  static F fused_fma(F a, F b, F c) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm512_fmadd_ps(a, b, c);
+    else
+#endif
+    return xsimd::fma(a, b, c);
+  }
   static F sqrt(F a) { return xsimd::sqrt(a); }
   // 1/sqrt(a): the hardware estimate (14 bits on AVX-512, 12 otherwise) and one Newton
   // step, ~22 bits or better (xsimd 8.1's rsqrt does not compile for AVX-512).
@@ -135,6 +146,7 @@ struct Lane1Ops {
   static F select(Lane1Bool m, F a, F b) { return m.v ? a : b; }
   static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
   static F fma(F a, F b, F c) { return a.v * b.v + c.v; }
+  static F fused_fma(F a, F b, F c) { return fma(a, b, c); }  // no FMA in the one-lane build
   static F sqrt(F a) { return std::sqrt(a.v); }
   static F rsqrt(F a) { return 1.0f / std::sqrt(a.v); }
   static F min(F a, F b) { return a.v < b.v ? a : b; }

@@ -57,7 +57,7 @@ struct TileKernelImpl {
     }
   }
 
-  // Both passes with the scratch on the stack (16 KiB, no allocation): the renderer's entry.
+  // Both passes with the scratch on the stack (64 KiB, no allocation): the renderer's entry.
   static void run(const TileFrame& f, int tile, TileCounts& counts) {
     TileScratch scratch;
     rasterize(f, tile, scratch);
@@ -77,8 +77,18 @@ struct TileKernelImpl {
   // So: 1024 pixels for up to 4 lanes; whole 64x64 rectangles only for 8 and 16 lanes.
   static constexpr int kBlockMinPixels = W <= 4 ? 1024 : T * T;
 
-  // Pass 1: coverage and depth, triangles in submission order.
+  // Pass 1: coverage and depth, triangles in submission order, and the winners' attribute
+  // planes (as many as the shading mode reads: flat pays nothing).
   static void rasterize(const TileFrame& f, int tile, TileScratch& s) {
+    switch (f.shading) {
+      case Shading::gouraud: return rasterize_planes<1>(f, tile, s);
+      case Shading::phong: return rasterize_planes<3>(f, tile, s);
+      default: return rasterize_planes<0>(f, tile, s);
+    }
+  }
+
+  template <int kPlanes>
+  static void rasterize_planes(const TileFrame& f, int tile, TileScratch& s) {
     const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
     const int w = std::min(T, f.width - ox), h = std::min(T, f.height - oy);
     float* depth = f.depth + std::size_t(tile) * T * T;
@@ -109,6 +119,18 @@ struct TileKernelImpl {
           __builtin_prefetch(p);
           __builtin_prefetch(p + sizeof(RasterRecord) - 1);
           __builtin_prefetch(p + 64);
+          if constexpr (kPlanes > 0) {
+            // The planes' coefficients too (one line per SoA array), read below for every
+            // triangle, covered or occluded.
+            const std::uint32_t tp = block.entry[e + kRecordPrefetch];
+            __builtin_prefetch(f.store.ref_x + tp);
+            __builtin_prefetch(f.store.ref_y + tp);
+            for (int k = 0; k < kPlanes; ++k) {
+              __builtin_prefetch(f.store.plane_c[k] + tp);
+              __builtin_prefetch(f.store.plane_dx[k] + tp);
+              __builtin_prefetch(f.store.plane_dy[k] + tp);
+            }
+          }
         }
         const RasterRecord& r = f.raster[t];
         const int x0 = std::max(r.x0 - ox, 0), x1 = std::min(r.x1 - ox, w - 1);
@@ -146,8 +168,20 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
-        const Span sp{{ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]}, {eq[0], eq[1], eq[2]}, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
-                      F(float(r.inv_z_dx)), lane_f, xs, y0, depth_bits, winner};
+        Span<kPlanes> sp{{ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]}, {eq[0], eq[1], eq[2]}, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
+                         F(float(r.inv_z_dx)), lane_f, xs, y0, depth_bits, winner};
+        if constexpr (kPlanes > 0) {
+          sp.pl.ox = ox;
+          sp.pl.oy = oy;
+          sp.pl.ref_x = f.store.ref_x[t];
+          sp.pl.ref_y = f.store.ref_y[t];
+          for (int k = 0; k < kPlanes; ++k) {
+            sp.pl.pc[k] = f.store.plane_c[k][t];
+            sp.pl.pdx[k] = f.store.plane_dx[k][t];
+            sp.pl.pdy[k] = f.store.plane_dy[k][t];
+            sp.pl.plane[k] = s.plane[k];
+          }
+        }
         // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
         // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
         // how far depends on the inlining context, so with several call sites the plain
@@ -174,9 +208,20 @@ struct TileKernelImpl {
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
   }
 
-  // One (triangle, tile) rectangle's stepped edges and the depth/winner targets.
+  // Attribute planes of one triangle for pass 1 (kPlanes of them; none: no members).
+  template <int kPlanes>
+  struct SpanPlanes {
+    int ox = 0, oy = 0;
+    float ref_x = 0, ref_y = 0;
+    float pc[kPlanes] = {}, pdx[kPlanes] = {}, pdy[kPlanes] = {};
+    float* plane[kPlanes] = {};
+  };
+
+  // One (triangle, tile) rectangle's stepped edges, the depth/winner targets and (kPlanes
+  // > 0) the triangle's attribute planes with their per-pixel targets.
   // Plain values only (arrays copied, passed by value): no pointer into the caller's
   // locals, so the compiler can keep the caller's copy in registers.
+  template <int kPlanes>
   struct Span {
     std::int32_t ea[3], eb[3], eq[3];
     I ea_lane[3];
@@ -185,6 +230,7 @@ struct TileKernelImpl {
     int xs, y0;
     std::int32_t* depth_bits;
     std::uint32_t* winner;
+    SpanPlanes<(kPlanes > 0 ? kPlanes : 1)> pl{};  // unused when kPlanes == 0
 
     // Vectors [i_begin, i_end] (i_begin - xs a multiple of W) of row j, whose first vector
     // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
@@ -201,6 +247,24 @@ struct TileKernelImpl {
       std::int32_t* const drow = depth_bits + j * T;
       std::uint32_t* const wrow = winner + j * T;
       std::int32_t r0 = 0, r1 = 0, r2 = 0;
+      // The planes at the pixel centers, as pass 2 computed them from gathered data before
+      // (bit for bit): X = px + 0.5 - ref_x, Y = py + 0.5 - ref_y in float, then
+      // fma(dy, Y, fma(dx, X, c)). The coefficients are the triangle's: broadcasts.
+      [[maybe_unused]] F Y(0.0f), rx(0.0f), pc[kPlanes > 0 ? kPlanes : 1], pdx[kPlanes > 0 ? kPlanes : 1],
+          pdy[kPlanes > 0 ? kPlanes : 1];
+      [[maybe_unused]] std::int32_t px0 = 0;
+      [[maybe_unused]] float* prow[kPlanes > 0 ? kPlanes : 1] = {};
+      if constexpr (kPlanes > 0) {
+        Y = F(float(pl.oy + j) + 0.5f) - F(pl.ref_y);
+        rx = F(pl.ref_x);
+        px0 = pl.ox;
+        for (int k = 0; k < kPlanes; ++k) {
+          pc[k] = F(pl.pc[k]);
+          pdx[k] = F(pl.pdx[k]);
+          pdy[k] = F(pl.pdy[k]);
+          prow[k] = pl.plane[k] + j * T;
+        }
+      }
       if constexpr (kEdges) {
         const std::uint32_t dj = std::uint32_t(j - y0);
         r0 = std::int32_t(std::uint32_t(eq[0]) + std::uint32_t(eb[0]) * dj);
@@ -227,6 +291,15 @@ struct TileKernelImpl {
         Ops::store(dp, Ops::select(pass, zb, d));
         std::uint32_t* wp = wrow + i;
         Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
+        if constexpr (kPlanes > 0) {
+          const F X = Ops::to_float(I(px0 + i) + lanes) + F(0.5f) - rx;
+          for (int k = 0; k < kPlanes; ++k) {
+            float* pp = prow[k] + i;
+            const F v = Ops::fused_fma(pdy[k], Y, Ops::fused_fma(pdx[k], X, pc[k]));
+            // Selected as bits: the depth test's mask is an int32 lane mask.
+            Ops::store(pp, Ops::as_float(Ops::select(pass, Ops::as_int(v), Ops::as_int(Ops::load(pp)))));
+          }
+        }
       }
     }
   };
@@ -242,8 +315,8 @@ struct TileKernelImpl {
   static constexpr int kBlockH = 8;
   static constexpr int kBlockW = W > 8 ? W : 8;
 
-  template <class RowZ>
-  static void rasterize_blocks(const Span sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
+  template <class SpanT, class RowZ>
+  static void rasterize_blocks(const SpanT sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
     float z_rows[T];
     for (int j = y0; j <= y1; ++j) z_rows[j] = row_z(j);
     for (int by = y0 & ~(kBlockH - 1); by <= y1; by += kBlockH) {
@@ -314,12 +387,9 @@ struct TileKernelImpl {
           rgba = material;
         } else {
           const F px = Ops::to_float(I(ox + i) + lane);
-          const F X = px + F(0.5f) - fetch(s.ref_x);
-          const F Y = F(float(py) + 0.5f) - fetch(s.ref_y);
           const F iz = Ops::load(depth + j * T + i);
-          auto plane = [&](int k) {
-            return Ops::fma(fetch(s.plane_dy[k]), Y, Ops::fma(fetch(s.plane_dx[k]), X, fetch(s.plane_c[k])));
-          };
+          // The winner's planes at the pixel, evaluated by pass 1.
+          auto plane = [&](int k) { return Ops::load(scratch.plane[k] + j * T + i); };
           if (f.shading == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
           } else {

@@ -1,9 +1,11 @@
 // Tile stage: one call per (tile, flush) rasterizes the tile's bin in submission order.
 //   pass 1 (rasterize): per triangle, coverage (32-bit edge steps, 8x8 blocks for large
 //           triangles) and the strict 1/z test against the tile's depth; the winner's
-//           triangle index goes to a tile visibility buffer (TileScratch);
-//   pass 2 (shade): every pixel whose winner changed is shaded exactly once (shade data
-//           gathered by index), packed to RGBA8 and written to the caller's view (resolve).
+//           triangle index goes to a tile visibility buffer (TileScratch), and for Gouraud
+//           and Phong the winner's attribute planes evaluated at the pixel (a small G-buffer);
+//   pass 2 (shade): every pixel whose winner changed is shaded exactly once (the planes'
+//           values loaded, the rest of the shade data gathered by index), packed to RGBA8
+//           and written to the caller's view (resolve).
 // The renderer calls the TileKernel (both passes, scratch on the stack); the passes are
 // also exposed one by one (TilePasses) so benchmarks can time each alone.
 // Kernels are templates over the lane layout, instantiated per ISA in their own files.
@@ -43,9 +45,15 @@ struct TileCounts {
 // Pass 1's output and pass 2's input for one tile: the winning triangle per pixel and the
 // rectangle of pixels whose winner may have changed. Rows [cy0, cy1] of `winner` are valid
 // (kNoWinner where no triangle won); cx1 < 0 means pass 1 changed nothing.
+// `plane[k]` holds the winner's attribute plane k (ShadeStore::plane_*) at the pixel center,
+// written by pass 1 together with `winner` (Gouraud: plane 0 = I/z; Phong: planes 0..2 =
+// n/z; flat: none). Only pixels with a winner are defined: the arrays are never cleared.
+// With small triangles pass 2 would otherwise gather ref_x, ref_y and 3 coefficients per
+// plane per vector (up to 11 gathers); pass 1 evaluates them from broadcasts instead.
 struct TileScratch {
   static constexpr std::uint32_t kNoWinner = 0xffffffffu;
   alignas(64) std::uint32_t winner[kTileSize * kTileSize];
+  alignas(64) float plane[ShadeStore::kPlanes][kTileSize * kTileSize];
   int cx0, cx1, cy0, cy1;
 };
 
