@@ -388,8 +388,12 @@ struct TileKernelImpl {
         } else {
           const F px = Ops::to_float(I(ox + i) + lane);
           const F iz = Ops::load(depth + j * T + i);
-          // The winner's planes at the pixel, evaluated by pass 1.
-          auto plane = [&](int k) { return Ops::load(scratch.plane[k] + j * T + i); };
+          // The winner's planes at the pixel, evaluated by pass 1. Lanes without a winner
+          // hold whatever an earlier tile left there: zero them, so that no arithmetic
+          // runs on stale bits (NaN, denormals).
+          auto plane = [&](int k) {
+            return Ops::as_float(Ops::select(valid, Ops::as_int(Ops::load(scratch.plane[k] + j * T + i)), I(0)));
+          };
           if (f.shading == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
           } else {
