@@ -262,7 +262,7 @@ float corner_light(const ViewSetup& view, const InstanceGeometry& g, const Camer
   const std::uint32_t slot = position & (VertexCache::kSlots - 1);
   if (cache.light_position[slot] == position && cache.light_normal[slot] == normal) return cache.light[slot];
   // Through the batch path with one point, so a corner's light is the same bits whether
-  // it was lit here or up front with its chunk (light_chunk_corners).
+  // it was lit here or up front with its chunk's survivors (light_kept_corners).
   LightBatch one;
   one.count = 1;
   float n[3];

@@ -64,13 +64,13 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   store_capacity = std::uint32_t(records);
   // Chunks of 4096 triangles (fewer when the budget is small).
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
-  slice_capacity = chunk_triangles + 2 * kMaxPiecesPerTriangle;
+  chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
   // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
   max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(pool->threads()), 64);
   // Store blocks of at least one whole chunk, about 4 per thread: a thread's last block
   // is left partly empty when the store runs out, so smaller blocks waste less of it.
-  store_block = std::max(slice_capacity, store_capacity / (4 * std::uint32_t(pool->threads())));
+  store_block = std::max(chunk_records_max, store_capacity / (4 * std::uint32_t(pool->threads())));
   store_blocks = store_capacity / store_block;
   store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
   raster.assign(records, RasterRecord{});
@@ -111,9 +111,9 @@ std::uint64_t Renderer::Impl::chunks_sure_to_fit() const {
   // A thread takes a fresh block when its own has no room for a chunk's worst case, so
   // each cursor's remainder and each untaken block hold whole chunks independently.
   std::uint64_t n = 0;
-  for (const StoreCursor& c : store_cursors) n += (c.end - c.next) / slice_capacity;
+  for (const StoreCursor& c : store_cursors) n += (c.end - c.next) / chunk_records_max;
   const std::uint32_t taken = std::min(store_blocks_taken.load(std::memory_order_relaxed), store_blocks);
-  return n + std::uint64_t(store_blocks - taken) * (store_block / slice_capacity);
+  return n + std::uint64_t(store_blocks - taken) * (store_block / chunk_records_max);
 }
 
 std::size_t Renderer::Impl::memory_bytes() const {
@@ -273,7 +273,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           m.vertex_cache_owner[worker] = owner;
         }
         StoreCursor& cursor = m.store_cursors[worker];
-        if (cursor.end - cursor.next < m.slice_capacity) {
+        if (cursor.end - cursor.next < m.chunk_records_max) {
           // A fresh block holds a whole chunk; without one, the chunk gets what is left.
           const std::uint32_t block = m.store_blocks_taken.fetch_add(1, std::memory_order_relaxed);
           if (block < m.store_blocks) cursor = StoreCursor{block * m.store_block, (block + 1) * m.store_block};
@@ -307,7 +307,8 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           while ((resume = m.bins.bin(m.raster[index], index, resume)) != TileBins::kNone) flush();
       };
       bool dry = false, stopped = false;
-      for (std::uint32_t c = 0; c < nchunks; ++c) {
+      std::uint32_t c = 0;
+      for (; c < nchunks; ++c) {
         GeometryChunk& ch = m.chunks[c];
         stats.triangles_culled += ch.counts.culled;
         stats.triangles_clipped += ch.counts.clipped;
@@ -319,7 +320,6 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           m.bins.stitch(m.local_bins[c]);
           if (!ch.binned) {
             dry = true;
-            for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
             flush();
             bin_serially(ch.sink.first + ch.bin_stop.records, sink_end, ch.bin_stop.resume);
           }
@@ -327,10 +327,13 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
         tri = ch.stop;
         if (ch.stop < ch.end) {  // out of store (clipping made more records than planned)
           stopped = true;
-          for (std::uint32_t later = c + 1; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
+          ++c;
           break;
         }
       }
+      // Local bins not spliced (after a dry pool: binned serially instead; after a stop:
+      // dropped with their chunks) are emptied, unlinked, for the next wave.
+      for (std::uint32_t later = dry ? 0 : c; later < nchunks; ++later) TileBins::discard(m.local_bins[later]);
       if (stopped) {
         flush();
         m.reset_store();

@@ -38,7 +38,9 @@ struct Renderer::Impl {
 
   // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`.
   std::uint32_t store_capacity = 0;
-  std::uint32_t chunk_triangles = 0, slice_capacity = 0, max_chunks = 0;
+  // A chunk: up to chunk_triangles triangles, writing at most chunk_records_max records
+  // (every triangle visible and unclipped, plus room for one clipped into pieces).
+  std::uint32_t chunk_triangles = 0, chunk_records_max = 0, max_chunks = 0;
   // The store is handed out in blocks of store_block records, one block at a time per
   // thread (store_cursors), so chunks of mostly culled triangles leave no gaps.
   std::uint32_t store_block = 0, store_blocks = 0;
@@ -68,7 +70,7 @@ struct Renderer::Impl {
 
   Status configure(const RendererSettings& s);
   void reset_store();  // every block free again (after a flush that emptied the store)
-  // How many chunks the store holds for certain, each at its worst case (slice_capacity).
+  // How many chunks the store holds for certain, each at its worst case (chunk_records_max).
   std::uint64_t chunks_sure_to_fit() const;
   std::size_t memory_bytes() const;
 };
