@@ -5,6 +5,7 @@
 // bounding boxes one subpixel off a pixel center, the view's edges, corners not projected.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <random>
 #include <string>
@@ -227,6 +228,20 @@ TEST_CASE("triangle cull: every ISA build keeps exactly what snapped_visible kee
       c.finish();
       CHECK(c.checked > 0);
     }
+    SUBCASE("small boxes: corners on and next to pixel centers, extents around the 1024 limit") {
+      c.what = "small boxes";
+      // Corners at pixel centers +-1 subpixel put edges through centers (the top-left
+      // rule decides them); offsets up to +-1100 straddle kSmallBoxExtent.
+      std::uniform_int_distribution<std::int32_t> px(-2, w + 1), py(-2, h + 1), cells(-4, 4), off(-1100, 1100);
+      for (int i = 0; i < 6000; ++i) {
+        const std::int32_t x = 256 * px(c.rng) + 128 + tiny(c.rng), y = 256 * py(c.rng) + 128 + tiny(c.rng);
+        c.add_both(x, y, x + 256 * cells(c.rng) + tiny(c.rng), y + 256 * cells(c.rng) + tiny(c.rng),
+                   x + 256 * cells(c.rng) + tiny(c.rng), y + 256 * cells(c.rng) + tiny(c.rng));
+        c.add_both(x, y, x + off(c.rng), y + off(c.rng), x + off(c.rng), y + off(c.rng));
+      }
+      c.finish();
+      CHECK(c.checked > 0);
+    }
     SUBCASE("corners not projected go to the clipping path") {
       c.what = "not projected";
       constexpr std::int32_t np = CameraVertex::kNotProjected;
@@ -250,4 +265,69 @@ TEST_CASE("triangle cull: the dispatcher returns the build of each ISA") {
   CHECK((triangle_cull(Isa::sse4_2) == triangle_cull_sse4_2()));
   CHECK((triangle_cull(Isa::avx2) == triangle_cull_avx2()));
   CHECK((triangle_cull(Isa::avx512) == triangle_cull_avx512()));
+}
+
+// Independent of covers_a_center's form: store_triangle's edges (E = a x + b y + c, the
+// tile stage's test) evaluated at every pixel center of the box.
+bool covers_by_store_edges(const SnappedTriangle& t) {
+  static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
+  for (int py = t.y0; py <= t.y1; ++py)
+    for (int px = t.x0; px <= t.x1; ++px) {
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {
+        const int i = kFrom[k], j = kTo[k];
+        const std::int64_t a = t.Y[i] - t.Y[j], b = t.X[j] - t.X[i];
+        std::int64_t c = t.X[i] * t.Y[j] - t.Y[i] * t.X[j];
+        if (!(a > 0 || (a == 0 && b > 0))) c -= 1;
+        inside = inside && a * (256 * px + 128) + b * (256 * py + 128) + c >= 0;
+      }
+      if (inside) return true;
+    }
+  return false;
+}
+
+TEST_CASE("snapped_visible drops small triangles that cover no pixel center, and only those") {
+  // Small triangles in a 40x40 view, corners on the center grid +-1 subpixel and at random.
+  std::mt19937 rng(99);
+  std::uniform_int_distribution<std::int32_t> px(0, 39), cells(-3, 3), tiny(-1, 1), off(-1000, 1000);
+  int dropped = 0, kept_small = 0, kept_covering = 0;
+  for (int i = 0; i < 200000; ++i) {
+    SnappedTriangle t;
+    const std::int64_t x = 256 * px(rng) + 128 + tiny(rng), y = 256 * px(rng) + 128 + tiny(rng);
+    const bool grid = i % 2 == 0;
+    t.X[0] = x;
+    t.Y[0] = y;
+    for (int k = 1; k < 3; ++k) {
+      t.X[k] = x + (grid ? 256 * cells(rng) + tiny(rng) : off(rng));
+      t.Y[k] = y + (grid ? 256 * cells(rng) + tiny(rng) : off(rng));
+    }
+    SnappedTriangle box = t;  // the facing and box tests alone: the pre-existing rule
+    const std::int64_t area = (t.X[1] - t.X[0]) * (t.Y[2] - t.Y[0]) - (t.X[2] - t.X[0]) * (t.Y[1] - t.Y[0]);
+    if (area <= 0) continue;
+    box.x0 = int(std::max<std::int64_t>(0, (std::min({t.X[0], t.X[1], t.X[2]}) + 127) >> 8));
+    box.x1 = int(std::min<std::int64_t>(39, (std::max({t.X[0], t.X[1], t.X[2]}) - 128) >> 8));
+    box.y0 = int(std::max<std::int64_t>(0, (std::min({t.Y[0], t.Y[1], t.Y[2]}) + 127) >> 8));
+    box.y1 = int(std::min<std::int64_t>(39, (std::max({t.Y[0], t.Y[1], t.Y[2]}) - 128) >> 8));
+    if (box.x0 > box.x1 || box.y0 > box.y1) continue;
+    const bool covers = covers_by_store_edges(box);
+    const bool visible = snapped_visible(t, 40, 40);
+    INFO("triangle (", t.X[0], ",", t.Y[0], ") (", t.X[1], ",", t.Y[1], ") (", t.X[2], ",", t.Y[2], ")");
+    if (!visible) {
+      REQUIRE_FALSE(covers);  // never a pixel lost
+      ++dropped;
+    } else {
+      CHECK((t.x0 == box.x0 && t.x1 == box.x1 && t.y0 == box.y0 && t.y1 == box.y1));
+      const bool small = box.x1 - box.x0 < kSmallBoxCenters && box.y1 - box.y0 < kSmallBoxCenters &&
+                         std::max({t.X[0], t.X[1], t.X[2]}) - std::min({t.X[0], t.X[1], t.X[2]}) < kSmallBoxExtent &&
+                         std::max({t.Y[0], t.Y[1], t.Y[2]}) - std::min({t.Y[0], t.Y[1], t.Y[2]}) < kSmallBoxExtent;
+      if (small) {
+        REQUIRE(covers);  // a small box that is kept covers a center
+        ++kept_small;
+      }
+      kept_covering += covers;
+    }
+  }
+  MESSAGE("dropped ", dropped, ", kept small ", kept_small, ", kept covering ", kept_covering);
+  CHECK(dropped > 1000);
+  CHECK(kept_small > 1000);
 }

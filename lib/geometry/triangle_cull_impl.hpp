@@ -11,6 +11,8 @@
 //     M or L nonzero): exact, no rounding anywhere.
 //   - pixel centers: the same ceil/floor of (min - 128) / 256 and (max - 128) / 256 as
 //     snapped_visible, clamped to the view, all within int32.
+//   - small boxes: the same centers tested against the edges (covers_a_center), exact in
+//     int32 because small boxes bound every term.
 #pragma once
 
 #include <algorithm>
@@ -81,6 +83,37 @@ struct TriangleCullImpl {
     return (hi > I(0)) | ((hi == I(0)) & ((mid | lo) != I(0)));
   }
 
+  // covers_a_center (triangle_emit.hpp) over the box's first kSmallBoxCenters^2 pixel
+  // centers. In lanes that are small boxes every term is below 2^21 in magnitude (|a|, |b|
+  // and each center's offset from a corner are below kSmallBoxExtent = 2^10), so int32 is
+  // exact; other lanes compute wrapped garbage that the caller discards.
+  static M covers_a_center(const I X[3], const I Y[3], I px0, I py0, I px1, I py1) {
+    static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
+    const I half(kSubpixelScale / 2);
+    const I x0 = (px0 << kSubpixelBits) + half, y0 = (py0 << kSubpixelBits) + half;
+    I e0[3], step_x[3], step_y[3];
+    for (int k = 0; k < 3; ++k) {
+      const int i = kFrom[k], j = kTo[k];
+      const I a = Y[i] - Y[j], b = X[j] - X[i];
+      const I bias = xsimd::select((a > I(0)) | ((a == I(0)) & (b > I(0))), I(0), I(1));
+      e0[k] = a * (x0 - X[i]) + b * (y0 - Y[i]) - bias;
+      step_x[k] = a << kSubpixelBits;
+      step_y[k] = b << kSubpixelBits;
+    }
+    const I last_dx = px1 - px0, last_dy = py1 - py0;
+    M any(false);
+    for (int dy = 0; dy < kSmallBoxCenters; ++dy) {
+      I e[3] = {e0[0], e0[1], e0[2]};
+      const M row = I(dy) <= last_dy;
+      for (int dx = 0; dx < kSmallBoxCenters; ++dx) {
+        any = any | (row & (I(dx) <= last_dx) & ((e[0] | e[1] | e[2]) >= I(0)));
+        for (int k = 0; k < 3; ++k) e[k] = e[k] + step_x[k];
+      }
+      for (int k = 0; k < 3; ++k) e0[k] = e0[k] + step_y[k];
+    }
+    return any;
+  }
+
   // Corner coordinates of up to kStage triangles in structure-of-arrays form, filled by
   // plain loads: on the CPUs measured, gathering them lane by lane (vpgatherdd) cost
   // more than the whole cull of a triangle without them.
@@ -124,7 +157,12 @@ struct TriangleCullImpl {
         const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
         const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
         const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
-        const M covers = (px0 <= px1) & (py0 <= py1);
+        M covers = (px0 <= px1) & (py0 <= py1);
+        const M small = ((px1 - px0) < I(kSmallBoxCenters)) & ((py1 - py0) < I(kSmallBoxCenters)) &
+                        ((max_x - min_x) < I(std::int32_t(kSmallBoxExtent))) &
+                        ((max_y - min_y) < I(std::int32_t(kSmallBoxExtent)));
+        if (xsimd::any(small & covers & front & ~unprojected))
+          covers = covers & (~small | covers_a_center(X, Y, px0, py0, px1, py1));
         kept += compact(keep + kept, index, valid & (unprojected | (front & covers)));
       }
     }

@@ -72,8 +72,49 @@ struct SnappedTriangle {
 // floor(a / 256) for any sign (arithmetic shift).
 inline std::int64_t floor_div256_(std::int64_t a) { return a >> kSubpixelBits; }
 
+// Small triangles (on sphere(700), a third to a half of those left after the facing and
+// box tests) often lie between pixel centers although their box holds some: they would
+// cost a plane set-up, a record, bin entries and a tile-stage pass for no pixel. So when
+// the box holds at most kSmallBoxCenters x kSmallBoxCenters pixel centers and the
+// corners span less than kSmallBoxExtent subpixels, each of those centers is tested
+// against the three edges here, with exactly the tile stage's integer test, and a
+// triangle covering none is dropped: no pixel changes. The extent bound keeps every
+// value of that test below 2^22, so the SIMD cull makes the same decision in int32
+// lanes (see triangle_cull_impl.hpp).
+constexpr int kSmallBoxCenters = 3;
+constexpr std::int64_t kSmallBoxExtent = 1024;
+
+// `span_x`, `span_y`: the box's last minus first pixel center; extents: max - min corner.
+inline bool is_small_box(std::int64_t span_x, std::int64_t span_y, std::int64_t extent_x, std::int64_t extent_y) {
+  return span_x < kSmallBoxCenters && span_y < kSmallBoxCenters && extent_x < kSmallBoxExtent &&
+         extent_y < kSmallBoxExtent;
+}
+
+// Whether a pixel center of [px0, px1] x [py0, py1] passes all three edge tests, with
+// store_triangle's edges in the equivalent form E_k = a (x - Xi) + b (y - Yi) - bias
+// (a Xi + b Yi + c = 0, so this is a x + b y + c; bias 1 off top-left edges).
+inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1, int py1) {
+  static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
+  for (int py = py0; py <= py1; ++py) {
+    for (int px = px0; px <= px1; ++px) {
+      const std::int64_t x = std::int64_t(px) * kSubpixelScale + kSubpixelScale / 2;
+      const std::int64_t y = std::int64_t(py) * kSubpixelScale + kSubpixelScale / 2;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {
+        const int i = kFrom[k], j = kTo[k];
+        const std::int64_t a = t.Y[i] - t.Y[j], b = t.X[j] - t.X[i];
+        const std::int64_t bias = (a > 0 || (a == 0 && b > 0)) ? 0 : 1;
+        inside = inside && a * (x - t.X[i]) + b * (y - t.Y[i]) - bias >= 0;
+      }
+      if (inside) return true;
+    }
+  }
+  return false;
+}
+
 // True when the snapped triangle has positive area and a pixel center inside the view
-// (then x0..y1 are set). Cheap: integers only, no plane set-up.
+// that it may cover (then x0..y1 are set): small triangles must cover one (see above).
+// Cheap: integers only, no plane set-up.
 inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
   const std::int64_t* X = t.X;
   const std::int64_t* Y = t.Y;
@@ -88,6 +129,8 @@ inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
   const std::int64_t py0 = std::max<std::int64_t>(0, floor_div256_(min_y - 128 + 255));
   const std::int64_t py1 = std::min<std::int64_t>(height - 1, floor_div256_(max_y - 128));
   if (px0 > px1 || py0 > py1) return false;  // no pixel center in the view
+  if (is_small_box(px1 - px0, py1 - py0, max_x - min_x, max_y - min_y) && !covers_a_center(t, int(px0), int(py0), int(px1), int(py1)))
+    return false;
   t.x0 = int(px0);
   t.x1 = int(px1);
   t.y0 = int(py0);
