@@ -436,8 +436,8 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
       snapped.X[k] = v[k]->X;
       snapped.Y[k] = v[k]->Y;
     }
-    // True (the cull kept it); sets the pixel box.
-    if (!snapped_visible(snapped, view.width, view.height)) return;
+    // The cull kept it (snapped_visible is true): only the pixel box is left to set.
+    set_pixel_box(snapped, view.width, view.height);
     ScreenVertex sv[3];
     for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
     // Corner normals: from the slots when paired (project_block transformed them).
