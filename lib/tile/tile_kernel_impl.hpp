@@ -168,8 +168,26 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
-        Span<kPlanes> sp{{ea[0], ea[1], ea[2]}, {eb[0], eb[1], eb[2]}, {eq[0], eq[1], eq[2]}, {I(ea[0]) * lane, I(ea[1]) * lane, I(ea[2]) * lane}, lane, I(std::int32_t(t)), I(x0), I(x1),
-                         F(float(r.inv_z_dx)), lane_f, xs, y0, depth_bits, winner};
+        // Assigned member by member, never brace-initialized: the braced aggregate form
+        // value-initializes the whole struct first (GCC 12: a `rep stos` over its ~700
+        // bytes with 16 lanes), which was a fifth of pass 1 on spheres divs 700.
+        Span<kPlanes> sp;
+        for (int k = 0; k < 3; ++k) {
+          sp.ea[k] = ea[k];
+          sp.eb[k] = eb[k];
+          sp.eq[k] = eq[k];
+          sp.ea_lane[k] = I(ea[k]) * lane;
+        }
+        sp.lane = lane;
+        sp.tri = I(std::int32_t(t));
+        sp.col_lo = I(x0);
+        sp.col_hi = I(x1);
+        sp.zdx = F(float(r.inv_z_dx));
+        sp.lane_f = lane_f;
+        sp.xs = xs;
+        sp.y0 = y0;
+        sp.depth_bits = depth_bits;
+        sp.winner = winner;
         if constexpr (kPlanes > 0) {
           sp.pl.ox = ox;
           sp.pl.oy = oy;
@@ -209,13 +227,15 @@ struct TileKernelImpl {
   }
 
   // Attribute planes of one triangle for pass 1 (kPlanes of them; none: no members).
+  // No default member initializers: every member is assigned before use (see the caller).
   template <int kPlanes>
   struct SpanPlanes {
-    int ox = 0, oy = 0;
-    float ref_x = 0, ref_y = 0;
-    float pc[kPlanes] = {}, pdx[kPlanes] = {}, pdy[kPlanes] = {};
-    float* plane[kPlanes] = {};
+    int ox, oy;
+    float ref_x, ref_y;
+    float pc[kPlanes], pdx[kPlanes], pdy[kPlanes];
+    float* plane[kPlanes];
   };
+  struct NoPlanes {};
 
   // One (triangle, tile) rectangle's stepped edges, the depth/winner targets and (kPlanes
   // > 0) the triangle's attribute planes with their per-pixel targets.
@@ -230,7 +250,7 @@ struct TileKernelImpl {
     int xs, y0;
     std::int32_t* depth_bits;
     std::uint32_t* winner;
-    SpanPlanes<(kPlanes > 0 ? kPlanes : 1)> pl{};  // unused when kPlanes == 0
+    [[no_unique_address]] std::conditional_t<(kPlanes > 0), SpanPlanes<(kPlanes > 0 ? kPlanes : 1)>, NoPlanes> pl;
 
     // Vectors [i_begin, i_end] (i_begin - xs a multiple of W) of row j, whose first vector
     // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
