@@ -168,6 +168,29 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
+        // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
+        // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
+        // how far depends on the inlining context, so with several call sites the plain
+        // expression could round differently per path. Both forms are the ones the single
+        // inlined expression compiled to before (fused twice with -mfma, unfused without).
+        auto row_z = [&](int j) {
+          const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
+#if defined(__FMA__)
+          return float(std::fma(r.inv_z_dx, x, std::fma(r.inv_z_dy, y, r.inv_z_c)));
+#else
+          return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
+#endif
+        };
+        const bool all_accepted = (ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0;
+        // Rectangles inside one vector with a stepped edge take the short path. Not the
+        // accepted ones (rare there, and in the flat AVX-512 build their first vector's 1/z is the
+        // unfused product + row term: GCC hoists the loop-invariant product out of the
+        // row<false> loop, so it does not contract it; the short path's is fused, as in row<true>).
+        if (x1 < xs + W && !all_accepted) {
+          rasterize_one_vector<kPlanes>(f, s, t, ea, eb, eq, ox, oy, xs, x0, x1, y0, y1, lane, lane_f, float(r.inv_z_dx),
+                                        row_z, depth_bits, winner);
+          continue;
+        }
         // Assigned member by member, never brace-initialized: the braced aggregate form
         // value-initializes the whole struct first (GCC 12: a `rep stos` over its ~700
         // bytes with 16 lanes), which was a fifth of pass 1 on spheres divs 700.
@@ -200,20 +223,7 @@ struct TileKernelImpl {
             sp.pl.plane[k] = s.plane[k];
           }
         }
-        // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
-        // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
-        // how far depends on the inlining context, so with several call sites the plain
-        // expression could round differently per path. Both forms are the ones the single
-        // inlined expression compiled to before (fused twice with -mfma, unfused without).
-        auto row_z = [&](int j) {
-          const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
-#if defined(__FMA__)
-          return float(std::fma(r.inv_z_dx, x, std::fma(r.inv_z_dy, y, r.inv_z_c)));
-#else
-          return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
-#endif
-        };
-        if ((ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0) {
+        if (all_accepted) {
           // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
           for (int j = y0; j <= y1; ++j) sp.template row<false>(j, xs, x1, row_z(j));
         } else if ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
@@ -224,6 +234,60 @@ struct TileKernelImpl {
       }
     }
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
+  }
+
+  // A rectangle inside one vector (x0..x1 within [xs, xs + W)): most records of a finely
+  // tessellated mesh (spheres divs 700: 1-4 pixels). The same arithmetic as Span::row at
+  // its first vector (di = 0), without building a Span, and with what does not change down
+  // the column set up once: the column mask, the edge values stepped by b per row (the
+  // same wrapping int32 sums as q + b dj + a lane), the planes' fma(dx, X, c) (X is the
+  // same in every row).
+  template <int kPlanes, class RowZ>
+  static void rasterize_one_vector(const TileFrame& f, TileScratch& s, std::uint32_t t, const std::int32_t (&ea)[3],
+                                   const std::int32_t (&eb)[3], const std::int32_t (&eq)[3], int ox, int oy, int xs,
+                                   int x0, int x1, int y0, int y1, I lane, F lane_f, float inv_z_dx, const RowZ& row_z,
+                                   std::int32_t* depth_bits, std::uint32_t* winner) {
+    const I col = I(xs) + lane;
+    const auto cols = (col >= I(x0)) & (I(x1) >= col);
+    I e0 = I(eq[0]) + I(ea[0]) * lane, e1 = I(eq[1]) + I(ea[1]) * lane, e2 = I(eq[2]) + I(ea[2]) * lane;
+    const I b0(eb[0]), b1(eb[1]), b2(eb[2]), id = I(std::int32_t(t));
+    const F dz(inv_z_dx), zx = lane_f + F(0.0f);
+    constexpr int P = kPlanes > 0 ? kPlanes : 1;
+    [[maybe_unused]] F ry(0.0f), pdy[P], pcx[P];
+    [[maybe_unused]] float* pcol[P] = {};
+    if constexpr (kPlanes > 0) {
+      const F X = Ops::to_float(I(ox + xs) + lane) + F(0.5f) - F(f.store.ref_x[t]);
+      ry = F(f.store.ref_y[t]);
+      for (int k = 0; k < kPlanes; ++k) {
+        pdy[k] = F(f.store.plane_dy[k][t]);
+        pcx[k] = Ops::fused_fma(F(f.store.plane_dx[k][t]), X, F(f.store.plane_c[k][t]));
+        pcol[k] = s.plane[k] + xs;
+      }
+    }
+    std::int32_t* dp = depth_bits + y0 * T + xs;
+    std::uint32_t* wp = winner + y0 * T + xs;
+    for (int j = y0; j <= y1; ++j, dp += T, wp += T) {
+      const auto inside = ((e0 | e1 | e2) >= I(0)) & cols;
+      e0 = e0 + b0, e1 = e1 + b1, e2 = e2 + b2;
+      if (!Ops::any(inside)) continue;
+      // Fused explicitly: with AVX-512, Ops::fma is a * b + c, contracted or not as GCC
+      // decides, and here the product is loop-invariant (hoisted: not contracted). The
+      // per-pixel path's row<true> computes it fused (pass-1 dump identical old vs new).
+      const F z = Ops::fused_fma(dz, zx, F(row_z(j)));
+      const I zb = Ops::as_int(z);
+      const I d = Ops::load(dp);
+      const auto pass = inside & (zb > d);
+      Ops::store(dp, Ops::select(pass, zb, d));
+      Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
+      if constexpr (kPlanes > 0) {
+        const F Y = F(float(oy + j) + 0.5f) - ry;
+        for (int k = 0; k < kPlanes; ++k) {
+          float* pp = pcol[k] + j * T;
+          const F v = Ops::fused_fma(pdy[k], Y, pcx[k]);
+          Ops::store(pp, Ops::as_float(Ops::select(pass, Ops::as_int(v), Ops::as_int(Ops::load(pp)))));
+        }
+      }
+    }
   }
 
   // Attribute planes of one triangle for pass 1 (kPlanes of them; none: no members).
