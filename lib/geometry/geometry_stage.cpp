@@ -5,6 +5,8 @@
 #include <cstring>
 #include <type_traits>
 
+#include <xsimd/xsimd.hpp>
+
 #include "tile/illumination.hpp"
 #include "tile/simd_traits.hpp"
 
@@ -112,7 +114,7 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
   constexpr int kBlock = 64;
   const InstanceTransform& xf = g.transform;
   const Vec3* pos = g.model->positions.data() + lo;
-  alignas(16) float x[kBlock], y[kBlock], z[kBlock], c0[kBlock], c1[kBlock], c2[kBlock], iz[kBlock], sx[kBlock],
+  alignas(64) float x[kBlock], y[kBlock], z[kBlock], c0[kBlock], c1[kBlock], c2[kBlock], iz[kBlock], sx[kBlock],
       sy[kBlock];
   for (int i = 0; i < n; ++i) {
     x[i] = pos[i].x;
@@ -133,16 +135,27 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
   // Snapping without branches, the same integers as round_to_int(double(sx) * 256): v =
   // 256 sx is exact in float, and inside the guard band |v| <= 256 * 16383 < 2^22, where
   // |v| + 0.5 is exact as well, so truncating it is floor(|v| + 0.5): round half away
-  // from zero. Outside, 0 is converted instead (no out-of-range conversion).
-  const float limit = float(kGuardLimitPixels);
-  alignas(16) std::int32_t X[kBlock], Y[kBlock];
-  for (int i = 0; i < n; ++i) {
-    const bool inside = c2[i] >= 1.0f && sx[i] >= -limit && sx[i] <= limit && sy[i] >= -limit && sy[i] <= limit;
-    const float vx = sx[i] * float(kSubpixelScale), vy = sy[i] * float(kSubpixelScale);
-    const auto rx = std::int32_t((inside ? std::fabs(vx) : 0.0f) + 0.5f);
-    const auto ry = std::int32_t((inside ? std::fabs(vy) : 0.0f) + 0.5f);
-    X[i] = inside ? (vx >= 0.0f ? rx : -rx) : CameraVertex::kNotProjected;
-    Y[i] = inside ? (vy >= 0.0f ? ry : -ry) : CameraVertex::kNotProjected;
+  // from zero. Outside, v is clamped first (NaN to the low end), so every conversion is
+  // in range, and the result is replaced by kNotProjected. In explicit baseline vectors:
+  // GCC does not vectorize this loop written per element (it keeps control flow).
+  using FB = xsimd::batch<float, xsimd::default_arch>;
+  using IB = xsimd::batch<std::int32_t, xsimd::default_arch>;
+  constexpr int kLanes = int(FB::size);
+  static_assert(kBlock % kLanes == 0);
+  const float limit = float(kGuardLimitPixels), big = limit * float(kSubpixelScale);
+  alignas(64) std::int32_t X[kBlock], Y[kBlock];
+  for (int i = n; i % kLanes != 0; ++i) c2[i] = sx[i] = sy[i] = 0.0f;  // the last vector's tail
+  auto snap = [&](FB s) {
+    const FB v = xsimd::min(FB(big), xsimd::max(FB(-big), s * FB(float(kSubpixelScale))));  // NaN -> -big
+    const IB r = xsimd::to_int(xsimd::abs(v) + FB(0.5f));  // truncates
+    return xsimd::select(xsimd::bool_cast(v < FB(0.0f)), -r, r);
+  };
+  for (int i = 0; i < n; i += kLanes) {
+    const FB z = FB::load_aligned(c2 + i), x_s = FB::load_aligned(sx + i), y_s = FB::load_aligned(sy + i);
+    const auto inside = xsimd::bool_cast((z >= FB(1.0f)) & (x_s >= FB(-limit)) & (x_s <= FB(limit)) &
+                                         (y_s >= FB(-limit)) & (y_s <= FB(limit)));
+    xsimd::select(inside, snap(x_s), IB(CameraVertex::kNotProjected)).store_aligned(X + i);
+    xsimd::select(inside, snap(y_s), IB(CameraVertex::kNotProjected)).store_aligned(Y + i);
   }
   // sx, sy, iz are meaningless where X == kNotProjected (nothing reads them there).
   for (int i = 0; i < n; ++i) {
