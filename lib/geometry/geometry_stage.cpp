@@ -472,7 +472,11 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
         flat.n[r][flat.count] = n3[0][r] + n3[1][r] + n3[2][r];
       }
     } else if constexpr (kMode == Shading::gouraud) {
-      for (int k = 0; k < 3; ++k) sv[k].attr[0] = corner_light(view, g, *v[k], tri.position[k], tri.normal[k], cache);
+      // Paired: light_kept_corners lit every corner of this block's survivors, each in its
+      // own slot (the chunk's positions span fewer than kSlots), so the light is there.
+      for (int k = 0; k < 3; ++k)
+        sv[k].attr[0] = paired ? cache.light[tri.position[k] & kMask]
+                               : corner_light(view, g, *v[k], tri.position[k], tri.normal[k], cache);
     } else {
       for (int k = 0; k < 3; ++k) corner_normal(k, sv[k].attr);
     }

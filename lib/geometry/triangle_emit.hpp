@@ -115,7 +115,7 @@ inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1,
 // Sets the triangle's pixel box (x0..y1): pixel px has its center at subpixel
 // 256 px + 128, so the centers between the corners are ceil((min - 128) / 256) ..
 // floor((max - 128) / 256), scissored to the view. Empty when x0 > x1 or y0 > y1.
-inline void set_pixel_box(SnappedTriangle& t, int width, int height) {
+[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, int width, int height) {
   const std::int64_t* X = t.X;
   const std::int64_t* Y = t.Y;
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
