@@ -42,7 +42,7 @@ constexpr int kMaxFramebufferSize = 8192;
 struct FrameStats {
   std::uint64_t instances_culled = 0;    // whole instances outside the view frustum
   std::uint64_t triangles_in = 0;        // of the instances not culled
-  std::uint64_t triangles_culled = 0;    // back-facing, zero-area or off-screen
+  std::uint64_t triangles_culled = 0;    // back-facing, zero-area, off-screen, or small and between pixel centers
   std::uint64_t triangles_clipped = 0;   // that crossed the near plane
   std::uint64_t triangles_binned = 0;
   std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)

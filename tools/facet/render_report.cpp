@@ -12,8 +12,9 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   median_ms, min_ms, frame_ms (every timed frame, ms, of the render call alone),
   geometry_ms, binning_ms, tile_ms, resolve_ms (stage medians; 0 for the reference),
   scene_triangles (all instances), triangles_in (of instances not culled),
-  triangles_culled (back-facing, zero-area, off-screen), triangles_clipped (near
-  plane), triangles_drawn (binned or rasterized), instances_culled,
+  triangles_culled (back-facing, zero-area, off-screen, or small and covering no
+  pixel center), triangles_clipped (near plane), triangles_drawn (binned or
+  rasterized), instances_culled,
   tiles_rasterized, flushes, fragments_shaded (pixels shaded after the depth test),
   pixels_covered (non-background pixels of the image), memory_bytes (held by the
   renderer; 0 for the reference), out (file written, or null).
