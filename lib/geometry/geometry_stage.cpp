@@ -70,6 +70,7 @@ ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
 void VertexCache::clear() {
   std::memset(vertex_tag, 0xff, sizeof(vertex_tag));
   std::memset(light_position, 0xff, sizeof(light_position));
+  std::memset(normal_tag, 0xff, sizeof(normal_tag));
 }
 
 namespace {
@@ -185,11 +186,27 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     c2[i] = xf.n[2][0] * x[i] + xf.n[2][1] * y[i] + xf.n[2][2] * z[i];
   }
   for (int i = 0; i < n; ++i) {
-    float* out = cache.normal[(lo + std::uint32_t(i)) & (VertexCache::kSlots - 1)];
+    const std::uint32_t slot = (lo + std::uint32_t(i)) & (VertexCache::kSlots - 1);
+    float* out = cache.normal[slot];
     out[0] = c0[i];
     out[1] = c1[i];
     out[2] = c2[i];
+    cache.normal_tag[slot] = lo + std::uint32_t(i);
   }
+}
+
+// Whether positions [lo, lo + n) are all in their slots already (and, with `normals`, their
+// normals too): the same bits project_block would write, so it can be skipped. Chunks of
+// a strip-ordered mesh share a ring of corners with the chunk before, which the same
+// thread often ran.
+bool block_cached(const VertexCache& cache, std::uint32_t lo, int n, bool normals) {
+  bool cached = true;
+  for (int i = 0; i < n; ++i) {
+    const std::uint32_t index = lo + std::uint32_t(i), slot = index & (VertexCache::kSlots - 1);
+    cached &= cache.vertex_tag[slot] == index;
+    if (normals) cached &= cache.normal_tag[slot] == index;
+  }
+  return cached;
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]);
@@ -258,8 +275,10 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
   if (hi_all - lo_all >= VertexCache::kSlots) return out;
   // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
   const bool normals = out.paired && view.shading != Shading::gouraud;
-  for (std::uint32_t base = lo_all; base <= hi_all; base += 64)
-    project_block(view, g, base, int(std::min<std::uint32_t>(64, hi_all - base + 1)), normals, cache);
+  for (std::uint32_t base = lo_all; base <= hi_all; base += 64) {
+    const int n = int(std::min<std::uint32_t>(64, hi_all - base + 1));
+    if (!block_cached(cache, base, n, normals)) project_block(view, g, base, n, normals, cache);
+  }
   out.cached = true;
   return out;
 }

@@ -57,8 +57,10 @@ struct VertexCache {
   std::uint32_t light_position[kSlots], light_normal[kSlots];
   float light[kSlots];
   // Camera-space normal i in slot i, valid for the chunk being set up when its corners are
-  // cached and pair position i with normal i (flat and Phong read it per corner).
+  // cached and pair position i with normal i (flat and Phong read it per corner);
+  // normal_tag: the index project_block last transformed the normal of, per slot.
   float normal[kSlots][3];
+  std::uint32_t normal_tag[kSlots];
   void clear();
 };
 
