@@ -200,13 +200,17 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
 // a strip-ordered mesh share a ring of corners with the chunk before, which the same
 // thread often ran.
 bool block_cached(const VertexCache& cache, std::uint32_t lo, int n, bool normals) {
-  bool cached = true;
-  for (int i = 0; i < n; ++i) {
-    const std::uint32_t index = lo + std::uint32_t(i), slot = index & (VertexCache::kSlots - 1);
-    cached &= cache.vertex_tag[slot] == index;
-    if (normals) cached &= cache.normal_tag[slot] == index;
-  }
-  return cached;
+  const std::uint32_t first = lo & (VertexCache::kSlots - 1);
+  auto tags_match = [&](const std::uint32_t* tag) {
+    std::uint32_t differ = 0;
+    if (first + std::uint32_t(n) <= VertexCache::kSlots) {  // contiguous slots: vectorized
+      for (int i = 0; i < n; ++i) differ |= tag[first + std::uint32_t(i)] ^ (lo + std::uint32_t(i));
+    } else {
+      for (int i = 0; i < n; ++i) differ |= tag[(lo + std::uint32_t(i)) & (VertexCache::kSlots - 1)] ^ (lo + std::uint32_t(i));
+    }
+    return differ == 0;
+  };
+  return tags_match(cache.vertex_tag) && (!normals || tags_match(cache.normal_tag));
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]);
