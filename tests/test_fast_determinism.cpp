@@ -119,6 +119,34 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
   }
 }
 
+TEST_CASE("the store is laid out per mode: modes in turn on one renderer, flat holding the most") {
+  // A budget that flushes sphere(150) at 600x600 in every mode; one renderer renders the
+  // modes in turn (its store re-laid out each time) and must match a renderer with a big
+  // budget. Flat records are the smallest (88 B against Gouraud's 108 and Phong's 140), so
+  // the same budget holds more of them: fewer flushes, one triangle at a time binned alike.
+  const Scene& scene = facet::test::builtin_scene("spheres", 150);
+  RendererSettings small = settings_for(600, 600, 2);
+  small.bin_budget_bytes = std::size_t(512) << 10;
+  auto small_r = make_renderer(small);
+  auto big_r = make_renderer(settings_for(600, 600, 2));
+  std::uint64_t flushes[3] = {};
+  for (int round = 0; round < 2; ++round) {
+    for (int k : {2, 0, 1}) {  // Phong first, so each later mode re-lays the store out
+      const Shading mode = kModes[k];
+      INFO(name(mode), " round ", round);
+      FrameStats stats;
+      const FrameBuffers a = render_frame(*small_r, scene, mode, 600, 600, &stats);
+      const FrameBuffers b = render_frame(*big_r, scene, mode, 600, 600);
+      CHECK_MESSAGE(a.identical(b), a.differing_pixels(b), " pixels differ");
+      flushes[k] = stats.flushes;
+    }
+  }
+  MESSAGE("sphere(150) 600x600, 512 KiB: flushes flat ", flushes[0], ", Gouraud ", flushes[1], ", Phong ", flushes[2]);
+  CHECK(flushes[2] > 2);
+  CHECK(flushes[0] < flushes[1]);
+  CHECK(flushes[1] < flushes[2]);
+}
+
 // Small triangles first, then triangles covering the whole view: the first chunks of a
 // wave bin within the pool, a later one finds it dry.
 Scene small_then_huge_triangles() {

@@ -30,7 +30,8 @@ struct RendererSettings {
   int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)
   int max_height = 1080;
   int threads = 0;        // 0 = all cores; 1 = no worker threads at all
-  // Memory for triangle setup data (136 B a triangle) and bins (a quarter of it) together.
+  // Memory for triangle setup data (per triangle: 88 B flat, 108 B Gouraud, 140 B Phong) and
+  // bins (a quarter of it) together.
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;

@@ -172,15 +172,19 @@ inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const 
   r.inv_z_dx = p.dx[0];
   r.inv_z_dy = p.dy[0];
   ShadeStore& s = sink.store;
-  s.ref_x[t] = float(tri.x0);
-  s.ref_y[t] = float(tri.y0);
+  if (p.attrs > 0) {  // the arrays of the frame's mode only (ShadeStore)
+    s.ref_x[t] = float(tri.x0);
+    s.ref_y[t] = float(tri.y0);
+  }
   for (int k = 0; k < p.attrs; ++k) {
     s.plane_c[k][t] = float(p.v[1 + k] + p.dx[1 + k] * ox + p.dy[1 + k] * oy);
     s.plane_dx[k][t] = float(p.dx[1 + k]);
     s.plane_dy[k][t] = float(p.dy[1 + k]);
   }
-  s.specular[t] = mat.specular;
-  s.specular_cut[t] = mat.specular_cut;
+  if (s.specular) {
+    s.specular[t] = mat.specular;
+    s.specular_cut[t] = mat.specular_cut;
+  }
   s.rgba[t] = mat.rgba;
   s.id[t] = mat.id;
 }

@@ -56,6 +56,8 @@ struct RasterRecord {
 // What the shading pass gathers per lane by triangle index: structure of arrays. Index t
 // is the same record as RasterRecord t. Planes are relative to (ref_x, ref_y) = (x0, y0).
 //   Gouraud: plane 0 = I/z.   Phong: planes 0..2 = n/z (camera-space corner normals).
+// Arrays the frame's mode does not read are null (flat: ref_x, ref_y, planes, specular;
+// Gouraud: planes 1-2, specular).
 struct ShadeStore {
   static constexpr int kPlanes = 3;
   float* ref_x = nullptr;
@@ -69,8 +71,15 @@ struct ShadeStore {
   std::uint32_t* id = nullptr;      // instance index + 1
 };
 
-// Bytes one stored triangle costs (raster record + shade store), for the bin budget.
-constexpr std::size_t kTriangleRecordBytes =
-    sizeof(RasterRecord) + sizeof(float) * (2 + 3 * ShadeStore::kPlanes + 2) + 2 * sizeof(std::uint32_t);
+// Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):
+// flat keeps the color and id only, Gouraud adds the reference point and one plane, Phong
+// three planes and the specular exponent. The store is laid out per frame for its mode,
+// so a bin budget holds more flat and Gouraud triangles than Phong ones.
+constexpr std::size_t record_bytes(int planes) {
+  return sizeof(RasterRecord) + 2 * sizeof(std::uint32_t) +
+         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) + (planes == 3 ? 2 * sizeof(float) : 0);
+}
+// The most any mode costs (Phong).
+constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes);
 
 }  // namespace facet::pipeline

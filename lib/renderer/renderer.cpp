@@ -1,6 +1,8 @@
 // The fast renderer: frame orchestration over the pipeline stages.
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
+#include <memory>
 #include <string>
 
 #include "geometry/camera_space.hpp"
@@ -53,42 +55,21 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
                          "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) + " is too small: " +
                              std::to_string(max_tiles) + " tiles need at least " +
                              std::to_string(block_bytes + min_records * kTriangleRecordBytes));
-  const std::size_t records =
-      std::min<std::size_t>((s.bin_budget_bytes - block_bytes) / kTriangleRecordBytes, std::size_t(1) << 30);
 
   if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
   settings = s;
   isa = chosen;
   kernel = tile_kernel(chosen);
 
-  store_capacity = std::uint32_t(records);
-  // Chunks of 4096 triangles (fewer when the budget is small).
-  chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
-  chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
   // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
   max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(pool->threads()), 64);
-  // Store blocks of at least one whole chunk, about 4 per thread: a thread's last block
-  // is left partly empty when the store runs out, so smaller blocks waste less of it.
-  store_block = std::max(chunk_records_max, store_capacity / (4 * std::uint32_t(pool->threads())));
-  store_blocks = store_capacity / store_block;
   store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
-  raster.assign(records, RasterRecord{});
-  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
-  shade_floats.assign(records * kFloatArrays, 0.0f);
-  shade_words.assign(records * kWordArrays, 0u);
-  float* fp = shade_floats.data();
-  store.ref_x = fp; fp += records;
-  store.ref_y = fp; fp += records;
-  for (int k = 0; k < ShadeStore::kPlanes; ++k) {
-    store.plane_c[k] = fp; fp += records;
-    store.plane_dx[k] = fp; fp += records;
-    store.plane_dy[k] = fp; fp += records;
-  }
-  store.specular = fp; fp += records;
-  store.specular_cut = fp;
-  store.rgba = shade_words.data();
-  store.id = shade_words.data() + records;
+  // Whole records of the cheapest layout (flat), so that every layout's arrays fit.
+  store_arena_bytes = (s.bin_budget_bytes - block_bytes) / record_bytes(0) * record_bytes(0);
+  store_arena = std::make_unique<std::byte[]>(store_arena_bytes);  // zeroed: touched now, not in a frame
+  store_planes = -1;
+  lay_out_store(ShadeStore::kPlanes);
   bins.allocate(blocks, max_tiles);
   chunks.assign(max_chunks, GeometryChunk{});
   local_bins.resize(max_chunks);
@@ -100,6 +81,57 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   tile_counts.assign(std::size_t(max_tiles), TileCounts{});
   epoch = 0;
   return Status::success();
+}
+
+namespace {
+
+// An array of n T at `p`, which then moves past it.
+template <class T>
+T* carve(std::byte*& p, std::size_t n) {
+  T* a = reinterpret_cast<T*>(p);
+  p += n * sizeof(T);
+  return a;
+}
+
+int planes_of(Shading shading) {
+  return shading == Shading::phong ? ShadeStore::kPlanes : shading == Shading::gouraud ? 1 : 0;
+}
+
+}  // namespace
+
+void Renderer::Impl::lay_out_store(int planes) {
+  if (planes == store_planes) return;
+  store_planes = planes;
+  const std::size_t records = std::min<std::size_t>(store_arena_bytes / record_bytes(planes), std::size_t(1) << 30);
+  store_capacity = std::uint32_t(records);
+  // Chunks of 4096 triangles (fewer when the budget is small).
+  chunk_triangles = std::uint32_t(std::clamp<std::size_t>(records / 8, 16, 4096));
+  chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
+  // Store blocks of at least one whole chunk, about 4 per thread: a thread's last block
+  // is left partly empty when the store runs out, so smaller blocks waste less of it.
+  store_block = std::max(chunk_records_max, store_capacity / (4 * std::uint32_t(pool->threads())));
+  store_blocks = store_capacity / store_block;
+  // The arena holds records x record_bytes(planes) bytes: the raster records first (8-byte
+  // aligned: the arena is new-aligned and sizeof(RasterRecord) is a multiple of 8), then
+  // the mode's arrays. The arena's bytes implicitly hold these objects (std::byte storage).
+  std::byte* p = store_arena.get();
+  raster = carve<RasterRecord>(p, records);
+  store = ShadeStore{};
+  store.rgba = carve<std::uint32_t>(p, records);
+  store.id = carve<std::uint32_t>(p, records);
+  if (planes > 0) {
+    store.ref_x = carve<float>(p, records);
+    store.ref_y = carve<float>(p, records);
+  }
+  for (int k = 0; k < planes; ++k) {
+    store.plane_c[k] = carve<float>(p, records);
+    store.plane_dx[k] = carve<float>(p, records);
+    store.plane_dy[k] = carve<float>(p, records);
+  }
+  if (planes == ShadeStore::kPlanes) {
+    store.specular = carve<float>(p, records);
+    store.specular_cut = carve<float>(p, records);
+  }
 }
 
 void Renderer::Impl::reset_store() {
@@ -118,8 +150,7 @@ std::uint64_t Renderer::Impl::chunks_sure_to_fit() const {
 
 std::size_t Renderer::Impl::memory_bytes() const {
   std::size_t n = sizeof(Impl);
-  n += raster.capacity() * sizeof(RasterRecord) + shade_floats.capacity() * sizeof(float) +
-       shade_words.capacity() * sizeof(std::uint32_t) + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
+  n += store_arena_bytes + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
   n += store_cursors.capacity() * sizeof(StoreCursor);
@@ -182,8 +213,9 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
                              " point and " + std::to_string(simd::LightSet::kMax) + " directional lights");
   const ViewSetup view{width, height, shading, &lights, light_batch(m.isa), triangle_cull(m.isa)};
 
+  m.lay_out_store(planes_of(shading));
   TileFrame tf{};
-  tf.raster = m.raster.data();
+  tf.raster = m.raster;
   tf.store = m.store;
   tf.bins = &m.bins;
   tf.depth = m.depth.data();
@@ -279,13 +311,13 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
           if (block < m.store_blocks) cursor = StoreCursor{block * m.store_block, (block + 1) * m.store_block};
         }
         // Counters on the stack, not in the shared chunk array, while the chunk runs.
-        TriangleSink sink{m.raster.data(), m.store, cursor.next, cursor.end - cursor.next, 0};
+        TriangleSink sink{m.raster, m.store, cursor.next, cursor.end - cursor.next, 0};
         ChunkCounts counts;
         LocalBinStop bin_stop;
         ch.stop = setup_triangles(view, g, ch.begin, ch.end, cache, sink, counts);
         cursor.next += sink.count;
         // Binned by the thread that just wrote the records, while they are in its cache.
-        ch.binned = m.bins.bin_local(m.local_bins[c], m.raster.data(), sink.first, sink.count, bin_stop);
+        ch.binned = m.bins.bin_local(m.local_bins[c], m.raster, sink.first, sink.count, bin_stop);
         ch.sink = sink;
         ch.counts = counts;
         ch.bin_stop = bin_stop;

@@ -36,7 +36,12 @@ struct Renderer::Impl {
   pipeline::TileKernel kernel = nullptr;
   std::unique_ptr<pipeline::WorkerPool> pool;
 
-  // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`.
+  // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`,
+  // carved from `store_arena` per frame for the frame's shading mode (lay_out_store).
+  std::unique_ptr<std::byte[]> store_arena;
+  std::size_t store_arena_bytes = 0;
+  int store_planes = -1;  // the mode's plane count the store is laid out for
+  pipeline::RasterRecord* raster = nullptr;
   std::uint32_t store_capacity = 0;
   // A chunk: up to chunk_triangles triangles, writing at most chunk_records_max records
   // (every triangle visible and unclipped, plus room for one clipped into pieces).
@@ -46,9 +51,6 @@ struct Renderer::Impl {
   std::uint32_t store_block = 0, store_blocks = 0;
   std::atomic<std::uint32_t> store_blocks_taken{0};
   std::vector<StoreCursor> store_cursors;  // per pool thread
-  std::vector<pipeline::RasterRecord> raster;
-  std::vector<float> shade_floats;
-  std::vector<std::uint32_t> shade_words;
   pipeline::ShadeStore store;
   pipeline::TileBins bins;
   std::vector<GeometryChunk> chunks;
@@ -69,6 +71,9 @@ struct Renderer::Impl {
   std::vector<std::uint64_t> vertex_cache_owner;
 
   Status configure(const RendererSettings& s);
+  // Lays the store out for `planes` attribute planes (0 flat, 1 Gouraud, 3 Phong), and
+  // sizes the chunks and store blocks from its capacity. No allocation.
+  void lay_out_store(int planes);
   void reset_store();  // every block free again (after a flush that emptied the store)
   // How many chunks the store holds for certain, each at its worst case (chunk_records_max).
   std::uint64_t chunks_sure_to_fit() const;
