@@ -181,7 +181,7 @@ TEST_CASE("a bin pool that runs dry while chunks bin in parallel gives the pixel
   // block pool runs dry mid-wave the renderer splices what was binned, flushes, and bins
   // the rest of the wave serially (the dry chunk's remaining records, then every later
   // chunk's). At 3840x2160 (2040 tiles) a 1 MiB budget holds 2041 blocks, at 1920x1080
-  // (510 tiles, sanitizer builds) 512 KiB holds 512: ~62 whole-view triangles fill either.
+  // (510 tiles, sanitizer builds) 512 KiB holds 511: ~62 whole-view triangles fill either.
   const int width = facet::test::kSanitized ? 1920 : 3840, height = facet::test::kSanitized ? 1080 : 2160;
   const std::size_t budget = facet::test::kSanitized ? std::size_t(512) << 10 : std::size_t(1) << 20;
   const Scene scene = small_then_huge_triangles();
