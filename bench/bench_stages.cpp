@@ -191,13 +191,8 @@ Frame* prepare(const Config& c, std::string& error) {
   f.shade_floats.assign(capacity * kFloatArrays, 0.0f);
   f.shade_words.assign(capacity * kWordArrays, 0u);
   float* fp = f.shade_floats.data();
-  f.store.ref_x = fp; fp += capacity;
-  f.store.ref_y = fp; fp += capacity;
-  for (int k = 0; k < ShadeStore::kPlanes; ++k) {
-    f.store.plane_c[k] = fp; fp += capacity;
-    f.store.plane_dx[k] = fp; fp += capacity;
-    f.store.plane_dy[k] = fp; fp += capacity;
-  }
+  f.store.plane_stride = 2 + 3 * ShadeStore::kPlanes;
+  f.store.planes = fp; fp += capacity * std::size_t(f.store.plane_stride);
   f.store.specular = fp; fp += capacity;
   f.store.specular_cut = fp;
   f.store.rgba = f.shade_words.data();

@@ -49,13 +49,8 @@ struct BinnedFrame {
     floats.assign(capacity * kFloatArrays, 0.0f);
     words.assign(capacity * 2, 0u);
     float* fp = floats.data();
-    store.ref_x = fp, fp += capacity;
-    store.ref_y = fp, fp += capacity;
-    for (int k = 0; k < ShadeStore::kPlanes; ++k) {
-      store.plane_c[k] = fp, fp += capacity;
-      store.plane_dx[k] = fp, fp += capacity;
-      store.plane_dy[k] = fp, fp += capacity;
-    }
+    store.plane_stride = 2 + 3 * ShadeStore::kPlanes;
+    store.planes = fp, fp += capacity * std::size_t(store.plane_stride);
     store.specular = fp, fp += capacity;
     store.specular_cut = fp;
     store.rgba = words.data();

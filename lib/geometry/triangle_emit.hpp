@@ -173,13 +173,15 @@ inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const 
   r.inv_z_dy = p.dy[0];
   ShadeStore& s = sink.store;
   if (p.attrs > 0) {  // the arrays of the frame's mode only (ShadeStore)
-    s.ref_x[t] = float(tri.x0);
-    s.ref_y[t] = float(tri.y0);
-  }
-  for (int k = 0; k < p.attrs; ++k) {
-    s.plane_c[k][t] = float(p.v[1 + k] + p.dx[1 + k] * ox + p.dy[1 + k] * oy);
-    s.plane_dx[k][t] = float(p.dx[1 + k]);
-    s.plane_dy[k][t] = float(p.dy[1 + k]);
+    float* block = s.plane_block(t);
+    block[ShadeStore::kRefX] = float(tri.x0);
+    block[ShadeStore::kRefY] = float(tri.y0);
+    for (int k = 0; k < p.attrs; ++k) {
+      float* plane = block + ShadeStore::plane_c(k);
+      plane[0] = float(p.v[1 + k] + p.dx[1 + k] * ox + p.dy[1 + k] * oy);
+      plane[1] = float(p.dx[1 + k]);
+      plane[2] = float(p.dy[1 + k]);
+    }
   }
   if (s.specular) {
     s.specular[t] = mat.specular;

@@ -53,22 +53,27 @@ struct RasterRecord {
   std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
 };
 
-// What the shading pass gathers per lane by triangle index: structure of arrays. Index t
-// is the same record as RasterRecord t. Planes are relative to (ref_x, ref_y) = (x0, y0).
+// The rest of a stored triangle, by the same index t as RasterRecord t.
+// Planes: per triangle, its reference point and the mode's attribute planes side by side
+// (pass 1 reads them all for every triangle it rasterizes: one cache line, not one per
+// coefficient), planes[t * plane_stride + ...]:
+//   [0] ref_x, [1] ref_y (= x0, y0), then per plane k: [2 + 3k] c, [3 + 3k] dx, [4 + 3k] dy,
+//   value(X, Y) = c + dx (X - ref_x) + dy (Y - ref_y).
 //   Gouraud: plane 0 = I/z.   Phong: planes 0..2 = n/z (camera-space corner normals).
-// Arrays the frame's mode does not read are null (flat: ref_x, ref_y, planes, specular;
-// Gouraud: planes 1-2, specular).
+// The rest is structure of arrays, gathered per lane by pass 2. What the frame's mode does
+// not read is null (flat: planes, specular; Gouraud: specular).
 struct ShadeStore {
   static constexpr int kPlanes = 3;
-  float* ref_x = nullptr;
-  float* ref_y = nullptr;
-  float* plane_c[kPlanes] = {};
-  float* plane_dx[kPlanes] = {};
-  float* plane_dy[kPlanes] = {};
+  static constexpr int kRefX = 0, kRefY = 1;
+  static constexpr int plane_c(int k) { return 2 + 3 * k; }
+  float* planes = nullptr;
+  int plane_stride = 0;             // floats per triangle: 2 + 3 * the mode's planes
   float* specular = nullptr;        // exponent or kMatte (-1)
   float* specular_cut = nullptr;    // simd::specular_cut(specular)
   std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
   std::uint32_t* id = nullptr;      // instance index + 1
+
+  float* plane_block(std::uint32_t t) const { return planes + std::size_t(t) * std::size_t(plane_stride); }
 };
 
 // Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):

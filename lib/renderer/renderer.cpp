@@ -123,13 +123,8 @@ void Renderer::Impl::lay_out_store(int planes) {
   store.rgba = carve<std::uint32_t>(p, records);
   store.id = carve<std::uint32_t>(p, records);
   if (planes > 0) {
-    store.ref_x = carve<float>(p, records);
-    store.ref_y = carve<float>(p, records);
-  }
-  for (int k = 0; k < planes; ++k) {
-    store.plane_c[k] = carve<float>(p, records);
-    store.plane_dx[k] = carve<float>(p, records);
-    store.plane_dy[k] = carve<float>(p, records);
+    store.plane_stride = 2 + 3 * planes;
+    store.planes = carve<float>(p, records * std::size_t(store.plane_stride));
   }
   if (planes == ShadeStore::kPlanes) {
     store.specular = carve<float>(p, records);

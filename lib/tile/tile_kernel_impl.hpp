@@ -120,16 +120,11 @@ struct TileKernelImpl {
           __builtin_prefetch(p + sizeof(RasterRecord) - 1);
           __builtin_prefetch(p + 64);
           if constexpr (kPlanes > 0) {
-            // The planes' coefficients too (one line per SoA array), read below for every
-            // triangle, covered or occluded.
-            const std::uint32_t tp = block.entry[e + kRecordPrefetch];
-            __builtin_prefetch(f.store.ref_x + tp);
-            __builtin_prefetch(f.store.ref_y + tp);
-            for (int k = 0; k < kPlanes; ++k) {
-              __builtin_prefetch(f.store.plane_c[k] + tp);
-              __builtin_prefetch(f.store.plane_dx[k] + tp);
-              __builtin_prefetch(f.store.plane_dy[k] + tp);
-            }
+            // The plane block too (reference point and coefficients side by side: one
+            // or two lines), read below for every triangle, covered or occluded.
+            const float* pb = f.store.plane_block(block.entry[e + kRecordPrefetch]);
+            __builtin_prefetch(pb);
+            __builtin_prefetch(pb + 2 + 3 * kPlanes - 1);
           }
         }
         const RasterRecord& r = f.raster[t];
@@ -214,12 +209,13 @@ struct TileKernelImpl {
         if constexpr (kPlanes > 0) {
           sp.pl.ox = ox;
           sp.pl.oy = oy;
-          sp.pl.ref_x = f.store.ref_x[t];
-          sp.pl.ref_y = f.store.ref_y[t];
+          const float* pb = f.store.plane_block(t);
+          sp.pl.ref_x = pb[ShadeStore::kRefX];
+          sp.pl.ref_y = pb[ShadeStore::kRefY];
           for (int k = 0; k < kPlanes; ++k) {
-            sp.pl.pc[k] = f.store.plane_c[k][t];
-            sp.pl.pdx[k] = f.store.plane_dx[k][t];
-            sp.pl.pdy[k] = f.store.plane_dy[k][t];
+            sp.pl.pc[k] = pb[ShadeStore::plane_c(k)];
+            sp.pl.pdx[k] = pb[ShadeStore::plane_c(k) + 1];
+            sp.pl.pdy[k] = pb[ShadeStore::plane_c(k) + 2];
             sp.pl.plane[k] = s.plane[k];
           }
         }
@@ -256,11 +252,12 @@ struct TileKernelImpl {
     [[maybe_unused]] F ry(0.0f), pdy[P], pcx[P];
     [[maybe_unused]] float* pcol[P] = {};
     if constexpr (kPlanes > 0) {
-      const F X = Ops::to_float(I(ox + xs) + lane) + F(0.5f) - F(f.store.ref_x[t]);
-      ry = F(f.store.ref_y[t]);
+      const float* pb = f.store.plane_block(t);
+      const F X = Ops::to_float(I(ox + xs) + lane) + F(0.5f) - F(pb[ShadeStore::kRefX]);
+      ry = F(pb[ShadeStore::kRefY]);
       for (int k = 0; k < kPlanes; ++k) {
-        pdy[k] = F(f.store.plane_dy[k][t]);
-        pcx[k] = Ops::fused_fma(F(f.store.plane_dx[k][t]), X, F(f.store.plane_c[k][t]));
+        pdy[k] = F(pb[ShadeStore::plane_c(k) + 2]);
+        pcx[k] = Ops::fused_fma(F(pb[ShadeStore::plane_c(k) + 1]), X, F(pb[ShadeStore::plane_c(k)]));
         pcol[k] = s.plane[k] + xs;
       }
     }

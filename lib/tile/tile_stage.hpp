@@ -45,7 +45,7 @@ struct TileCounts {
 // Pass 1's output and pass 2's input for one tile: the winning triangle per pixel and the
 // rectangle of pixels whose winner may have changed. Rows [cy0, cy1] of `winner` are valid
 // (kNoWinner where no triangle won); cx1 < 0 means pass 1 changed nothing.
-// `plane[k]` holds the winner's attribute plane k (ShadeStore::plane_*) at the pixel center,
+// `plane[k]` holds the winner's attribute plane k (ShadeStore::planes) at the pixel center,
 // written by pass 1 together with `winner` (Gouraud: plane 0 = I/z; Phong: planes 0..2 =
 // n/z; flat: none). Only pixels with a winner are defined: the arrays are never cleared.
 // With small triangles pass 2 would otherwise gather ref_x, ref_y and 3 coefficients per
