@@ -320,7 +320,7 @@ float corner_light(const ViewSetup& view, const InstanceGeometry& g, const Camer
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
                               std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
   const Model& model = *g.model;
-  const int attrs = view.shading == Shading::flat ? 0 : view.shading == Shading::gouraud ? 1 : 3;
+  const int attrs = attribute_planes(view.shading);
   // Flat: triangles whose records are stored but whose color waits for the batch light.
   struct PendingFlat {
     std::uint32_t first, end;  // records [first, end) of the sink
@@ -457,7 +457,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
   // double operations as set_up's projected branch; otherwise through set_up.
   auto set_up_cached = [&](std::uint32_t t, auto mode) {
     constexpr Shading kMode = decltype(mode)::value;
-    constexpr int kAttrs = kMode == Shading::flat ? 0 : kMode == Shading::gouraud ? 1 : 3;
+    constexpr int kAttrs = attribute_planes(kMode);
     constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
     const Triangle& tri = model.triangles[t];
     const CameraVertex* v[3] = {&cache.vertex[tri.position[0] & kMask], &cache.vertex[tri.position[1] & kMask],

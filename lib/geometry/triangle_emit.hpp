@@ -115,15 +115,19 @@ inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1,
 // Sets the triangle's pixel box (x0..y1): pixel px has its center at subpixel
 // 256 px + 128, so the centers between the corners are ceil((min - 128) / 256) ..
 // floor((max - 128) / 256), scissored to the view. Empty when x0 > x1 or y0 > y1.
-[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, int width, int height) {
-  const std::int64_t* X = t.X;
-  const std::int64_t* Y = t.Y;
-  const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
-  const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
+// From the corners' extremes:
+[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, std::int64_t min_x, std::int64_t max_x,
+                                                 std::int64_t min_y, std::int64_t max_y, int width, int height) {
   t.x0 = int(std::max<std::int64_t>(0, floor_div256_(min_x - 128 + 255)));
   t.x1 = int(std::min<std::int64_t>(width - 1, floor_div256_(max_x - 128)));
   t.y0 = int(std::max<std::int64_t>(0, floor_div256_(min_y - 128 + 255)));
   t.y1 = int(std::min<std::int64_t>(height - 1, floor_div256_(max_y - 128)));
+}
+[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, int width, int height) {
+  const std::int64_t* X = t.X;
+  const std::int64_t* Y = t.Y;
+  set_pixel_box(t, std::min({X[0], X[1], X[2]}), std::max({X[0], X[1], X[2]}), std::min({Y[0], Y[1], Y[2]}),
+                std::max({Y[0], Y[1], Y[2]}), width, height);
 }
 
 // True when the snapped triangle has positive area and a pixel center inside the view
@@ -134,11 +138,12 @@ inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
   const std::int64_t* Y = t.Y;
   const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
   if (area <= 0) return false;  // back-facing or zero area after snapping
-  set_pixel_box(t, width, height);
+  const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
+  const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
+  set_pixel_box(t, min_x, max_x, min_y, max_y, width, height);
   if (t.x0 > t.x1 || t.y0 > t.y1) return false;  // no pixel center in the view
-  const std::int64_t extent_x = std::max({X[0], X[1], X[2]}) - std::min({X[0], X[1], X[2]});
-  const std::int64_t extent_y = std::max({Y[0], Y[1], Y[2]}) - std::min({Y[0], Y[1], Y[2]});
-  return !is_small_box(t.x1 - t.x0, t.y1 - t.y0, extent_x, extent_y) || covers_a_center(t, t.x0, t.y0, t.x1, t.y1);
+  return !is_small_box(t.x1 - t.x0, t.y1 - t.y0, max_x - min_x, max_y - min_y) ||
+         covers_a_center(t, t.x0, t.y0, t.x1, t.y1);
 }
 
 // Stores a visible snapped triangle with its planes at sink.first + sink.count++ (inline,

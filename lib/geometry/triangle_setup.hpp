@@ -19,6 +19,8 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "facet/shading.hpp"
+
 namespace facet::pipeline {
 
 constexpr int kSubpixelBits = 8;
@@ -82,7 +84,11 @@ struct ShadeStore {
 // so a bin budget holds more flat and Gouraud triangles than Phong ones.
 constexpr std::size_t record_bytes(int planes) {
   return sizeof(RasterRecord) + 2 * sizeof(std::uint32_t) +
-         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) + (planes == 3 ? 2 * sizeof(float) : 0);
+         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) + (planes == ShadeStore::kPlanes ? 2 * sizeof(float) : 0);
+}
+// The attribute planes a shading mode interpolates: flat none, Gouraud I/z, Phong n/z.
+constexpr int attribute_planes(Shading shading) {
+  return shading == Shading::phong ? ShadeStore::kPlanes : shading == Shading::gouraud ? 1 : 0;
 }
 // The most any mode costs (Phong).
 constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes);

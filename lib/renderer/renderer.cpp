@@ -96,10 +96,6 @@ T* carve(std::byte*& p, std::size_t n) {
   return a;
 }
 
-int planes_of(Shading shading) {
-  return shading == Shading::phong ? ShadeStore::kPlanes : shading == Shading::gouraud ? 1 : 0;
-}
-
 }  // namespace
 
 void Renderer::Impl::lay_out_store(int planes) {
@@ -211,7 +207,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
                              " point and " + std::to_string(simd::LightSet::kMax) + " directional lights");
   const ViewSetup view{width, height, shading, &lights, light_batch(m.isa), triangle_cull(m.isa)};
 
-  m.lay_out_store(planes_of(shading));
+  m.lay_out_store(attribute_planes(shading));
   TileFrame tf{};
   tf.raster = m.raster;
   tf.store = m.store;
