@@ -44,7 +44,8 @@ if(NOT STB_INCLUDE_DIR)
 endif()
 
 # --- the core library: one folder per pipeline stage, no I/O dependencies ------------
-set(FACET_STAGES scene reference raytrace compare geometry binning tile resolve renderer)
+set(FACET_STAGES base scene simd shading records geometry binning tile resolve kernels renderer
+                 reference raytrace compare)
 set(FACET_SOURCES)
 foreach(stage ${FACET_STAGES})
   file(GLOB stage_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/${stage}/*.cpp)
@@ -54,17 +55,18 @@ add_library(facet STATIC ${FACET_SOURCES})
 target_include_directories(facet PUBLIC include PRIVATE lib)
 target_link_libraries(facet PUBLIC TBB::tbb PRIVATE xsimd glm::glm)
 
-# Kernels are written once and compiled per ISA: a file named *_sse4_2.cpp, *_avx2.cpp
-# or *_avx512.cpp gets that architecture's flags; the rest stays baseline x86-64.
-foreach(src ${FACET_SOURCES})
-  if(src MATCHES "_avx512\\.cpp$")
-    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS
-      "-mavx512f;-mavx512bw;-mavx512dq;-mavx512vl;-mavx512cd;-mfma;-mavx2;-mbmi;-mbmi2;-mlzcnt;-mf16c")
-  elseif(src MATCHES "_avx2\\.cpp$")
-    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-mbmi;-mbmi2;-mlzcnt;-mf16c")
-  elseif(src MATCHES "_sse4_2\\.cpp$")
-    set_source_files_properties(${src} PROPERTIES COMPILE_OPTIONS "-msse4.2;-mpopcnt")
-  endif()
+# Kernels are written once and compiled per ISA: lib/kernels/kernels_<isa>.cpp gets the -m
+# flags of its row in lib/base/isa_features.def, the table isa_supported() checks at run
+# time; the rest stays baseline x86-64.
+file(STRINGS lib/base/isa_features.def FACET_ISA_ROWS REGEX "^FACET_ISA\\(")
+foreach(row ${FACET_ISA_ROWS})
+  string(REGEX REPLACE "^FACET_ISA\\(([a-z0-9_]+), \"([^\"]*)\"\\).*$" "\\1;\\2" parsed "${row}")
+  list(GET parsed 0 isa)
+  list(GET parsed 1 features)
+  string(REPLACE " " ";" features "${features}")
+  list(TRANSFORM features PREPEND "-m")
+  set_source_files_properties(lib/kernels/kernels_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${features}")
+  message(STATUS "facet: kernels_${isa}.cpp built with ${features}")
 endforeach()
 
 # --- facet_io: scene files, OBJ, PNG -------------------------------------------------
@@ -102,6 +104,16 @@ foreach(test_src ${FACET_TESTS})
     set_tests_properties(${test_name} PROPERTIES LABELS threads)
   endif()
 endforeach()
+
+# Structure checks: includes point down the layer order (docs/design.md, "Layers"), and
+# each ISA's kernel object keeps its inline code in its own namespace. The symbol check
+# needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers
+# out of line in every file (a debug build is not meant to run on a CPU other than its own).
+add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+  add_test(NAME test_isa_symbols
+           COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+endif()
 
 # --- benchmarks ----------------------------------------------------------------------
 if(FACET_BUILD_BENCHMARKS)

@@ -41,9 +41,10 @@
 #include "binning/tile_bins.hpp"
 #include "facet/builtin_scenes.hpp"
 #include "facet/renderer.hpp"
-#include "geometry/batch_lighting.hpp"
+#include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/geometry_stage.hpp"
+#include "kernels/kernels.hpp"
 #include "tile/tile_stage.hpp"
 #include "support/bench_main.hpp"
 
@@ -70,14 +71,6 @@ struct Config {
   int width, height, divs;
   bool operator==(const Config&) const = default;
 };
-
-Isa best_isa() {
-  for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4_2})
-    if (isa_supported(isa)) return isa;
-  return Isa::scalar;
-}
-
-int tiles_for(int pixels) { return (pixels + kTileSize - 1) / kTileSize; }
 
 // One frame's worth of every stage's input and output, as the renderer lays them out
 // (Renderer::Impl::configure), but with a store big enough that nothing ever flushes.
@@ -157,7 +150,7 @@ Frame* prepare(const Config& c, std::string& error) {
   }
   f.isa = best_isa();
   f.lights = lights_in_camera_space(f.scene);
-  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, light_batch(f.isa), triangle_cull(f.isa)};
+  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).light_batch, kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;
@@ -231,7 +224,7 @@ Frame* prepare(const Config& c, std::string& error) {
   tf.lights = &f.lights;
   tf.background = std::uint32_t(f.scene.background.r) | std::uint32_t(f.scene.background.g) << 8 |
                   std::uint32_t(f.scene.background.b) << 16;
-  f.passes = tile_passes(f.isa);
+  f.passes = kernels_for(f.isa).tile_passes;
   return &f;
 }
 

@@ -13,10 +13,11 @@
 
 #include "binning/tile_bins.hpp"
 #include "facet/renderer.hpp"
-#include "geometry/batch_lighting.hpp"
+#include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "support/scene_cache.hpp"
+#include "kernels/kernels.hpp"
 #include "tile/tile_stage.hpp"
 
 using namespace facet;
@@ -41,7 +42,7 @@ struct BinnedFrame {
 
   BinnedFrame(const Scene& scene, Shading mode, int width, int height, Isa isa) {
     lights = lights_in_camera_space(scene);
-    const ViewSetup view{width, height, mode, &lights, light_batch(isa)};
+    const ViewSetup view{width, height, mode, &lights, kernels_for(isa).light_batch};
     std::size_t capacity = 1024;
     for (const Instance& inst : scene.instances) capacity += scene.models[inst.model].triangles.size() + 64;
     raster.assign(capacity, RasterRecord{});
@@ -133,8 +134,8 @@ TEST_CASE("rasterize then shade equals the tile kernel, bit for bit, on every su
                         {"close-light", 60, 333, 257}};
   for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
     if (!isa_supported(isa)) continue;
-    const TileKernel kernel = tile_kernel(isa);
-    const TilePasses passes = tile_passes(isa);
+    const TileKernel kernel = kernels_for(isa).tile;
+    const TilePasses passes = kernels_for(isa).tile_passes;
     for (const Cell& c : cells) {
       const Scene& scene = facet::test::builtin_scene(c.scene, c.divs);
       for (Shading mode : kModes) {

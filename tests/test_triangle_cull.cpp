@@ -14,6 +14,7 @@
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "geometry/triangle_cull.hpp"
+#include "kernels/kernels.hpp"
 
 using namespace facet;
 using namespace facet::pipeline;
@@ -97,10 +98,9 @@ struct CullBuild {
 };
 
 std::vector<CullBuild> builds() {
-  std::vector<CullBuild> out{{"scalar", Isa::scalar, triangle_cull_scalar()}};
-  if (isa_supported(Isa::sse4_2)) out.push_back({"sse4.2", Isa::sse4_2, triangle_cull_sse4_2()});
-  if (isa_supported(Isa::avx2)) out.push_back({"avx2", Isa::avx2, triangle_cull_avx2()});
-  if (isa_supported(Isa::avx512)) out.push_back({"avx512", Isa::avx512, triangle_cull_avx512()});
+  std::vector<CullBuild> out{{"scalar", Isa::scalar, &triangle_cull_scalar}};
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512})
+    if (isa_supported(isa)) out.push_back({to_string(isa), isa, kernels_for(isa).triangle_cull});
   return out;
 }
 
@@ -258,13 +258,6 @@ TEST_CASE("triangle cull: every ISA build keeps exactly what snapped_visible kee
       CHECK(c.checked > 0);
     }
   }
-}
-
-TEST_CASE("triangle cull: the dispatcher returns the build of each ISA") {
-  CHECK((triangle_cull(Isa::scalar) == triangle_cull_scalar()));
-  CHECK((triangle_cull(Isa::sse4_2) == triangle_cull_sse4_2()));
-  CHECK((triangle_cull(Isa::avx2) == triangle_cull_avx2()));
-  CHECK((triangle_cull(Isa::avx512) == triangle_cull_avx512()));
 }
 
 // Independent of covers_a_center's form: store_triangle's edges (E = a x + b y + c, the

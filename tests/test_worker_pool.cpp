@@ -3,7 +3,7 @@
 #include <atomic>
 #include <vector>
 
-#include "renderer/worker_pool.hpp"
+#include "base/worker_pool.hpp"
 
 using facet::pipeline::WorkerPool;
 

@@ -16,15 +16,11 @@
 #include <memory>
 
 #include "facet/framebuffer.hpp"
+#include "facet/isa.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 
 namespace facet {
-
-// Instruction sets the tile kernels are built for. `automatic` picks the best the CPU has.
-enum class Isa { automatic, scalar, sse4_2, avx2, avx512 };
-const char* to_string(Isa isa);
-bool isa_supported(Isa isa);  // by this CPU (scalar and automatic: always)
 
 struct RendererSettings {
   int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)

@@ -14,19 +14,10 @@
 #include <cstdint>
 #include <vector>
 
-#include "geometry/triangle_setup.hpp"
+#include "base/limits.hpp"
+#include "records/triangle_records.hpp"
 
 namespace facet::pipeline {
-
-// Tile side in pixels: 64. Measured against 32 (process CPU ms per frame, 1 thread,
-// AVX-512, median of 30, spheres; the machine was shared, so +-20%):
-//   phong 1920x1080 divs 15: 7.9 (64) vs 10.5 (32); divs 150: 22.6 vs 25.7;
-//   flat 600x600 divs 150: 8.6 vs 10.2; phong 600x600 divs 15: 1.9 vs 2.6;
-//   gouraud 1920x1080 divs 15: 3.9 vs 3.3 (the one cell where 32 won).
-// At 32 the per-tile costs (bin walk, edge classification per triangle and tile, more bin
-// entries for the same triangles) dominate; 64 still gives 510 tiles at 1080p and 100 at
-// 600x600 for two threads to share.
-constexpr int kTileSize = 64;
 
 struct BinBlock {
   static constexpr int kEntries = 62;  // 256-byte blocks

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "facet/scene.hpp"
-#include "tile/illumination.hpp"
+#include "shading/light_set.hpp"
 
 namespace facet::pipeline {
 

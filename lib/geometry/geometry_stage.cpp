@@ -7,8 +7,6 @@
 
 #include <xsimd/xsimd.hpp>
 
-#include "tile/illumination.hpp"
-#include "tile/simd_traits.hpp"
 
 namespace facet::pipeline {
 
@@ -525,7 +523,7 @@ std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, 
   // Every corner is in the cache: cull a block at a time (SIMD), then set up the
   // survivors in order. Triangles the cull drops count as culled only up to where the
   // sink fills (the caller redoes the rest).
-  const TriangleCullFn cull = view.triangle_cull ? view.triangle_cull : triangle_cull_scalar();
+  const TriangleCullFn cull = view.triangle_cull ? view.triangle_cull : &triangle_cull_scalar;
   std::uint32_t keep[kCullKeep];
   for (std::uint32_t block = begin; block < end; block += kCullBlock) {
     const std::uint32_t block_end = std::min(end, block + kCullBlock);

@@ -10,10 +10,10 @@
 
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
-#include "geometry/batch_lighting.hpp"
+#include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/triangle_cull.hpp"
-#include "geometry/triangle_emit.hpp"
+#include "geometry/triangle_setup.hpp"
 
 namespace facet::pipeline {
 

@@ -2,13 +2,12 @@
 // its vertex-cache slot (project_chunk_vertices' fast case), decides for many triangles at
 // once what snapped_visible decides for one (positive snapped area, a pixel center inside
 // the view), so that the per-triangle set-up loop only walks the survivors. One build per
-// ISA (triangle_cull_<isa>.cpp), picked with the tile kernel's ISA like batch lighting;
-// the scalar build calls snapped_visible itself.
+// ISA in the kernel table (kernels/kernels.hpp); the scalar build calls snapped_visible
+// itself.
 #pragma once
 
 #include <cstdint>
 
-#include "facet/renderer.hpp"
 #include "facet/scene.hpp"
 
 namespace facet::pipeline {
@@ -28,10 +27,9 @@ constexpr std::uint32_t kCullBlock = 4096;
 constexpr std::uint32_t kCullLanes = 16;  // the widest build's lanes
 constexpr std::uint32_t kCullKeep = kCullBlock + kCullLanes;
 
-TriangleCullFn triangle_cull(Isa isa);
-TriangleCullFn triangle_cull_scalar();
-TriangleCullFn triangle_cull_sse4_2();
-TriangleCullFn triangle_cull_avx2();
-TriangleCullFn triangle_cull_avx512();
+// One triangle at a time through snapped_visible itself: the Isa::scalar build, and the
+// reference the SIMD builds are tested against.
+std::uint32_t triangle_cull_scalar(const Triangle* tris, std::uint32_t begin, std::uint32_t end,
+                                   const CameraVertex* slots, int width, int height, std::uint32_t* keep);
 
 }  // namespace facet::pipeline

@@ -21,9 +21,11 @@
 
 #include "geometry/geometry_stage.hpp"
 #include "geometry/triangle_cull.hpp"
-#include "tile/simd_traits.hpp"
+#include "simd/isa_namespace.hpp"
+#include "simd/ops.hpp"
 
 namespace facet::pipeline {
+inline namespace FACET_ISA {
 
 template <class Arch>
 struct TriangleCullImpl {
@@ -170,4 +172,5 @@ struct TriangleCullImpl {
   }
 };
 
+}  // namespace FACET_ISA
 }  // namespace facet::pipeline

@@ -1,96 +1,213 @@
-// The geometry stage's output and the binning and tile stages' input: one record per
-// visible, projected, snapped triangle. Plain data in structure-of-arrays form, so the
-// tile stage can gather per-lane triangle data by index.
-//
-// Fixed point: screen coordinates are snapped to 1/256 pixel (kSubpixelBits = 8, as
-// llvmpipe). Pixel (px, py) is sampled at its center, subpixel coordinates
-// (px * 256 + 128, py * 256 + 128). Snapped vertex coordinates lie within the guard band
-// [-kGuardBandPixels, kGuardBandPixels) pixels on both axes; the geometry stage clips
-// whatever extends beyond it. That bounds edge coefficients to |a|, |b| < 2^23, so that
-//   E(x, y) = a * x + b * y + c        (x, y in subpixels; int64 c, int32 a, b)
-// is exact in 64 bits, and the per-pixel form inside a tile (see tile stage) fits 32.
-//
-// Edge convention: a pixel center is covered when E_k >= 0 for all three edges. The
-// top-left fill rule is already folded into c (c is decremented by one for edges that
-// are not top or left), so the test is a plain sign test and shared edges are covered
-// exactly once.
+// Screen-space triangle set-up: attribute planes, snapping to the sub-pixel grid, integer
+// edge functions with the top-left rule, bounding box and scissor, and the guard band.
 #pragma once
 
-#include <cstddef>
+#include <algorithm>
+#include <cmath>
 #include <cstdint>
 
-#include "facet/shading.hpp"
+#include "records/triangle_records.hpp"
 
 namespace facet::pipeline {
 
-constexpr int kSubpixelBits = 8;
-constexpr int kSubpixelScale = 1 << kSubpixelBits;
-constexpr int kGuardBandPixels = 1 << 14;  // +-16384 px: 2^22 subpixels each way
-
-struct EdgeSetup {
-  std::int64_t c;
-  std::int32_t a, b;
+// A vertex after near clipping and projection. (sx, sy) are continuous screen coordinates
+// (pixel (px, py) is centered at (px + 0.5, py + 0.5), y down); iz = 1/z; attr are the
+// values to interpolate perspective-correctly (Gouraud: I; Phong: the normal).
+struct ScreenVertex {
+  double sx, sy, iz;
+  float attr[3];
 };
 
-// A float plane over pixel-center coordinates: value(X, Y) = c + dx * X + dy * Y, where
-// X = px + 0.5 and Y = py + 0.5 relative to the triangle's own reference point
-// (ref_x, ref_y) of the TriangleSetup, so magnitudes stay small.
-struct Plane {
-  float c, dx, dy;
+// Planes over continuous screen coordinates: value(X, Y) = v + dx (X - x0) + dy (Y - y0),
+// for 1/z and for attr * (1/z). Shared by every piece the guard band cuts a triangle into.
+struct PlaneSet {
+  double x0, y0;
+  double v[4], dx[4], dy[4];  // [0] = 1/z, [1 + k] = attr k / z
+  int attrs;
 };
 
-}  // namespace facet::pipeline
-
-namespace facet::pipeline {
-
-// What the tile stage reads once per (triangle, tile) in its coverage pass: array of
-// structures, since every field is used together and never gathered.
-struct RasterRecord {
-  EdgeSetup edge[3];
-  // 1/z plane relative to (x0, y0) (see Plane), in double: the tile stage evaluates it in
-  // double once per row, then steps in float across at most 64 pixels. Float coefficients
-  // lose ~1e-7 of 1/z over a big triangle, enough to flip near-ties such as a sphere
-  // resting on the floor.
-  double inv_z_c, inv_z_dx, inv_z_dy;
-  std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
-};
-
-// The rest of a stored triangle, by the same index t as RasterRecord t.
-// Planes: per triangle, its reference point and the mode's attribute planes side by side
-// (pass 1 reads them all for every triangle it rasterizes: one cache line, not one per
-// coefficient), planes[t * plane_stride + ...]:
-//   [0] ref_x, [1] ref_y (= x0, y0), then per plane k: [2 + 3k] c, [3 + 3k] dx, [4 + 3k] dy,
-//   value(X, Y) = c + dx (X - ref_x) + dy (Y - ref_y).
-//   Gouraud: plane 0 = I/z.   Phong: planes 0..2 = n/z (camera-space corner normals).
-// The rest is structure of arrays, gathered per lane by pass 2. What the frame's mode does
-// not read is null (flat: planes, specular; Gouraud: specular).
-struct ShadeStore {
-  static constexpr int kPlanes = 3;
-  static constexpr int kRefX = 0, kRefY = 1;
-  static constexpr int plane_c(int k) { return 2 + 3 * k; }
-  float* planes = nullptr;
-  int plane_stride = 0;             // floats per triangle: 2 + 3 * the mode's planes
-  float* specular = nullptr;        // exponent or kMatte (-1)
-  float* specular_cut = nullptr;    // simd::specular_cut(specular)
-  std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
-  std::uint32_t* id = nullptr;      // instance index + 1
-
-  float* plane_block(std::uint32_t t) const { return planes + std::size_t(t) * std::size_t(plane_stride); }
-};
-
-// Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):
-// flat keeps the color and id only, Gouraud adds the reference point and one plane, Phong
-// three planes and the specular exponent. The store is laid out per frame for its mode,
-// so a bin budget holds more flat and Gouraud triangles than Phong ones.
-constexpr std::size_t record_bytes(int planes) {
-  return sizeof(RasterRecord) + 2 * sizeof(std::uint32_t) +
-         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) + (planes == ShadeStore::kPlanes ? 2 * sizeof(float) : 0);
+// False when the three points are collinear on screen (nothing to draw). Inline: the
+// set-up loop calls it per triangle with a constant `attrs`.
+inline bool make_planes(const ScreenVertex v[3], int attrs, PlaneSet& out) {
+  const double x10 = v[1].sx - v[0].sx, y10 = v[1].sy - v[0].sy;
+  const double x20 = v[2].sx - v[0].sx, y20 = v[2].sy - v[0].sy;
+  const double det = x10 * y20 - x20 * y10;
+  if (det == 0 || !std::isfinite(det)) return false;
+  const double inv = 1.0 / det;
+  out.x0 = v[0].sx - 0.0;
+  out.y0 = v[0].sy;
+  out.attrs = attrs;
+  auto plane = [&](int slot, double f0, double f1, double f2) {
+    const double d1 = f1 - f0, d2 = f2 - f0;
+    out.v[slot] = f0;
+    out.dx[slot] = (d1 * y20 - d2 * y10) * inv;
+    out.dy[slot] = (x10 * d2 - x20 * d1) * inv;
+  };
+  plane(0, v[0].iz, v[1].iz, v[2].iz);
+  for (int k = 0; k < attrs; ++k)
+    plane(1 + k, v[0].attr[k] * v[0].iz, v[1].attr[k] * v[1].iz, v[2].attr[k] * v[2].iz);
+  return true;
 }
-// The attribute planes a shading mode interpolates: flat none, Gouraud I/z, Phong n/z.
-constexpr int attribute_planes(Shading shading) {
-  return shading == Shading::phong ? ShadeStore::kPlanes : shading == Shading::gouraud ? 1 : 0;
+
+struct TriangleMaterial {
+  std::uint32_t rgba;  // flat: lit color; otherwise the material color; alpha 255
+  float specular;
+  float specular_cut;
+  std::uint32_t id;    // instance index + 1
+};
+
+// Where triangles go: records [first, first + capacity) of the store.
+struct TriangleSink {
+  RasterRecord* raster;
+  ShadeStore store;
+  std::uint32_t first, capacity, count;
+};
+
+// A triangle snapped to the sub-pixel grid, with its scissored pixel bounding box.
+struct SnappedTriangle {
+  std::int64_t X[3], Y[3];
+  int x0, y0, x1, y1;
+};
+
+// floor(a / 256) for any sign (arithmetic shift).
+inline std::int64_t floor_div256_(std::int64_t a) { return a >> kSubpixelBits; }
+
+// Small triangles (on sphere(700), a third to a half of those left after the facing and
+// box tests) often lie between pixel centers although their box holds some: they would
+// cost a plane set-up, a record, bin entries and a tile-stage pass for no pixel. So when
+// the box holds at most kSmallBoxCenters x kSmallBoxCenters pixel centers and the
+// corners span less than kSmallBoxExtent subpixels, each of those centers is tested
+// against the three edges here, with exactly the tile stage's integer test, and a
+// triangle covering none is dropped: no pixel changes. The extent bound keeps every
+// value of that test below 2^22, so the SIMD cull makes the same decision in int32
+// lanes (see triangle_cull_impl.hpp).
+constexpr int kSmallBoxCenters = 3;
+constexpr std::int64_t kSmallBoxExtent = 1024;
+
+// `span_x`, `span_y`: the box's last minus first pixel center; extents: max - min corner.
+inline bool is_small_box(std::int64_t span_x, std::int64_t span_y, std::int64_t extent_x, std::int64_t extent_y) {
+  return span_x < kSmallBoxCenters && span_y < kSmallBoxCenters && extent_x < kSmallBoxExtent &&
+         extent_y < kSmallBoxExtent;
 }
-// The most any mode costs (Phong).
-constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes);
+
+// Whether a pixel center of [px0, px1] x [py0, py1] passes all three edge tests, with
+// store_triangle's edges in the equivalent form E_k = a (x - Xi) + b (y - Yi) - bias
+// (a Xi + b Yi + c = 0, so this is a x + b y + c; bias 1 off top-left edges).
+inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1, int py1) {
+  static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
+  for (int py = py0; py <= py1; ++py) {
+    for (int px = px0; px <= px1; ++px) {
+      const std::int64_t x = std::int64_t(px) * kSubpixelScale + kSubpixelScale / 2;
+      const std::int64_t y = std::int64_t(py) * kSubpixelScale + kSubpixelScale / 2;
+      bool inside = true;
+      for (int k = 0; k < 3; ++k) {
+        const int i = kFrom[k], j = kTo[k];
+        const std::int64_t a = t.Y[i] - t.Y[j], b = t.X[j] - t.X[i];
+        const std::int64_t bias = (a > 0 || (a == 0 && b > 0)) ? 0 : 1;
+        inside = inside && a * (x - t.X[i]) + b * (y - t.Y[i]) - bias >= 0;
+      }
+      if (inside) return true;
+    }
+  }
+  return false;
+}
+
+// Sets the triangle's pixel box (x0..y1): pixel px has its center at subpixel
+// 256 px + 128, so the centers between the corners are ceil((min - 128) / 256) ..
+// floor((max - 128) / 256), scissored to the view. Empty when x0 > x1 or y0 > y1.
+// From the corners' extremes:
+[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, std::int64_t min_x, std::int64_t max_x,
+                                                 std::int64_t min_y, std::int64_t max_y, int width, int height) {
+  t.x0 = int(std::max<std::int64_t>(0, floor_div256_(min_x - 128 + 255)));
+  t.x1 = int(std::min<std::int64_t>(width - 1, floor_div256_(max_x - 128)));
+  t.y0 = int(std::max<std::int64_t>(0, floor_div256_(min_y - 128 + 255)));
+  t.y1 = int(std::min<std::int64_t>(height - 1, floor_div256_(max_y - 128)));
+}
+[[gnu::always_inline]] inline void set_pixel_box(SnappedTriangle& t, int width, int height) {
+  const std::int64_t* X = t.X;
+  const std::int64_t* Y = t.Y;
+  set_pixel_box(t, std::min({X[0], X[1], X[2]}), std::max({X[0], X[1], X[2]}), std::min({Y[0], Y[1], Y[2]}),
+                std::max({Y[0], Y[1], Y[2]}), width, height);
+}
+
+// True when the snapped triangle has positive area and a pixel center inside the view
+// that it may cover (then x0..y1 are set): small triangles must cover one (see above).
+// Cheap: integers only, no plane set-up.
+inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
+  const std::int64_t* X = t.X;
+  const std::int64_t* Y = t.Y;
+  const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
+  if (area <= 0) return false;  // back-facing or zero area after snapping
+  const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
+  const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
+  set_pixel_box(t, min_x, max_x, min_y, max_y, width, height);
+  if (t.x0 > t.x1 || t.y0 > t.y1) return false;  // no pixel center in the view
+  return !is_small_box(t.x1 - t.x0, t.y1 - t.y0, max_x - min_x, max_y - min_y) ||
+         covers_a_center(t, t.x0, t.y0, t.x1, t.y1);
+}
+
+// Stores a visible snapped triangle with its planes at sink.first + sink.count++ (inline,
+// as make_planes).
+inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const TriangleMaterial& mat, TriangleSink& sink) {
+  const std::int64_t* X = tri.X;
+  const std::int64_t* Y = tri.Y;
+  const std::uint32_t t = sink.first + sink.count++;
+  RasterRecord& r = sink.raster[t];
+  static constexpr int kFrom[3] = {1, 2, 0}, kTo[3] = {2, 0, 1};
+  for (int k = 0; k < 3; ++k) {
+    // Edge k runs from vertex i to j, opposite vertex k:
+    //   E(x, y) = (Yi - Yj) x + (Xj - Xi) y + (Xi Yj - Yi Xj), E(vertex k) = area > 0.
+    // Top-left rule on a y-down screen with this (clockwise-on-screen) winding: the
+    // gradient (a, b) points inside, so a top edge is horizontal with the inside below
+    // (a == 0, b > 0) and a left edge has the inside to its right (a > 0). Pixels exactly
+    // on any other edge belong to the neighbour: c -= 1 turns E >= 0 into E > 0 there.
+    const int i = kFrom[k], j = kTo[k];
+    const std::int64_t a = Y[i] - Y[j], b = X[j] - X[i];
+    std::int64_t c = X[i] * Y[j] - Y[i] * X[j];
+    if (!(a > 0 || (a == 0 && b > 0))) c -= 1;
+    r.edge[k] = {c, std::int32_t(a), std::int32_t(b)};
+  }
+  r.x0 = std::int16_t(tri.x0);
+  r.y0 = std::int16_t(tri.y0);
+  r.x1 = std::int16_t(tri.x1);
+  r.y1 = std::int16_t(tri.y1);
+  // Planes re-based at the record's reference point (x0, y0).
+  const double ox = double(tri.x0) - p.x0, oy = double(tri.y0) - p.y0;
+  r.inv_z_c = p.v[0] + p.dx[0] * ox + p.dy[0] * oy;
+  r.inv_z_dx = p.dx[0];
+  r.inv_z_dy = p.dy[0];
+  ShadeStore& s = sink.store;
+  if (p.attrs > 0) {  // the arrays of the frame's mode only (ShadeStore)
+    float* block = s.plane_block(t);
+    block[ShadeStore::kRefX] = float(tri.x0);
+    block[ShadeStore::kRefY] = float(tri.y0);
+    for (int k = 0; k < p.attrs; ++k) {
+      float* plane = block + ShadeStore::plane_c(k);
+      plane[0] = float(p.v[1 + k] + p.dx[1 + k] * ox + p.dy[1 + k] * oy);
+      plane[1] = float(p.dx[1 + k]);
+      plane[2] = float(p.dy[1 + k]);
+    }
+  }
+  if (s.specular) {
+    s.specular[t] = mat.specular;
+    s.specular_cut[t] = mat.specular_cut;
+  }
+  s.rgba[t] = mat.rgba;
+  s.id[t] = mat.id;
+}
+
+// The most records one screen triangle can become (guard-band clipping: a 7-gon).
+constexpr int kMaxPiecesPerTriangle = 5;
+
+// Guard band limit in pixels, a little inside +-2^14 so that snapped coordinates stay in
+// [-2^22, 2^22) subpixels.
+constexpr double kGuardLimitPixels = double(kGuardBandPixels) - 1.0;
+
+// Snaps, sets up and stores the triangle (sx, sy) with `planes`; returns how many records
+// it wrote (0: zero area after snapping, or no pixel center inside the view). Triangles
+// reaching beyond the guard band are clipped to it first. Caller guarantees
+// kMaxPiecesPerTriangle free records.
+int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes, const TriangleMaterial& mat,
+                  int width, int height, TriangleSink& sink);
 
 }  // namespace facet::pipeline

@@ -8,7 +8,7 @@
 #include <string>
 
 #include "raytrace/trace.hpp"
-#include "renderer/worker_pool.hpp"
+#include "base/worker_pool.hpp"
 
 namespace facet {
 namespace {

@@ -21,14 +21,6 @@ double ms_since(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int tiles_for(int pixels) { return (pixels + kTileSize - 1) / kTileSize; }
-
-Isa best_isa() {
-  for (Isa isa : {Isa::avx512, Isa::avx2, Isa::sse4_2})
-    if (isa_supported(isa)) return isa;
-  return Isa::scalar;
-}
-
 }  // namespace
 
 Status Renderer::Impl::configure(const RendererSettings& s) {
@@ -62,7 +54,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
   settings = s;
   isa = chosen;
-  kernel = tile_kernel(chosen);
+  kernels = &kernels_for(chosen);
 
   // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
@@ -205,7 +197,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     return Status::error(StatusCode::capacity_exceeded,
                          "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) +
                              " point and " + std::to_string(simd::LightSet::kMax) + " directional lights");
-  const ViewSetup view{width, height, shading, &lights, light_batch(m.isa), triangle_cull(m.isa)};
+  const ViewSetup view{width, height, shading, &lights, m.kernels->light_batch, m.kernels->triangle_cull};
 
   m.lay_out_store(attribute_planes(shading));
   TileFrame tf{};
@@ -234,7 +226,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
     for (int i = 0; i < tiles; ++i) m.tile_counts[i] = TileCounts{};
     m.pool->for_each(tiles, [&](int tile) {
       if (!final_pass && m.bins.tile_empty(tile)) return;
-      m.kernel(tf, tile, m.tile_counts[tile]);
+      m.kernels->tile(tf, tile, m.tile_counts[tile]);
     });
     for (int i = 0; i < tiles; ++i) {
       stats.fragments_shaded += m.tile_counts[i].fragments;

@@ -9,8 +9,9 @@
 #include "binning/tile_bins.hpp"
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
-#include "geometry/triangle_setup.hpp"
-#include "renderer/worker_pool.hpp"
+#include "records/triangle_records.hpp"
+#include "base/worker_pool.hpp"
+#include "kernels/kernels.hpp"
 #include "tile/tile_stage.hpp"
 
 namespace facet {
@@ -33,7 +34,7 @@ struct alignas(64) StoreCursor {
 struct Renderer::Impl {
   RendererSettings settings;
   Isa isa = Isa::scalar;
-  pipeline::TileKernel kernel = nullptr;
+  const pipeline::IsaKernels* kernels = nullptr;  // the row for `isa`, chosen by configure()
   std::unique_ptr<pipeline::WorkerPool> pool;
 
   // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`,

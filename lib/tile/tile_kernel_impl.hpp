@@ -23,11 +23,13 @@
 #include <cstring>
 #include <type_traits>
 
-#include "tile/illumination.hpp"
-#include "tile/simd_traits.hpp"
+#include "shading/illuminate.hpp"
+#include "simd/isa_namespace.hpp"
+#include "simd/ops.hpp"
 #include "tile/tile_stage.hpp"
 
 namespace facet::pipeline {
+inline namespace FACET_ISA {
 
 template <class Ops>
 struct TileKernelImpl {
@@ -509,4 +511,5 @@ struct TileKernelImpl {
   }
 };
 
+}  // namespace FACET_ISA
 }  // namespace facet::pipeline

@@ -14,10 +14,9 @@
 #include <cstdint>
 
 #include "binning/tile_bins.hpp"
-#include "facet/renderer.hpp"
 #include "facet/shading.hpp"
-#include "geometry/triangle_setup.hpp"
-#include "tile/illumination.hpp"
+#include "records/triangle_records.hpp"
+#include "shading/light_set.hpp"
 
 namespace facet::pipeline {
 
@@ -69,20 +68,7 @@ struct TilePasses {
   TileShadeFn shade;
 };
 
-// The kernel built for `isa` (scalar, sse4_2, avx2, avx512; the caller checks support).
-TileKernel tile_kernel(Isa isa);
-
-TileKernel tile_kernel_scalar();
-TileKernel tile_kernel_sse4_2();
-TileKernel tile_kernel_avx2();
-TileKernel tile_kernel_avx512();
-
-// The two passes built for `isa`; rasterize then shade with one scratch == the TileKernel.
-TilePasses tile_passes(Isa isa);
-
-TilePasses tile_passes_scalar();
-TilePasses tile_passes_sse4_2();
-TilePasses tile_passes_avx2();
-TilePasses tile_passes_avx512();
+// rasterize then shade with one scratch == the TileKernel. One build of each per ISA, in
+// the kernel table (kernels/kernels.hpp).
 
 }  // namespace facet::pipeline

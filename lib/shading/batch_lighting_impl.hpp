@@ -2,10 +2,13 @@
 #pragma once
 
 #include "facet/scene.hpp"
-#include "geometry/batch_lighting.hpp"
-#include "tile/simd_traits.hpp"
+#include "shading/batch_lighting.hpp"
+#include "shading/illuminate.hpp"
+#include "simd/isa_namespace.hpp"
+#include "simd/ops.hpp"
 
 namespace facet::pipeline {
+inline namespace FACET_ISA {
 
 template <class Ops>
 struct BatchLightingImpl {
@@ -33,4 +36,5 @@ struct BatchLightingImpl {
   }
 };
 
+}  // namespace FACET_ISA
 }  // namespace facet::pipeline

@@ -3,16 +3,19 @@
 // one-lane scalar build. Kernels are templates over Ops and written once.
 #pragma once
 
+#include "simd/isa_namespace.hpp"
+
 #include <cstdint>
 #include <cstring>
 
-#include "tile/lane1.hpp"
+#include "simd/lane1.hpp"
 
 #if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
 #include <xsimd/xsimd.hpp>
 #endif
 
 namespace facet::simd {
+inline namespace FACET_ISA {
 
 #if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
 template <class Arch>
@@ -172,4 +175,5 @@ struct Lane1Ops {
   static I lane_index() { return 0; }
 };
 
+}  // namespace FACET_ISA
 }  // namespace facet::simd

@@ -13,9 +13,12 @@
 // 1.3e-5 at s = 500), i.e. < 1e-4 of a level for a 0.6 light: far below rounding.
 #pragma once
 
+#include "simd/isa_namespace.hpp"
+
 #include <cstdint>
 
 namespace facet::simd {
+inline namespace FACET_ISA {
 
 template <class Ops>
 [[gnu::always_inline]] inline typename Ops::F fast_log2(typename Ops::F x) {
@@ -59,4 +62,5 @@ template <class Ops>
   return fast_exp2<Ops>(s * fast_log2<Ops>(x));
 }
 
+}  // namespace FACET_ISA
 }  // namespace facet::simd

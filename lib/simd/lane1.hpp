@@ -3,10 +3,13 @@
 // then measures vectorization alone). Integer arithmetic wraps like SIMD lanes do.
 #pragma once
 
+#include "simd/isa_namespace.hpp"
+
 #include <cmath>
 #include <cstdint>
 
 namespace facet::simd {
+inline namespace FACET_ISA {
 
 struct Lane1Bool {
   bool v;
@@ -49,4 +52,5 @@ inline Lane1Bool operator>(Lane1Int a, Lane1Int b) { return {a.v > b.v}; }
 inline Lane1Bool operator!=(Lane1Int a, Lane1Int b) { return {a.v != b.v}; }
 inline Lane1Bool operator==(Lane1Int a, Lane1Int b) { return {a.v == b.v}; }
 
+}  // namespace FACET_ISA
 }  // namespace facet::simd

@@ -1,4 +1,4 @@
-#include "renderer/worker_pool.hpp"
+#include "base/worker_pool.hpp"
 
 #include <algorithm>
 #include <thread>

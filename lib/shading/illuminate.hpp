@@ -6,24 +6,12 @@
 #include <cmath>
 #include <cstdint>
 
-#include "tile/fast_math.hpp"
+#include "shading/light_set.hpp"
+#include "simd/fast_math.hpp"
+#include "simd/isa_namespace.hpp"
 
 namespace facet::simd {
-
-// Lights in camera space, split by type so loops carry no per-light branch.
-struct LightSet {
-  static constexpr int kMax = 16;
-  float ambient = 0;
-  int points = 0, directionals = 0;
-  float point_pos[kMax][3];
-  float point_intensity[kMax];
-  float dir_vec[kMax][3];
-  float dir_intensity[kMax];
-  int overflow = 0;  // lights beyond kMax (reported, not drawn)
-};
-
-// The cosine below which x^s < 2^-24: 2^(-24 / s); 2 (never reached) for matte.
-inline float specular_cut(float s) { return s == -1.0f || !(s > 0) ? 2.0f : std::exp2(-24.0f / s); }
+inline namespace FACET_ISA {
 
 // I at point p with unit normal n, viewer vector v = -p, specular exponent s.
 // `specular` false skips the specular math for a whole batch (all lanes matte).
@@ -72,4 +60,5 @@ template <class Ops>
   return intensity;
 }
 
+}  // namespace FACET_ISA
 }  // namespace facet::simd

@@ -1,4 +1,4 @@
-#include "geometry/triangle_emit.hpp"
+#include "geometry/triangle_setup.hpp"
 
 #include <algorithm>
 #include <cmath>

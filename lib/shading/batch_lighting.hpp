@@ -2,11 +2,10 @@
 // normal) collected across triangles and evaluated kMax at a time in SIMD lanes instead
 // of one at a time. Lanes are independent, so a point's intensity does not depend on
 // which other points share its batch (determinism across chunkings and thread counts).
-// One build per ISA, picked with the tile kernel's ISA, so Isa::scalar stays one lane.
+// One build per ISA in the kernel table (kernels/kernels.hpp), so Isa::scalar stays one lane.
 #pragma once
 
-#include "facet/renderer.hpp"
-#include "tile/illumination.hpp"
+#include "shading/light_set.hpp"
 
 namespace facet::pipeline {
 
@@ -21,10 +20,5 @@ struct LightBatch {
 // Fills out[0, count) for material exponent `specular` (kMatte: none), cut =
 // simd::specular_cut(specular).
 using LightBatchFn = void (*)(const simd::LightSet& lights, float specular, float cut, LightBatch& batch);
-
-LightBatchFn light_batch(Isa isa);
-LightBatchFn light_batch_scalar();
-LightBatchFn light_batch_sse4_2();
-LightBatchFn light_batch_avx2();
 
 }  // namespace facet::pipeline

@@ -1,0 +1,32 @@
+// The kernels built for AVX-512 (16 lanes): CMakeLists.txt gives this file the avx512
+// row's flags of lib/base/isa_features.def.
+// GCC 12's own avx512fintrin.h trips -Wuninitialized on its _mm512_undefined_* idiom.
+#pragma GCC diagnostic ignored "-Wuninitialized"
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#define FACET_ISA isa_avx512
+#if !defined(__AVX512F__) || !defined(__AVX512BW__) || !defined(__AVX512DQ__) || !defined(__AVX512VL__) || \
+    !defined(__AVX512CD__) || !defined(__FMA__)
+#error "kernels_avx512.cpp needs the avx512 row's flags (lib/base/isa_features.def)"
+#endif
+
+#include "geometry/triangle_cull_impl.hpp"
+#include "kernels/kernels.hpp"
+#include "tile/tile_kernel_impl.hpp"
+
+namespace facet::pipeline {
+
+namespace {
+
+using Arch = xsimd::avx512bw;
+using Tile = TileKernelImpl<simd::XsimdOps<Arch>>;
+
+// Batch lighting takes the AVX2 row's build: a batch is 16 points, 8 lanes suffice, and
+// instantiating the 8-lane batch here would compile xsimd's fma3<avx2> functions with
+// AVX-512 flags under the same names as the AVX2 row's (simd/isa_namespace.hpp).
+}  // namespace
+
+extern const IsaKernels kAvx512Kernels =
+    {Isa::avx512, &Tile::run, {&Tile::rasterize, &Tile::shade_tile},
+     &TriangleCullImpl<Arch>::run, &light_batch_avx2};
+
+}  // namespace facet::pipeline
