@@ -34,6 +34,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -44,7 +45,9 @@
 #include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/geometry_stage.hpp"
+#include "geometry/instance_cull.hpp"
 #include "kernels/kernels.hpp"
+#include "tile/tile_frame.hpp"
 #include "tile/tile_stage.hpp"
 #include "support/bench_main.hpp"
 
@@ -83,10 +86,8 @@ struct Frame {
   std::vector<InstanceGeometry> instances;
   std::uint64_t triangles_in = 0;
   std::uint32_t capacity = 0, records = 0;
-  std::vector<RasterRecord> raster;
-  std::vector<float> shade_floats;
-  std::vector<std::uint32_t> shade_words;
-  ShadeStore store;
+  std::vector<std::byte> arena;
+  TriangleStore store;
   std::unique_ptr<VertexCache> cache = std::make_unique<VertexCache>();
   TileBins bins;
   std::uint64_t bin_entries = 0;
@@ -108,7 +109,7 @@ struct Frame {
       const std::uint32_t ntri = std::uint32_t(g.model->triangles.size());
       for (std::uint32_t begin = 0; begin < ntri;) {
         const std::uint32_t end = std::min(ntri, begin + kChunkTriangles);
-        TriangleSink sink{raster.data(), store, used, capacity - used, 0};
+        TriangleSink sink{store.raster, store.shade, used, capacity - used, 0};
         ChunkCounts counts;
         const std::uint32_t stop = setup_triangles(view, g, begin, end, *cache, sink, counts);
         used += sink.count;
@@ -124,7 +125,7 @@ struct Frame {
   bool run_binning() {
     bins.reset(tiles_x, tiles_y);
     for (std::uint32_t i = 0; i < records; ++i)
-      if (bins.bin(raster[i], i, 0) != TileBins::kNone) return false;
+      if (bins.bin(store.raster[i], i, 0) != TileBins::kNone) return false;
     return true;
   }
 };
@@ -149,24 +150,17 @@ Frame* prepare(const Config& c, std::string& error) {
     return nullptr;
   }
   f.isa = best_isa();
-  f.lights = lights_in_camera_space(f.scene);
+  f.lights = light_set_in_camera_space(f.scene);
   f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).light_batch, kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;
   for (std::size_t ii = 0; ii < f.scene.instances.size(); ++ii) {
-    const Instance& inst = f.scene.instances[ii];
-    const Model& model = f.scene.models[inst.model];
-    const InstanceTransform xf = instance_to_camera(f.scene.camera, inst);
-    float center[3];
-    const Vec3& bc = model.bounds_center;
-    for (int r = 0; r < 3; ++r) center[r] = xf.m[r][0] * bc.x + xf.m[r][1] * bc.y + xf.m[r][2] * bc.z + xf.t[r];
-    if (model.triangles.empty() || sphere_outside_frustum(center, model.bounds_radius * inst.scale, c.width, c.height))
-      continue;
-    f.instances.push_back(
-        InstanceGeometry{&model, xf, std::uint32_t(ii + 1), inst.specular, simd::specular_cut(inst.specular)});
-    f.triangles_in += model.triangles.size();
-    chunks += (model.triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+    const std::optional<InstanceGeometry> g = visible_instance(f.scene, ii, c.width, c.height);
+    if (!g) continue;
+    f.instances.push_back(*g);
+    f.triangles_in += g->model->triangles.size();
+    chunks += (g->model->triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
   }
 
   // Store: every input triangle once, plus room for near-clip pieces and each chunk's
@@ -178,18 +172,11 @@ Frame* prepare(const Config& c, std::string& error) {
     return nullptr;
   };
   if (capacity > (std::uint64_t(1) << 30)) return fail("scene too large for the bench's store");
-  f.capacity = std::uint32_t(capacity);
-  f.raster.assign(capacity, RasterRecord{});
-  constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2, kWordArrays = 2;
-  f.shade_floats.assign(capacity * kFloatArrays, 0.0f);
-  f.shade_words.assign(capacity * kWordArrays, 0u);
-  float* fp = f.shade_floats.data();
-  f.store.plane_stride = 2 + 3 * ShadeStore::kPlanes;
-  f.store.planes = fp; fp += capacity * std::size_t(f.store.plane_stride);
-  f.store.specular = fp; fp += capacity;
-  f.store.specular_cut = fp;
-  f.store.rgba = f.shade_words.data();
-  f.store.id = f.shade_words.data() + capacity;
+  // Laid out for the mode, as the renderer lays its arena out per frame.
+  const int planes = attribute_planes(c.shading);
+  f.arena.assign(std::size_t(capacity) * record_bytes(planes), std::byte{0});
+  f.store = lay_out_triangle_store(f.arena.data(), f.arena.size(), planes);
+  f.capacity = f.store.capacity;
   if (!f.run_geometry()) return fail("geometry: the bench's triangle store ran full");
 
   // Bins: enough blocks for every (record, tile) pair of the frame at once.
@@ -197,7 +184,7 @@ Frame* prepare(const Config& c, std::string& error) {
   f.tiles_y = tiles_for(c.height);
   const int tiles = f.tiles_x * f.tiles_y;
   for (std::uint32_t i = 0; i < f.records; ++i) {
-    const RasterRecord& r = f.raster[i];
+    const RasterRecord& r = f.store.raster[i];
     f.bin_entries += std::uint64_t(r.x1 / kTileSize - r.x0 / kTileSize + 1) * (r.y1 / kTileSize - r.y0 / kTileSize + 1);
   }
   f.bins.allocate(std::size_t(f.bin_entries / BinBlock::kEntries) + std::size_t(tiles) + 1, tiles);
@@ -206,24 +193,9 @@ Frame* prepare(const Config& c, std::string& error) {
   f.depth.assign(std::size_t(tiles) * kTileSize * kTileSize, 0.0f);
   f.tile_epoch.assign(std::size_t(tiles), 0u);
   f.color.assign(std::size_t(c.width) * c.height * 4, 0);
-  TileFrame& tf = f.tf;
-  tf.raster = f.raster.data();
-  tf.store = f.store;
-  tf.bins = &f.bins;
-  tf.depth = f.depth.data();
-  tf.tile_epoch = f.tile_epoch.data();
-  tf.epoch = 0;
-  tf.color = f.color.data();
-  tf.color_pitch = std::ptrdiff_t(c.width) * 4;
-  tf.ids = nullptr;
-  tf.ids_pitch = 0;
-  tf.width = c.width;
-  tf.height = c.height;
-  tf.tiles_x = f.tiles_x;
-  tf.shading = c.shading;
-  tf.lights = &f.lights;
-  tf.background = std::uint32_t(f.scene.background.r) | std::uint32_t(f.scene.background.g) << 8 |
-                  std::uint32_t(f.scene.background.b) << 16;
+  f.tf = make_tile_frame(f.store, f.bins, TileDepth{f.depth.data(), f.tile_epoch.data(), 0},
+                         ColorView{f.color.data(), c.width, c.height, std::ptrdiff_t(c.width) * 4}, IdView{}, c.shading,
+                         f.lights, f.scene.background);
   f.passes = kernels_for(f.isa).tile_passes;
   return &f;
 }
@@ -256,7 +228,7 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
           state.SkipWithError("geometry: the store ran full");
           break;
         }
-        benchmark::DoNotOptimize(f.raster.data());
+        benchmark::DoNotOptimize(f.store.raster);
         benchmark::ClobberMemory();
         triangles += double(f.triangles_in);
       }

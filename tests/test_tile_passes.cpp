@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstring>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,8 +17,10 @@
 #include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
 #include "geometry/geometry_stage.hpp"
+#include "geometry/instance_cull.hpp"
 #include "support/scene_cache.hpp"
 #include "kernels/kernels.hpp"
+#include "tile/tile_frame.hpp"
 #include "tile/tile_stage.hpp"
 
 using namespace facet;
@@ -31,41 +34,30 @@ const char* isa_name(Isa isa) { return to_string(isa); }
 
 // Every stored triangle of one frame of `scene`, binned once.
 struct BinnedFrame {
-  std::vector<RasterRecord> raster;
-  std::vector<float> floats;
-  std::vector<std::uint32_t> words;
-  ShadeStore store;
+  std::vector<std::byte> arena;
+  TriangleStore store;
   TileBins bins;
   simd::LightSet lights{};
   int tiles_x = 0, tiles_y = 0;
   std::uint32_t records = 0;
 
   BinnedFrame(const Scene& scene, Shading mode, int width, int height, Isa isa) {
-    lights = lights_in_camera_space(scene);
+    lights = light_set_in_camera_space(scene);
     const ViewSetup view{width, height, mode, &lights, kernels_for(isa).light_batch};
     std::size_t capacity = 1024;
     for (const Instance& inst : scene.instances) capacity += scene.models[inst.model].triangles.size() + 64;
-    raster.assign(capacity, RasterRecord{});
-    constexpr int kFloatArrays = 2 + 3 * ShadeStore::kPlanes + 2;
-    floats.assign(capacity * kFloatArrays, 0.0f);
-    words.assign(capacity * 2, 0u);
-    float* fp = floats.data();
-    store.plane_stride = 2 + 3 * ShadeStore::kPlanes;
-    store.planes = fp, fp += capacity * std::size_t(store.plane_stride);
-    store.specular = fp, fp += capacity;
-    store.specular_cut = fp;
-    store.rgba = words.data();
-    store.id = words.data() + capacity;
+    const int planes = attribute_planes(mode);
+    arena.assign(capacity * record_bytes(planes), std::byte{0});
+    store = lay_out_triangle_store(arena.data(), arena.size(), planes);
     auto cache = std::make_unique<VertexCache>();
     for (std::size_t ii = 0; ii < scene.instances.size(); ++ii) {
-      const Instance& inst = scene.instances[ii];
-      const Model& model = scene.models[inst.model];
-      const InstanceGeometry g{&model, instance_to_camera(scene.camera, inst), std::uint32_t(ii + 1), inst.specular,
-                               simd::specular_cut(inst.specular)};
+      const std::optional<InstanceGeometry> visible = visible_instance(scene, ii, width, height);
+      if (!visible) continue;
+      const InstanceGeometry& g = *visible;
       cache->clear();
-      const std::uint32_t ntri = std::uint32_t(model.triangles.size());
+      const std::uint32_t ntri = std::uint32_t(g.model->triangles.size());
       for (std::uint32_t begin = 0; begin < ntri;) {
-        TriangleSink sink{raster.data(), store, records, std::uint32_t(capacity) - records, 0};
+        TriangleSink sink{store.raster, store.shade, records, store.capacity - records, 0};
         ChunkCounts counts;
         const std::uint32_t stop = setup_triangles(view, g, begin, std::min(ntri, begin + 4096), *cache, sink, counts);
         records += sink.count;
@@ -73,17 +65,17 @@ struct BinnedFrame {
         begin = stop;
       }
     }
-    tiles_x = (width + kTileSize - 1) / kTileSize;
-    tiles_y = (height + kTileSize - 1) / kTileSize;
+    tiles_x = tiles_for(width);
+    tiles_y = tiles_for(height);
     std::size_t entries = 0;
     for (std::uint32_t i = 0; i < records; ++i) {
-      const RasterRecord& r = raster[i];
+      const RasterRecord& r = store.raster[i];
       entries += std::size_t(r.x1 / kTileSize - r.x0 / kTileSize + 1) * std::size_t(r.y1 / kTileSize - r.y0 / kTileSize + 1);
     }
     bins.allocate(entries / BinBlock::kEntries + std::size_t(tiles_x * tiles_y) + 1, tiles_x * tiles_y);
     bins.reset(tiles_x, tiles_y);
     std::uint32_t unbinned = 0;  // the pool is sized for every entry: none may be left over
-    for (std::uint32_t i = 0; i < records; ++i) unbinned += bins.bin(raster[i], i, 0) != TileBins::kNone;
+    for (std::uint32_t i = 0; i < records; ++i) unbinned += bins.bin(store.raster[i], i, 0) != TileBins::kNone;
     REQUIRE(unbinned == 0);
   }
 };
@@ -103,23 +95,9 @@ struct Target {
     epoch.assign(std::size_t(tiles), 0u);
     color.assign(std::size_t(width) * height * 4, 0x5A);
     ids.assign(std::size_t(width) * height, 0xDEADBEEFu);
-    tf.raster = f.raster.data();
-    tf.store = f.store;
-    tf.bins = &f.bins;
-    tf.depth = depth.data();
-    tf.tile_epoch = epoch.data();
-    tf.epoch = 1;
-    tf.color = color.data();
-    tf.color_pitch = std::ptrdiff_t(width) * 4;
-    tf.ids = ids.data();
-    tf.ids_pitch = width;
-    tf.width = width;
-    tf.height = height;
-    tf.tiles_x = f.tiles_x;
-    tf.shading = mode;
-    tf.lights = &f.lights;
-    tf.background = std::uint32_t(scene.background.r) | std::uint32_t(scene.background.g) << 8 |
-                    std::uint32_t(scene.background.b) << 16;
+    tf = make_tile_frame(f.store, f.bins, TileDepth{depth.data(), epoch.data(), 1},
+                         ColorView{color.data(), width, height, std::ptrdiff_t(width) * 4},
+                         IdView{ids.data(), width, height, width}, mode, f.lights, scene.background);
   }
 };
 

@@ -10,6 +10,7 @@
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "records/triangle_records.hpp"
+#include "records/triangle_store.hpp"
 #include "base/worker_pool.hpp"
 #include "kernels/kernels.hpp"
 #include "tile/tile_stage.hpp"
@@ -37,13 +38,12 @@ struct Renderer::Impl {
   const pipeline::IsaKernels* kernels = nullptr;  // the row for `isa`, chosen by configure()
   std::unique_ptr<pipeline::WorkerPool> pool;
 
-  // Triangle store: raster records (AoS) + shade data (SoA), capacity `store_capacity`,
-  // carved from `store_arena` per frame for the frame's shading mode (lay_out_store).
+  // Triangle store: raster records (AoS) + shade data (SoA), carved from `store_arena` per
+  // frame for the frame's shading mode (lay_out_store).
   std::unique_ptr<std::byte[]> store_arena;
   std::size_t store_arena_bytes = 0;
   int store_planes = -1;  // the mode's plane count the store is laid out for
-  pipeline::RasterRecord* raster = nullptr;
-  std::uint32_t store_capacity = 0;
+  pipeline::TriangleStore store;
   // A chunk: up to chunk_triangles triangles, writing at most chunk_records_max records
   // (every triangle visible and unclipped, plus room for one clipped into pieces).
   std::uint32_t chunk_triangles = 0, chunk_records_max = 0, max_chunks = 0;
@@ -52,7 +52,6 @@ struct Renderer::Impl {
   std::uint32_t store_block = 0, store_blocks = 0;
   std::atomic<std::uint32_t> store_blocks_taken{0};
   std::vector<StoreCursor> store_cursors;  // per pool thread
-  pipeline::ShadeStore store;
   pipeline::TileBins bins;
   std::vector<GeometryChunk> chunks;
   std::vector<pipeline::LocalBins> local_bins;  // one per chunk of a wave
@@ -75,6 +74,9 @@ struct Renderer::Impl {
   // Lays the store out for `planes` attribute planes (0 flat, 1 Gouraud, 3 Phong), and
   // sizes the chunks and store blocks from its capacity. No allocation.
   void lay_out_store(int planes);
+  // Starts a frame: a new epoch (tiles and vertex caches of older frames are stale), the
+  // store laid out for the mode and emptied, empty bins for the view's tile grid.
+  void begin_frame(Shading shading, int width, int height);
   void reset_store();  // every block free again (after a flush that emptied the store)
   // How many chunks the store holds for certain, each at its worst case (chunk_records_max).
   std::uint64_t chunks_sure_to_fit() const;

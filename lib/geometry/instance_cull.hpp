@@ -1,0 +1,17 @@
+// The first step of the geometry stage, per instance: its transform to camera space, and
+// the whole-instance cull (no triangles, or the bounding sphere outside the frustum).
+#pragma once
+
+#include <cstddef>
+#include <optional>
+
+#include "facet/scene.hpp"
+#include "geometry/geometry_stage.hpp"
+
+namespace facet::pipeline {
+
+// Instance `index` of `scene` as setup_triangles takes it, or nullopt when it is culled
+// whole for a width x height view.
+std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height);
+
+}  // namespace facet::pipeline

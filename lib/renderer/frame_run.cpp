@@ -1,0 +1,178 @@
+#include "renderer/frame_run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <optional>
+
+#include "geometry/instance_cull.hpp"
+#include "resolve/resolve.hpp"
+#include "tile/tile_frame.hpp"
+
+namespace facet::pipeline {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+}
+
+}  // namespace
+
+FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading, const simd::LightSet& lights,
+                   const ColorView& color, const IdView& ids)
+    : m_(renderer),
+      scene_(scene),
+      view_{color.width, color.height, shading, &lights, renderer.kernels->light_batch, renderer.kernels->triangle_cull},
+      tiles_(make_tile_frame(renderer.store, renderer.bins,
+                             TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
+                             shading, lights, scene.background)),
+      tile_count_(tiles_for(color.width) * tiles_for(color.height)) {}
+
+void FrameRun::draw_instance(std::size_t index) {
+  const auto t0 = Clock::now();
+  const std::optional<InstanceGeometry> g = visible_instance(scene_, index, view_.width, view_.height);
+  if (!g) {
+    ++stats.instances_culled;
+    return;
+  }
+  const std::uint32_t ntri = std::uint32_t(g->model->triangles.size());
+  stats.triangles_in += ntri;
+  stats.geometry_ms += ms_since(t0);
+  // What a pool thread's vertex cache holds: cleared when the thread moves to another
+  // instance or frame.
+  const std::uint64_t cache_owner = std::uint64_t(m_.epoch) << 32 | std::uint64_t(index);
+  for (std::uint32_t tri = 0; tri < ntri;) {
+    const std::uint32_t nchunks = plan_wave(tri, ntri);
+    const auto tg = Clock::now();
+    m_.pool->for_each_worker(int(nchunks), [&](int c, int worker) { run_chunk(std::uint32_t(c), worker, *g, cache_owner); });
+    stats.geometry_ms += ms_since(tg);
+    tri = splice_wave(nchunks);
+  }
+}
+
+std::uint32_t FrameRun::plan_wave(std::uint32_t tri, std::uint32_t ntri) {
+  // A wave only as large as the store is sure to hold (every chunk at its worst case), so
+  // that no chunk stops early and no finished work is thrown away: when not even one
+  // chunk is sure to fit, flush first.
+  std::uint64_t fit = m_.chunks_sure_to_fit();
+  if (fit == 0) {
+    run_tiles(false);
+    m_.reset_store();
+    fit = m_.chunks_sure_to_fit();
+  }
+  const std::uint32_t wanted = (ntri - tri + m_.chunk_triangles - 1) / m_.chunk_triangles;
+  const std::uint32_t nchunks = std::uint32_t(std::min<std::uint64_t>({wanted, m_.max_chunks, fit}));
+  for (std::uint32_t c = 0; c < nchunks; ++c) {
+    GeometryChunk& ch = m_.chunks[c];
+    ch.begin = tri + c * m_.chunk_triangles;
+    ch.end = std::min(ntri, ch.begin + m_.chunk_triangles);
+  }
+  return nchunks;
+}
+
+void FrameRun::run_chunk(std::uint32_t c, int worker, const InstanceGeometry& g, std::uint64_t cache_owner) {
+  GeometryChunk& ch = m_.chunks[c];
+  VertexCache& cache = m_.vertex_caches[std::size_t(worker)];
+  if (m_.vertex_cache_owner[std::size_t(worker)] != cache_owner) {
+    cache.clear();
+    m_.vertex_cache_owner[std::size_t(worker)] = cache_owner;
+  }
+  StoreCursor& cursor = m_.store_cursors[std::size_t(worker)];
+  if (cursor.end - cursor.next < m_.chunk_records_max) {
+    // A fresh block holds a whole chunk; without one, the chunk gets what is left.
+    const std::uint32_t block = m_.store_blocks_taken.fetch_add(1, std::memory_order_relaxed);
+    if (block < m_.store_blocks) cursor = StoreCursor{block * m_.store_block, (block + 1) * m_.store_block};
+  }
+  // Counters on the stack, not in the shared chunk array, while the chunk runs.
+  TriangleSink sink{m_.store.raster, m_.store.shade, cursor.next, cursor.end - cursor.next, 0};
+  ChunkCounts counts;
+  LocalBinStop bin_stop;
+  ch.stop = setup_triangles(view_, g, ch.begin, ch.end, cache, sink, counts);
+  cursor.next += sink.count;
+  // Binned by the thread that just wrote the records, while they are in its cache.
+  ch.binned = m_.bins.bin_local(m_.local_bins[c], m_.store.raster, sink.first, sink.count, bin_stop);
+  ch.sink = sink;
+  ch.counts = counts;
+  ch.bin_stop = bin_stop;
+}
+
+std::uint32_t FrameRun::splice_wave(std::uint32_t nchunks) {
+  // Where a record sits in the store does not matter, only the order of each tile's bin:
+  // splicing the chunks' bins in chunk order gives the order of binning every record
+  // serially. After a dry pool the rest of the wave is binned serially after a flush (the
+  // chunk's remaining records, then every later chunk's, whose local bins pointed into
+  // the flushed pool); such a flush keeps the store: its records are still to be drawn.
+  const auto t0 = Clock::now();
+  const double tile_ms_before = stats.tile_ms;
+  bool dry = false, stopped = false;
+  std::uint32_t next_triangle = 0, c = 0;
+  for (; c < nchunks; ++c) {
+    GeometryChunk& ch = m_.chunks[c];
+    stats.triangles_culled += ch.counts.culled;
+    stats.triangles_clipped += ch.counts.clipped;
+    stats.triangles_binned += ch.sink.count;
+    const std::uint32_t sink_end = ch.sink.first + ch.sink.count;
+    if (dry) {
+      bin_serially(ch.sink.first, sink_end, 0);
+    } else {
+      m_.bins.stitch(m_.local_bins[c]);
+      if (!ch.binned) {
+        dry = true;
+        run_tiles(false);
+        bin_serially(ch.sink.first + ch.bin_stop.records, sink_end, ch.bin_stop.resume);
+      }
+    }
+    next_triangle = ch.stop;
+    if (ch.stop < ch.end) {  // out of store (clipping made more records than planned)
+      stopped = true;
+      ++c;
+      break;
+    }
+  }
+  // Local bins not spliced (after a dry pool: binned serially instead; after a stop:
+  // dropped with their chunks) are emptied, unlinked, for the next wave.
+  for (std::uint32_t later = dry ? 0 : c; later < nchunks; ++later) TileBins::discard(m_.local_bins[later]);
+  if (stopped) {
+    run_tiles(false);
+    m_.reset_store();
+  }
+  stats.binning_ms += ms_since(t0) - (stats.tile_ms - tile_ms_before);
+  return next_triangle;
+}
+
+void FrameRun::bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_t resume) {
+  for (std::uint32_t index = first; index < end; ++index, resume = 0)
+    while ((resume = m_.bins.bin(m_.store.raster[index], index, resume)) != TileBins::kNone) run_tiles(false);
+}
+
+void FrameRun::run_tiles(bool final_pass) {
+  if (!final_pass && m_.bins.empty()) return;
+  const auto t0 = Clock::now();
+  for (int i = 0; i < tile_count_; ++i) m_.tile_counts[std::size_t(i)] = TileCounts{};
+  m_.pool->for_each(tile_count_, [&](int tile) {
+    if (!final_pass && m_.bins.tile_empty(tile)) return;
+    m_.kernels->tile(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
+  });
+  for (int i = 0; i < tile_count_; ++i) {
+    stats.fragments_shaded += m_.tile_counts[std::size_t(i)].fragments;
+    if (!m_.bins.tile_empty(i)) ++stats.tiles_rasterized;
+  }
+  ++passes_;
+  m_.bins.reset(tiles_.tiles_x, tile_count_ / tiles_.tiles_x);
+  stats.tile_ms += ms_since(t0);
+}
+
+void FrameRun::finish(const DepthView& depth) {
+  run_tiles(true);
+  stats.flushes = passes_ - 1;
+  if (!depth.inv_z) return;
+  const auto t0 = Clock::now();
+  m_.pool->for_each(tile_count_, [&](int tile) {
+    resolve_depth_tile(m_.depth.data(), kTileSize, tiles_.tiles_x, tile, depth);
+  });
+  stats.resolve_ms += ms_since(t0);
+}
+
+}  // namespace facet::pipeline

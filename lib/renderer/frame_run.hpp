@@ -1,0 +1,56 @@
+// One Renderer::render call, as a sequence of named steps over the renderer's buffers:
+// per instance, waves of geometry chunks (each chunk sets up and bins its own triangles
+// on a pool thread), then the splice of the chunks' bins in submission order; tile passes
+// when the store or the bin pool is full (flushes) and once at the end; the depth resolve.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+#include "facet/framebuffer.hpp"
+#include "facet/renderer.hpp"
+#include "geometry/geometry_stage.hpp"
+#include "renderer/renderer_impl.hpp"
+#include "tile/tile_stage.hpp"
+
+namespace facet::pipeline {
+
+class FrameRun {
+ public:
+  // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
+  FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading, const simd::LightSet& lights,
+           const ColorView& color, const IdView& ids);
+
+  // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
+  void draw_instance(std::size_t index);
+  // The last tile pass, then 1/z into `depth` when given.
+  void finish(const DepthView& depth);
+
+  FrameStats stats;
+
+ private:
+  // How many chunks the next wave runs from triangle `tri` of `ntri`, flushing first when
+  // the store is sure to hold none; sets the chunks' triangle ranges.
+  std::uint32_t plan_wave(std::uint32_t tri, std::uint32_t ntri);
+  // Chunk `c` of the wave on pool thread `worker`: set-up into the thread's store block,
+  // then binning into the chunk's local bins.
+  void run_chunk(std::uint32_t c, int worker, const InstanceGeometry& g, std::uint64_t cache_owner);
+  // Links the wave's chunk bins onto the tiles' bins in submission order (binning serially
+  // after a flush when the pool ran dry); returns the first triangle not yet set up.
+  std::uint32_t splice_wave(std::uint32_t nchunks);
+  // Bins records [first, end) one by one, the first from its tile `resume`, flushing
+  // whenever the pool runs dry.
+  void bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_t resume);
+  // A tile pass over the binned triangles (every tile when `final_pass`, so that tiles
+  // nothing covered are cleared too), then empty bins.
+  void run_tiles(bool final_pass);
+
+  Renderer::Impl& m_;
+  const Scene& scene_;
+  ViewSetup view_;
+  TileFrame tiles_;
+  int tile_count_;
+  std::uint32_t passes_ = 0;
+};
+
+}  // namespace facet::pipeline
