@@ -35,7 +35,7 @@ InstanceTransform instance_to_camera(const Camera& camera, const Instance& in) {
   return out;
 }
 
-simd::LightSet lights_in_camera_space(const Scene& scene) {
+simd::LightSet light_set_in_camera_space(const Scene& scene) {
   simd::LightSet out;
   for (const Light& l : scene.lights) {
     double v[3] = {l.vector.x, l.vector.y, l.vector.z}, c[3];

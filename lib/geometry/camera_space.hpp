@@ -14,12 +14,12 @@ struct InstanceTransform {
 };
 
 // world to camera is transpose(O) * translate(-C); instance to world is
-// translate(position) * orientation * scale (design.md section 1).
+// translate(position) * orientation * scale (docs/design.md section 1).
 InstanceTransform instance_to_camera(const Camera& camera, const Instance& instance);
 
 // Sums ambient lights; point positions and directions move to camera space. Lights
 // beyond LightSet::kMax of one kind are counted in `overflow` and left out.
-simd::LightSet lights_in_camera_space(const Scene& scene);
+simd::LightSet light_set_in_camera_space(const Scene& scene);
 
 // True when the sphere (camera space) lies entirely outside the frustum bounded by the
 // near plane z = 1 and the four planes through the viewport's edges (x = +-W/(2H) z,
