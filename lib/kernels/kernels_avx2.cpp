@@ -6,25 +6,15 @@
 #endif
 
 #include "geometry/triangle_cull_impl.hpp"
-#include "kernels/kernels.hpp"
-#include "shading/batch_lighting_impl.hpp"
-#include "tile/tile_kernel_impl.hpp"
+#include "kernels/kernel_row.hpp"
 
 namespace facet::pipeline {
 
-namespace {
-
-using Arch = xsimd::fma3<xsimd::avx2>;
-using Tile = TileKernelImpl<simd::XsimdOps<Arch>>;
-
-}  // namespace
-
 void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, LightBatch& batch) {
-  BatchLightingImpl<simd::XsimdOps<Arch>>::run(lights, specular, cut, batch);
+  BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>::run(lights, specular, cut, batch);
 }
 
-extern const IsaKernels kAvx2Kernels =
-    {Isa::avx2, &Tile::run, {&Tile::rasterize, &Tile::shade_tile},
-     &TriangleCullImpl<Arch>::run, &light_batch_avx2};
+extern const IsaKernels kAvx2Kernels = kernel_row<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>(
+    Isa::avx2, &TriangleCullImpl<xsimd::fma3<xsimd::avx2>>::run, &light_batch_avx2);
 
 }  // namespace facet::pipeline

@@ -10,23 +10,14 @@
 #endif
 
 #include "geometry/triangle_cull_impl.hpp"
-#include "kernels/kernels.hpp"
-#include "tile/tile_kernel_impl.hpp"
+#include "kernels/kernel_row.hpp"
 
 namespace facet::pipeline {
-
-namespace {
-
-using Arch = xsimd::avx512bw;
-using Tile = TileKernelImpl<simd::XsimdOps<Arch>>;
 
 // Batch lighting takes the AVX2 row's build: a batch is 16 points, 8 lanes suffice, and
 // instantiating the 8-lane batch here would compile xsimd's fma3<avx2> functions with
 // AVX-512 flags under the same names as the AVX2 row's (simd/isa_namespace.hpp).
-}  // namespace
-
-extern const IsaKernels kAvx512Kernels =
-    {Isa::avx512, &Tile::run, {&Tile::rasterize, &Tile::shade_tile},
-     &TriangleCullImpl<Arch>::run, &light_batch_avx2};
+extern const IsaKernels kAvx512Kernels = kernel_row<simd::XsimdOps<xsimd::avx512bw>>(
+    Isa::avx512, &TriangleCullImpl<xsimd::avx512bw>::run, &light_batch_avx2);
 
 }  // namespace facet::pipeline

@@ -5,20 +5,11 @@
 #error "kernels_scalar.cpp is the baseline row: build it without ISA flags"
 #endif
 
-#include "kernels/kernels.hpp"
-#include "shading/batch_lighting_impl.hpp"
-#include "tile/tile_kernel_impl.hpp"
+#include "kernels/kernel_row.hpp"
 
 namespace facet::pipeline {
 
-namespace {
-
-using Tile = TileKernelImpl<simd::Lane1Ops>;
-
-}  // namespace
-
-extern const IsaKernels kScalarKernels =
-    {Isa::scalar, &Tile::run, {&Tile::rasterize, &Tile::shade_tile},
-     &triangle_cull_scalar, &BatchLightingImpl<simd::Lane1Ops>::run};
+extern const IsaKernels kScalarKernels = kernel_row<simd::Lane1Ops>(
+    Isa::scalar, &triangle_cull_scalar, &BatchLightingImpl<simd::Lane1Ops>::run);
 
 }  // namespace facet::pipeline

@@ -6,21 +6,11 @@
 #endif
 
 #include "geometry/triangle_cull_impl.hpp"
-#include "kernels/kernels.hpp"
-#include "shading/batch_lighting_impl.hpp"
-#include "tile/tile_kernel_impl.hpp"
+#include "kernels/kernel_row.hpp"
 
 namespace facet::pipeline {
 
-namespace {
-
-using Arch = xsimd::sse4_2;
-using Tile = TileKernelImpl<simd::XsimdOps<Arch>>;
-
-}  // namespace
-
-extern const IsaKernels kSse42Kernels =
-    {Isa::sse4_2, &Tile::run, {&Tile::rasterize, &Tile::shade_tile},
-     &TriangleCullImpl<Arch>::run, &BatchLightingImpl<simd::XsimdOps<Arch>>::run};
+extern const IsaKernels kSse42Kernels = kernel_row<simd::XsimdOps<xsimd::sse4_2>>(
+    Isa::sse4_2, &TriangleCullImpl<xsimd::sse4_2>::run, &BatchLightingImpl<simd::XsimdOps<xsimd::sse4_2>>::run);
 
 }  // namespace facet::pipeline
