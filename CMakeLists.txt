@@ -105,7 +105,7 @@ foreach(test_src ${FACET_TESTS})
   endif()
 endforeach()
 
-# Structure checks: includes point down the layer order (docs/design.md, "Layers"), and
+# Structure checks: includes point down the layer order (docs/design.md section 8), and
 # each ISA's kernel object keeps its inline code in its own namespace. The symbol check
 # needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers
 # out of line in every file (a debug build is not meant to run on a CPU other than its own).

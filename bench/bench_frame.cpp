@@ -1,4 +1,4 @@
-// Whole frames of the fast renderer (issue 3, "Speed") over the built-in scenes, the three
+// Whole frames of the fast renderer (docs/performance.md) over the built-in scenes, the three
 // shading modes, sizes 600x600 / 1920x1080 / 3840x2160, divs 15 / 150 / 700, threads 1 and 2,
 // and the kernels of the best ISA this CPU has against the scalar (one-lane) build of the
 // same algorithm.

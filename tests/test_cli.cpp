@@ -1,4 +1,4 @@
-// The `facet` program, run as a user would (design.md section 6): it writes the PNG it is
+// The `facet` program, run as a user would (docs/design.md section 6): it writes the PNG it is
 // asked for, prints what it documents, and fails cleanly (stderr, exit status, no file).
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// compare_images (design.md section 5) on small synthetic images.
+// compare_images (docs/design.md section 5) on small synthetic images.
 #include <doctest/doctest.h>
 
 #include <cmath>

@@ -1,6 +1,6 @@
-// The reference rasterizer against the analytic ray tracer on `spheres` (design.md 5):
+// The reference rasterizer against the analytic ray tracer on `spheres` (docs/design.md section 5):
 // the algorithm's error per shading mode and tessellation, over the interior (2 pixels
-// around every object boundary of the ray-traced image left out, as in anchors.md).
+// around every object boundary of the ray-traced image left out, as in docs/design.md section 5).
 #include <doctest/doctest.h>
 
 #include <cstdio>
@@ -33,9 +33,8 @@ constexpr bool kSanitized = false;
 constexpr int kSize = kSanitized ? 300 : 600;
 constexpr int kInterior = 2;
 
-// Floors for the finest divs run (240, or 60 under a sanitizer), a few dB under what was
-// measured on 2026-12-13 (600x600 divs 240: all objects Phong 77.4 dB; spheres only flat
-// 53.4, Gouraud 63.0, Phong 76.5. 300x300 divs 60: 65.3; 42.7, 45.8, 64.5).
+// Floors for the finest divs run (240, or 60 under a sanitizer), a few dB under the values
+// measured (docs/design.md section 5; the test prints them).
 constexpr double kPhongAllFloorDb = kSanitized ? 60 : 70;
 constexpr double kSpheresFloorDb[3] = {kSanitized ? 40.0 : 50.0, kSanitized ? 43.0 : 58.0,
                                        kSanitized ? 60.0 : 70.0};  // flat, Gouraud, Phong

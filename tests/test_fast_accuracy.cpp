@@ -1,4 +1,4 @@
-// The fast path against the reference rasterizer (issue 3, "Accuracy"): on the three
+// The fast path against the reference rasterizer (docs/design.md section 5): on the three
 // built-in scenes, at 600x600 and 1920x1080, divs 15 and 150, every shading mode,
 //   - coverage differs on at most 0.01% of the reference's covered pixels,
 //   - at least 99.9% of the pixels covered in both are within 1 level on every channel,
@@ -230,7 +230,7 @@ TEST_CASE("fast path matches the reference within the accuracy bar on every buil
           outliers);
 }
 
-// Issue 3: "the tests run every variant this CPU supports". 600x600 divs 15 keeps this cheap
+// Every kernel variant this CPU supports is held to the same bar. 600x600 divs 15 keeps this cheap
 // enough for sanitizer builds too.
 TEST_CASE("every ISA this CPU supports meets the accuracy bar at 600x600 divs 15") {
   std::string table = table_header("isa"), outliers, agreement;

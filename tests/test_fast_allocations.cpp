@@ -1,4 +1,4 @@
-// The fast path makes no heap allocation after its first frame (issue 3, "Memory"), and its
+// The fast path makes no heap allocation after its first frame (docs/design.md section 4), and its
 // memory stays fixed whatever the scene.
 //
 // This program replaces malloc and friends and every operator new/delete, forwarding to
@@ -332,7 +332,7 @@ TEST_CASE("memory_bytes() does not change when a huge scene is flushed through a
   MESSAGE("spheres divs ", divs, ", bin budget ", budget, " B: memory_bytes ", before, " before, ", after,
           " after, ", stats.flushes, " flushes, ", stats.triangles_binned, " triangles binned");
 
-  // For the record (issue 3's closing evidence): memory at each size of the matrix, default budget.
+  // For the record (docs/design.md section 12): memory at each size of the speed matrix, default budget.
   std::string sizes;
   for (auto [w, h] : {std::pair{600, 600}, std::pair{1920, 1080}, std::pair{3840, 2160}}) {
     auto sized = make_renderer(w, h, 2);

@@ -1,4 +1,4 @@
-// The fast path's determinism and limits (issue 3, "Determinism" and "Memory"):
+// The fast path's determinism and limits (docs/design.md sections 10 and 12):
 //   - color, 1/z and ids are bit-identical for 1, 2, 3 and 8 threads, on every run, and for
 //     any bin budget (a budget that forces many flushes on sphere(700) against a big one);
 //   - a view larger than the renderer's capacity is refused and nothing is written;
@@ -84,9 +84,9 @@ TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") 
 }
 
 TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a big budget") {
-  // Release: sphere(700), 2.9M triangles, as issue 3 asks. Sanitizer builds (3-10x slower):
-  // sphere(150) with a budget small enough to still flush many times. (Measured on the first
-  // renderer: 1 MiB gives 475 flushes on sphere(700), 256 KiB 89 on sphere(150), at 600x600.)
+  // Release: sphere(700), 2.9M triangles, the speed matrix's largest. Sanitizer builds (3-10x slower):
+  // sphere(150) with a budget small enough to still flush many times. The test prints the flush
+  // counts (earlier ones: docs/performance.md, "Flushes").
   const int divs = facet::test::kSanitized ? 150 : 700;
   const std::size_t small_budget = facet::test::kSanitized ? (std::size_t(256) << 10) : (std::size_t(1) << 20);
   const std::size_t big_budget = facet::test::kSanitized ? (std::size_t(64) << 20) : (std::size_t(1) << 30);

@@ -9,7 +9,7 @@
 //   FACET_GOLDEN_UPDATE=1 build/test_golden      (rewrites tests/golden/fast_path.txt)
 // Cells of an ISA the CPU lacks keep their stored hash. The SSE4.2 and AVX2 builds start
 // 1/sqrt from the hardware estimate (rsqrtps), whose bits differ between CPU vendors
-// (docs/design.md, "Determinism"), so on a vendor other than the one that recorded the
+// (docs/design.md section 10), so on a vendor other than the one that recorded the
 // file those cells are reported and skipped; scalar and AVX-512 (vrsqrt14ps is specified
 // bit-exactly) are checked on any x86-64 CPU.
 #include <doctest/doctest.h>

@@ -1,4 +1,4 @@
-// The book's illumination equation (design.md section 2) as reference::illuminate
+// The book's illumination equation (docs/design.md section 2) as reference::illuminate
 // implements it, against values worked out by hand in the comments.
 #include <doctest/doctest.h>
 

@@ -1,4 +1,4 @@
-// The reference rasterizer's rules (design.md sections 1 and 4): the top-left fill rule,
+// The reference rasterizer's rules (docs/design.md sections 1 and 4): the top-left fill rule,
 // near-plane clipping, back-face culling, the depth test, and argument checking. Coverage
 // is counted per pixel, one render per triangle, never inferred from colors.
 #include <doctest/doctest.h>

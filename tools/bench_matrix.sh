@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
-# Runs `facet render --frames N --json` over issue 3's speed matrix and prints a Markdown
+# Runs `facet render --frames N --json` over the speed matrix (docs/performance.md), prints a Markdown
 # table: median and minimum ms per frame (render call alone), the stage split (stage
 # medians), flushes, and how many times faster than Mesa's llvmpipe the median is, for the
-# `spheres` cells that anchors.md measured (llvmpipe ran with LP_NUM_THREADS=2, so the
+# `spheres` cells of docs/performance.md's llvmpipe table (llvmpipe ran with LP_NUM_THREADS=2, so the
 # threads=2 rows are the fair comparison; the bar is 3x, the goal 10x).
 #
 # Usage: tools/bench_matrix.sh [--facet PATH] [--frames N] [--scenes "a b"] [--modes "..."]
@@ -53,7 +53,7 @@ python3 - <<'PY'
 import json, os, subprocess, sys
 
 # Mesa llvmpipe (22.3.6, LLVM 15, 256-bit) through OSMesa, scene `spheres`, LP_NUM_THREADS=2:
-# median ms per frame, copied from shared/anchors.md ("Figures to beat"), keyed by
+# median ms per frame, copied from docs/performance.md ("llvmpipe"), keyed by
 # (divs, size) -> (flat, gouraud, phong).
 LLVMPIPE_MS = {
     (15, "600x600"): (1.2, 1.1, 2.3),
@@ -90,7 +90,7 @@ rows = [run_cell(scene, divs, size, mode, threads)
         for scene in env["scenes"].split() for divs in env["divs_list"].split()
         for size in env["sizes"].split() for mode in env["modes"].split()
         for threads in env["threads_list"].split()]
-print(f"facet render --frames {frames} --json; llvmpipe: shared/anchors.md (LP_NUM_THREADS=2)\n")
+print(f"facet render --frames {frames} --json; llvmpipe: docs/performance.md (LP_NUM_THREADS=2)\n")
 print("| scene | divs | size | mode | threads | isa | median ms | min ms "
       "| geometry / binning / tile / resolve ms | flushes | llvmpipe ms | x llvmpipe |")
 print("| --- | ---: | --- | --- | ---: | --- | ---: | ---: | --- | ---: | ---: | ---: |")

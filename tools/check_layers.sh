@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Checks that includes between lib/ folders point one way: down the layer order written in
-# docs/design.md ("Layers"). Each folder lists the folders it may include from (besides
+# docs/design.md section 8. Each folder lists the folders it may include from (besides
 # itself and the public headers in include/facet/); anything else fails, naming the file,
 # the line and the include. The fast renderer's public header (facet/renderer.hpp) is for
 # lib/renderer only: the stages below it take their vocabulary from lower layers.
@@ -34,7 +34,7 @@ status=0
 for dir in lib/*/; do
   layer=$(basename "$dir")
   if [[ -z "${allowed[$layer]+set}" ]]; then
-    echo "check_layers: lib/$layer is not in the layer table (tools/check_layers.sh, docs/design.md)"
+    echo "check_layers: lib/$layer is not in the layer table (tools/check_layers.sh, docs/design.md section 8)"
     status=1
     continue
   fi

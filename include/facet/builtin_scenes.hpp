@@ -1,4 +1,4 @@
-// facet: the book's reference scenes (design.md section 3), by name.
+// facet: the book's reference scenes (docs/design.md section 3), by name.
 #pragma once
 
 #include <span>

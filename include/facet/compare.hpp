@@ -1,4 +1,4 @@
-// facet: image error metrics (design.md section 5).
+// facet: image error metrics (docs/design.md section 5).
 #pragma once
 
 #include <cstdint>

@@ -10,7 +10,7 @@ const char* to_string(Isa isa);  // "automatic", "scalar", "sse4.2", "avx2", "av
 
 // Whether this CPU has every feature the ISA's kernels are compiled for (scalar and
 // automatic: always). The features are listed in one table that also sets the compiler
-// flags of the kernels (docs/design.md, "Kernels per ISA").
+// flags of the kernels (docs/design.md section 9).
 bool isa_supported(Isa isa);
 
 }  // namespace facet

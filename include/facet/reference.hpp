@@ -1,7 +1,7 @@
 // facet: the reference rasterizer, the ground truth for the fast path.
 //
 // Scalar, double precision, written for clarity rather than speed. It follows exactly
-// the rules of design.md: pixel centers, top-left fill rule, near-plane clipping at
+// the rules of docs/design.md (sections 1, 2 and 4): pixel centers, top-left fill rule, near-plane clipping at
 // z = 1 that splits triangles, perspective-correct attributes, a 1/z depth buffer,
 // back-face culling, and the three shading modes. It shares only the scene model with
 // the fast path, so it is an independent check of it.

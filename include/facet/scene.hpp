@@ -1,4 +1,4 @@
-// facet: the scene model (design.md sections 1 to 3).
+// facet: the scene model (docs/design.md sections 1 to 3).
 //
 // Conventions: camera space is x right, y up, looking down +z (left-handed). A triangle
 // (v0, v1, v2) faces along cross(v1 - v0, v2 - v0); faces pointing away from the camera
@@ -50,7 +50,7 @@ struct Model {
 // Sets model.bounds_center/bounds_radius to a sphere enclosing every position.
 void compute_bounds(Model& model);
 
-// The book's sphere generator (design.md section 3): (divs + 1) rings of `divs`
+// The book's sphere generator (docs/design.md section 3): (divs + 1) rings of `divs`
 // vertices, normal = vertex, 2 * divs^2 triangles, the pole ones degenerate. divs >= 3.
 Model make_sphere(int divs, Color8 color);
 

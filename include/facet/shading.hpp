@@ -1,4 +1,4 @@
-// facet: the three shading modes of the book's chapter 13 (design.md section 2).
+// facet: the three shading modes of the book's chapter 13 (docs/design.md section 2).
 #pragma once
 
 #include <optional>

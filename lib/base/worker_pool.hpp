@@ -7,7 +7,7 @@
 // fallback's mutex and condition variable are visible to TSan, so what TSan checks is
 // facet's own data sharing: which loop iteration writes which memory.
 // Neither path allocates per call once constructed (oneTBB's parallel_for inside a
-// long-lived arena is allocation-free when warm: design.md section 7).
+// long-lived arena is allocation-free when warm: docs/design.md section 7).
 #pragma once
 
 #if defined(__SANITIZE_THREAD__)  // GCC defines it under -fsanitize=thread

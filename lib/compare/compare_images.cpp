@@ -1,4 +1,4 @@
-// Image error metrics of design.md section 5.
+// Image error metrics of docs/design.md section 5.
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>

@@ -1,7 +1,7 @@
-// The "interior" of design.md section 5: pixels more than k pixels (Chebyshev distance)
+// The "interior" of docs/design.md section 5: pixels more than k pixels (Chebyshev distance)
 // away from every object boundary of the reference image. A boundary is a change of label
 // between 4-neighbours, so the pixels on either side of it are 1 pixel from it: k = 2
-// leaves out 2 pixels on each side of every silhouette, as anchors.md's figures do.
+// leaves out 2 pixels on each side of every silhouette, as the reference figures there do.
 #pragma once
 
 #include <cstdint>

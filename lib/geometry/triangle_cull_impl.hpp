@@ -85,7 +85,7 @@ struct TriangleCullImpl {
     return (hi > I(0)) | ((hi == I(0)) & ((mid | lo) != I(0)));
   }
 
-  // covers_a_center (triangle_emit.hpp) over the box's first kSmallBoxCenters^2 pixel
+  // covers_a_center (geometry/triangle_setup.hpp) over the box's first kSmallBoxCenters^2 pixel
   // centers. In lanes that are small boxes every term is below 2^21 in magnitude (|a|, |b|
   // and each center's offset from a corner are below kSmallBoxExtent = 2^10), so int32 is
   // exact; other lanes compute wrapped garbage that the caller discards.

@@ -17,7 +17,7 @@ glm::dvec3 sphere_color(const Model& model) {
 RayMesh build_mesh(const Model& model, const Instance& in, std::uint32_t index,
                    const glm::dmat4& world_to_camera) {
   const glm::dmat4 to_camera = world_to_camera * reference::instance_to_world(in);
-  // Normals follow the orientations only (uniform scale keeps them valid, design.md 1).
+  // Normals follow the orientations only (uniform scale keeps them valid, docs/design.md section 1).
   const glm::dmat3 normal_to_camera = glm::dmat3(world_to_camera) * reference::normal_to_world(in);
   RayMesh mesh;
   mesh.bounds_center = transform_point(to_camera, model.bounds_center);

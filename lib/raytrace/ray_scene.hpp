@@ -1,5 +1,5 @@
 // The ray tracer's view of a Scene: everything moved to camera space once, in double, so
-// that every ray starts from the camera at the origin (design.md section 1).
+// that every ray starts from the camera at the origin (docs/design.md section 1).
 #pragma once
 
 #include <glm/glm.hpp>

@@ -1,5 +1,5 @@
 // The image loop of the ray tracer: one camera ray per sample through the viewport point
-// (x', y', 1) of design.md section 1, rows in parallel.
+// (x', y', 1) of docs/design.md section 1, rows in parallel.
 #include "facet/raytrace.hpp"
 
 #include <algorithm>

@@ -1,4 +1,4 @@
-// Near-plane clipping of a camera-space triangle against z >= 1 (design.md section 1).
+// Near-plane clipping of a camera-space triangle against z >= 1 (docs/design.md section 1).
 #pragma once
 
 #include <array>

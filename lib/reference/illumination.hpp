@@ -1,4 +1,4 @@
-// The book's illumination equation in double precision (design.md section 2), shared by
+// The book's illumination equation in double precision (docs/design.md section 2), shared by
 // the two references (reference rasterizer and ray tracer). The fast path has its own.
 #pragma once
 

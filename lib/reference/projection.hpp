@@ -1,4 +1,4 @@
-// The mapping between camera space and the screen (design.md section 1): projection
+// The mapping between camera space and the screen (docs/design.md section 1): projection
 // plane at d = 1, viewport height 1 and width W/H, row 0 at the top.
 #pragma once
 

@@ -1,5 +1,5 @@
 // Coverage of one screen-space triangle by edge functions in double precision, with the
-// top-left fill rule (design.md sections 1 and 4).
+// top-left fill rule (docs/design.md sections 1 and 4).
 //
 // Screen space: x right, y down, row 0 at the top; pixel (px, py) is sampled at its center
 // (px + 0.5, py + 0.5). Front-facing triangles arrive with positive signed area

@@ -1,5 +1,5 @@
 // The three shading modes of chapter 13 on top of the illumination equation
-// (design.md section 2), and the conversion of color times illumination to a pixel.
+// (docs/design.md section 2), and the conversion of color times illumination to a pixel.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The book's reference scenes, exactly as design.md section 3 gives them.
+// The book's reference scenes, exactly as docs/design.md section 3 gives them.
 #include <array>
 #include <string>
 

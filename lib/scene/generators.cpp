@@ -1,4 +1,4 @@
-// The book's model generators (design.md section 3).
+// The book's model generators (docs/design.md section 3).
 #include <cmath>
 #include <numbers>
 

@@ -1,4 +1,4 @@
-// The book's illumination equation (design.md section 2) in float lanes, written once for
+// The book's illumination equation (docs/design.md section 2) in float lanes, written once for
 // every lane layout. The geometry stage runs it with one lane for flat (per triangle) and
 // Gouraud (per distinct corner); the tile kernel runs it per pixel for Phong.
 #pragma once

@@ -1,5 +1,5 @@
 // The `facet` program's shared pieces: how a subcommand is wired into main, and how a
-// Status becomes a message on stderr and an exit status (design.md section 6).
+// Status becomes a message on stderr and an exit status (docs/design.md section 6).
 #pragma once
 
 #include <functional>

@@ -1,4 +1,4 @@
-// `facet compare A B`: design.md section 5's metrics of image B against the reference A.
+// `facet compare A B`: docs/design.md section 5's metrics of image B against the reference A.
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -79,7 +79,7 @@ int run_compare(const CompareOptions& o) {
 Command add_compare_command(CLI::App& parent) {
   auto options = std::make_shared<CompareOptions>();
   CLI::App* app = parent.add_subcommand(
-      "compare", "error metrics of image B against the reference image A (design.md 5)");
+      "compare", "error metrics of image B against the reference image A (docs/design.md section 5)");
   app->add_option("A", options->a, "reference PNG (its object boundaries define --interior)")
       ->type_name("A.png")
       ->required();

@@ -1,7 +1,7 @@
-// facet: command-line front end of the facet rasterizer (design.md section 6).
+// facet: command-line front end of the facet rasterizer (docs/design.md section 6).
 //   facet render   - rasterize a scene (fast or reference renderer), time it, write a PNG
 //   facet raytrace - the analytic ray-traced ground truth of a scene
-//   facet compare  - error metrics between two images (design.md section 5)
+//   facet compare  - error metrics between two images (docs/design.md section 5)
 #include <iostream>
 #include <vector>
 

@@ -1,4 +1,4 @@
-// `facet raytrace`: the analytic ray tracer (design.md section 5 (b)), the algorithm's
+// `facet raytrace`: the analytic ray tracer (docs/design.md section 5), the algorithm's
 // ground truth: true spheres, the same illumination, shadows and reflections optional.
 #include <chrono>
 #include <iomanip>
