@@ -1,4 +1,4 @@
-// Each stage of the fast path alone (issue 3, "Speed"), single-threaded, over the built-in
+// Each stage of the fast path alone (docs/performance.md), single-threaded, over the built-in
 // `spheres` scene: the cost of one stage without the others, the worker pool or flushes.
 //
 // Stages:

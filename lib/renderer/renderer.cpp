@@ -33,9 +33,9 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   const int max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
   // Budget split: an eighth for bin blocks (at least one block per tile plus one, so any
   // single triangle can be binned after a flush), the rest for triangle records. Records
-  // are what flushes are made of: the built-in scenes use at most 2.5 MiB of blocks per
-  // pass (spheres divs 700 at 3840x2160, flat: 12.8k blocks of 256 B) while their records
-  // fill the rest; a scene that runs the pool dry is flushed like one that fills the store.
+  // are what flushes are made of: on the built-in scenes the blocks fill far less than their
+  // eighth while the records fill the rest (docs/performance.md, "Flushes"); a scene that runs
+  // the pool dry is flushed like one that fills the store.
   const std::size_t min_blocks = std::size_t(max_tiles) + 1;
   const std::size_t blocks = std::max(min_blocks, s.bin_budget_bytes / 8 / sizeof(BinBlock));
   const std::size_t block_bytes = blocks * sizeof(BinBlock);
