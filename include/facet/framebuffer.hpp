@@ -28,7 +28,8 @@ struct DepthView {
 };
 
 // Per-pixel instance index + 1 of the visible surface, 0 for background. Optional; the
-// references fill it so that `compare` can find object boundaries (design.md 5).
+// references fill it so that `compare` can find object boundaries (docs/design.md
+// section 5).
 struct IdView {
   std::uint32_t* ids = nullptr;
   int width = 0, height = 0;
@@ -36,11 +37,6 @@ struct IdView {
 
   std::uint32_t* row(int y) const { return ids + y * pitch; }
 };
-
-// A ColorView is usable for a width x height canvas.
-inline bool fits(const ColorView& v) {
-  return v.pixels && v.width > 0 && v.height > 0 && v.pitch_bytes >= 4 * std::ptrdiff_t(v.width);
-}
 
 // Checks a set of views as every renderer takes them: the color view fits (pixels, positive
 // size, pitch >= 4 * width); the depth and id views, when given (non-null), have the color

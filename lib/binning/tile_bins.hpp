@@ -74,7 +74,6 @@ class TileBins {
   std::size_t memory_bytes() const {
     return pool_.capacity() * sizeof(BinBlock) + (head_.capacity() + tail_.capacity()) * sizeof(std::uint32_t);
   }
-  std::size_t blocks() const { return pool_.size(); }
 
  private:
   // A fresh block, or kNone when the pool is dry. Thread-safe.

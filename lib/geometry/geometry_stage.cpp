@@ -313,243 +313,278 @@ float corner_light(const ViewSetup& view, const InstanceGeometry& g, const Camer
   return intensity;
 }
 
+// Set-up of one chunk, in phases: project the chunk's corners (project_chunk_vertices);
+// then either every triangle through set_up_any (corners projected on first use), or, when
+// every corner is in the cache, a SIMD cull per block and the survivors through
+// set_up_survivor; flat lighting is batched across triangles throughout and the records'
+// colors patched when a batch is lit (flush_flat_lights). The shading mode is a
+// compile-time constant below setup_triangles, so each mode gets its own loops.
+
+// Flat: a triangle whose records are stored but whose color waits for the batch light.
+struct PendingFlat {
+  std::uint32_t first, end;  // records [first, end) of the sink
+  Color8 color;
+};
+
+// Flat lighting, batched across triangles: batch point i lights pending[i]. Entry
+// batch.count is staged by corner_attributes and taken by queue_flat_light.
+struct FlatLights {
+  LightBatch batch;
+  PendingFlat pending[LightBatch::kMax];
+};
+
+// What the set-up of one chunk works through: references and a flag fixed for the chunk.
+// Passed by value: a copy is the callee's own, so the compiler may keep its fields in
+// registers across the calls in the loops (through a ChunkState& it reloads them).
+struct ChunkState {
+  const ViewSetup& view;
+  const InstanceGeometry& g;
+  const Triangle* triangles;  // the model's
+  VertexCache& cache;
+  TriangleSink& sink;
+  ChunkCounts& counts;
+  FlatLights& flat;
+  // Corner normals (flat, Phong) and lights (Gouraud) are read from the position's slot:
+  // the chunk's corners are cached and pair position i with normal i, so project_block
+  // transformed the normals and light_kept_corners lit the survivors' corners.
+  bool from_slots;
+};
+
+// Lights the queued flat triangles and writes their records' colors.
+void flush_flat_lights(const ViewSetup& view, const InstanceGeometry& g, FlatLights& flat, TriangleSink& sink) {
+  LightBatch& batch = flat.batch;
+  if (batch.count == 0) return;
+  view.light_batch(*view.lights, g.specular, g.specular_cut, batch);
+  for (int i = 0; i < batch.count; ++i) {
+    const PendingFlat& p = flat.pending[i];
+    const std::uint32_t rgba = pack_rgba(p.color, batch.out[i]);
+    for (std::uint32_t r = p.first; r < p.end; ++r) sink.store.rgba[sink.first + r] = rgba;
+  }
+  batch.count = 0;
+}
+
+// Flat: takes the staged triangle (records [pending.first, sink.count)) into the batch,
+// lit with the rest of it.
+[[gnu::always_inline]] inline void queue_flat_light(ChunkState c) {
+  c.flat.pending[c.flat.batch.count].end = c.sink.count;
+  if (++c.flat.batch.count == LightBatch::kMax) flush_flat_lights(c.view, c.g, c.flat, c.sink);
+}
+
+inline TriangleMaterial material(const InstanceGeometry& g, const Triangle& tri) {
+  return TriangleMaterial{material_rgba(tri.color), g.specular, g.specular_cut, g.id};
+}
+
+inline bool all_projected(const CameraVertex* const v[3]) {
+  return v[0]->X != CameraVertex::kNotProjected && v[1]->X != CameraVertex::kNotProjected &&
+         v[2]->X != CameraVertex::kNotProjected;
+}
+
+// Corner k's camera-space normal.
+[[gnu::always_inline]] inline void corner_normal(ChunkState c, const Triangle& tri, int k, float out[3]) {
+  if (c.from_slots) {
+    const float* n = c.cache.normal[tri.position[k] & (VertexCache::kSlots - 1)];
+    out[0] = n[0];
+    out[1] = n[1];
+    out[2] = n[2];
+  } else {
+    camera_normal(c.g, tri.normal[k], out);
+  }
+}
+
+// The attributes the mode interpolates, into out[k].attr (the rest stays as it is):
+// Gouraud the corner lights, Phong the corner normals. Flat interpolates none; it stages
+// the triangle in the flat batch's next entry instead: centroid, summed normal, first
+// record and color.
+template <Shading Mode, class Corner>
+[[gnu::always_inline]] inline void corner_attributes(ChunkState c, const Triangle& tri, const CameraVertex* const v[3],
+                                                     Corner out[3]) {
+  if constexpr (Mode == Shading::flat) {
+    LightBatch& batch = c.flat.batch;
+    float n3[3][3];
+    for (int k = 0; k < 3; ++k) corner_normal(c, tri, k, n3[k]);
+    for (int r = 0; r < 3; ++r) {
+      batch.p[r][batch.count] = (v[0]->p[r] + v[1]->p[r] + v[2]->p[r]) * (1.0f / 3.0f);
+      batch.n[r][batch.count] = n3[0][r] + n3[1][r] + n3[2][r];
+    }
+    // Field by field: a temporary struct copied here stalls on store forwarding.
+    c.flat.pending[batch.count].first = c.sink.count;
+    c.flat.pending[batch.count].color = tri.color;
+  } else if constexpr (Mode == Shading::gouraud) {
+    for (int k = 0; k < 3; ++k)
+      out[k].attr[0] = c.from_slots ? c.cache.light[tri.position[k] & (VertexCache::kSlots - 1)]
+                                    : corner_light(c.view, c.g, *v[k], tri.position[k], tri.normal[k], c.cache);
+  } else {
+    for (int k = 0; k < 3; ++k) corner_normal(c, tri, k, out[k].attr);
+  }
+}
+
+// A triangle with all three corners projected and inside the guard band. The snapped
+// screen area then decides facing (for corners in front of the camera its sign is that of
+// -dot(cross(v1 - v0, v2 - v0), v0), up to the 1/256 px snap) and rejects zero-area (pole)
+// triangles; the bounding box rejects triangles between pixel centers. Both in integers,
+// before any plane set-up or lighting; `Culled`: the SIMD cull has decided that already.
+template <Shading Mode, bool Culled>
+[[gnu::always_inline]] inline void set_up_projected(ChunkState c, const Triangle& tri, const CameraVertex* const v[3]) {
+  SnappedTriangle snapped;
+  for (int k = 0; k < 3; ++k) {
+    snapped.X[k] = v[k]->X;
+    snapped.Y[k] = v[k]->Y;
+  }
+  if constexpr (Culled) {
+    set_pixel_box(snapped, c.view.width, c.view.height);
+  } else if (!snapped_visible(snapped, c.view.width, c.view.height)) {
+    ++c.counts.culled;
+    return;
+  }
+  ScreenVertex sv[3];
+  for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
+  corner_attributes<Mode>(c, tri, v, sv);
+  PlaneSet planes;
+  if (!make_planes(sv, attribute_planes(Mode), planes)) {
+    ++c.counts.culled;
+    return;
+  }
+  store_triangle(snapped, planes, material(c.g, tri), c.sink);
+  if constexpr (Mode == Shading::flat) queue_flat_light(c);
+}
+
+// A triangle with a corner not projected: behind the near plane or beyond the guard band.
+// Culled in camera space, clipped against z >= 1, projected in double, and cut to the
+// guard band by emit_triangle.
+template <Shading Mode>
+void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const v[3]) {
+  const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
+  // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
+  const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
+  const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
+  const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
+              cz = e1[0] * e2[1] - e1[1] * e2[0];
+  if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++c.counts.culled; return; }
+  if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++c.counts.culled; return; }
+
+  ClipVertex cv[3];
+  for (int k = 0; k < 3; ++k) {
+    for (int r = 0; r < 3; ++r) cv[k].p[r] = p[k][r];
+    cv[k].attr[0] = cv[k].attr[1] = cv[k].attr[2] = 0;
+  }
+  corner_attributes<Mode>(c, tri, v, cv);
+  ClipVertex poly[4];
+  int n = 3;
+  if (p[0][2] < 1.0f || p[1][2] < 1.0f || p[2][2] < 1.0f) {
+    n = clip_near(cv, poly);
+    ++c.counts.clipped;
+  } else {
+    for (int k = 0; k < 3; ++k) poly[k] = cv[k];
+  }
+  ScreenVertex sv[4];
+  for (int k = 0; k < n; ++k) sv[k] = project(c.view, poly[k]);
+  PlaneSet planes;
+  if (!make_planes(sv, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
+  const TriangleMaterial mat = material(c.g, tri);
+  int written = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    const double sx[3] = {sv[0].sx, sv[k].sx, sv[k + 1].sx};
+    const double sy[3] = {sv[0].sy, sv[k].sy, sv[k + 1].sy};
+    written += emit_triangle(sx, sy, planes, mat, c.view.width, c.view.height, c.sink);
+  }
+  if (written == 0) ++c.counts.culled;
+  else if constexpr (Mode == Shading::flat) queue_flat_light(c);
+}
+
+// One triangle from its corners to its records (or to nothing: culled), corners projected
+// on first use.
+template <Shading Mode>
+void set_up_any(ChunkState c, std::uint32_t t) {
+  const Triangle& tri = c.triangles[t];
+  // Pointers into the direct-mapped cache, or copies when two corners share a slot (a
+  // later corner would evict an earlier one).
+  CameraVertex copies[3];
+  const CameraVertex* v[3];
+  constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
+  const std::uint32_t i0 = tri.position[0], i1 = tri.position[1], i2 = tri.position[2];
+  if (((i0 ^ i1) & kMask) && ((i1 ^ i2) & kMask) && ((i0 ^ i2) & kMask)) {
+    v[0] = &camera_vertex(c.view, c.g, i0, c.cache);
+    v[1] = &camera_vertex(c.view, c.g, i1, c.cache);
+    v[2] = &camera_vertex(c.view, c.g, i2, c.cache);
+  } else {
+    copies[0] = camera_vertex(c.view, c.g, i0, c.cache);
+    copies[1] = camera_vertex(c.view, c.g, i1, c.cache);
+    copies[2] = camera_vertex(c.view, c.g, i2, c.cache);
+    v[0] = &copies[0];
+    v[1] = &copies[1];
+    v[2] = &copies[2];
+  }
+  if (all_projected(v)) set_up_projected<Mode, false>(c, tri, v);
+  else set_up_clipped<Mode>(c, tri, v);
+}
+
+// A survivor of the cull, every corner in its slot (no tag checks, no evictions).
+template <Shading Mode>
+[[gnu::always_inline]] inline void set_up_survivor(ChunkState c, std::uint32_t t) {
+  constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
+  const Triangle& tri = c.triangles[t];
+  const CameraVertex* v[3] = {&c.cache.vertex[tri.position[0] & kMask], &c.cache.vertex[tri.position[1] & kMask],
+                              &c.cache.vertex[tri.position[2] & kMask]};
+  if (all_projected(v)) set_up_projected<Mode, true>(c, tri, v);
+  else set_up_clipped<Mode>(c, tri, v);
+}
+
+// Room for the most records one more triangle can write.
+inline bool sink_has_room(const TriangleSink& sink) { return sink.capacity - sink.count >= 2 * kMaxPiecesPerTriangle; }
+
+// Triangles [begin, end) through set_up_any while the sink has room; returns the first not
+// set up.
+template <Shading Mode>
+std::uint32_t set_up_each(ChunkState c, std::uint32_t begin, std::uint32_t end) {
+  std::uint32_t t = begin;
+  for (; t < end && sink_has_room(c.sink); ++t) set_up_any<Mode>(c, t);
+  return t;
+}
+
+// Every corner is in the cache: cull a block at a time (SIMD), light the survivors'
+// corners (Gouraud, from_slots), then set up the survivors in order. Triangles the cull
+// drops count as culled only up to where the sink fills (the caller redoes the rest).
+template <Shading Mode>
+std::uint32_t set_up_survivors(ChunkState c, std::uint32_t begin, std::uint32_t end) {
+  const TriangleCullFn cull = c.view.triangle_cull ? c.view.triangle_cull : &triangle_cull_scalar;
+  std::uint32_t keep[kCullKeep];
+  for (std::uint32_t block = begin; block < end; block += kCullBlock) {
+    const std::uint32_t block_end = std::min(end, block + kCullBlock);
+    const std::uint32_t kept = cull(c.triangles, block, block_end, c.cache.vertex, c.view.width, c.view.height, keep);
+    if (Mode == Shading::gouraud && c.from_slots) light_kept_corners(c.view, c.g, keep, kept, c.cache);
+    for (std::uint32_t i = 0; i < kept; ++i) {
+      if (!sink_has_room(c.sink)) {
+        c.counts.culled += keep[i] - block - i;
+        return keep[i];
+      }
+      set_up_survivor<Mode>(c, keep[i]);
+    }
+    c.counts.culled += block_end - block - kept;
+  }
+  return end;
+}
+
+// Every triangle of the chunk, through the survivor path when every corner is cached.
+template <Shading Mode>
+std::uint32_t set_up_in_mode(ChunkState c, bool cached, std::uint32_t begin, std::uint32_t end) {
+  return cached ? set_up_survivors<Mode>(c, begin, end) : set_up_each<Mode>(c, begin, end);
+}
+
 }  // namespace
 
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
                               std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
-  const Model& model = *g.model;
-  const int attrs = attribute_planes(view.shading);
-  // Flat: triangles whose records are stored but whose color waits for the batch light.
-  struct PendingFlat {
-    std::uint32_t first, end;  // records [first, end) of the sink
-    Color8 color;
-  };
-  const bool flat_mode = view.shading == Shading::flat;
-  LightBatch flat;
-  PendingFlat pending[LightBatch::kMax];
-  auto flush_flat = [&] {
-    if (flat.count == 0) return;
-    view.light_batch(*view.lights, g.specular, g.specular_cut, flat);
-    for (int i = 0; i < flat.count; ++i) {
-      const std::uint32_t rgba = pack_rgba(pending[i].color, flat.out[i]);
-      for (std::uint32_t r = pending[i].first; r < pending[i].end; ++r) sink.store.rgba[sink.first + r] = rgba;
-    }
-    flat.count = 0;
-  };
-  auto queue_flat = [&](std::uint32_t records_end) {
-    pending[flat.count].end = records_end;
-    if (++flat.count == LightBatch::kMax) flush_flat();
-  };
-  // One triangle from its corners to its records (or to nothing: culled).
-  auto set_up = [&](std::uint32_t t) {
-    const Triangle& tri = model.triangles[t];
-    // Pointers into the direct-mapped cache, or copies when two corners share a slot (a
-    // later corner would evict an earlier one).
-    CameraVertex copies[3];
-    const CameraVertex* cv3[3];
-    constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
-    const std::uint32_t i0 = tri.position[0], i1 = tri.position[1], i2 = tri.position[2];
-    if (((i0 ^ i1) & kMask) && ((i1 ^ i2) & kMask) && ((i0 ^ i2) & kMask)) {
-      cv3[0] = &camera_vertex(view, g, i0, cache);
-      cv3[1] = &camera_vertex(view, g, i1, cache);
-      cv3[2] = &camera_vertex(view, g, i2, cache);
-    } else {
-      copies[0] = camera_vertex(view, g, i0, cache);
-      copies[1] = camera_vertex(view, g, i1, cache);
-      copies[2] = camera_vertex(view, g, i2, cache);
-      cv3[0] = &copies[0];
-      cv3[1] = &copies[1];
-      cv3[2] = &copies[2];
-    }
-    const float* p[3] = {cv3[0]->p, cv3[1]->p, cv3[2]->p};
-
-    // Common case: all three corners projected and inside the guard band. The snapped
-    // screen area then decides facing (for corners in front of the camera its sign is that
-    // of -dot(cross(v1 - v0, v2 - v0), v0), up to the 1/256 px snap) and rejects zero-area
-    // (pole) triangles; the bounding box rejects triangles between pixel centers. Both in
-    // integers, before any plane set-up or lighting.
-    const bool projected = cv3[0]->X != CameraVertex::kNotProjected && cv3[1]->X != CameraVertex::kNotProjected &&
-                           cv3[2]->X != CameraVertex::kNotProjected;
-    SnappedTriangle snapped;
-    if (projected) {
-      for (int k = 0; k < 3; ++k) {
-        snapped.X[k] = cv3[k]->X;
-        snapped.Y[k] = cv3[k]->Y;
-      }
-      if (!snapped_visible(snapped, view.width, view.height)) { ++counts.culled; return; }
-    } else {
-      // Back-face and zero-area cull: dot(cross(v1 - v0, v2 - v0), v0) >= 0 (camera space).
-      const float e1[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]};
-      const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
-      const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
-                  cz = e1[0] * e2[1] - e1[1] * e2[0];
-      if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++counts.culled; return; }
-      if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++counts.culled; return; }
-    }
-
-    TriangleMaterial mat{material_rgba(tri.color), g.specular, g.specular_cut, g.id};
-    ClipVertex cv[3];
-    for (int k = 0; k < 3; ++k) {
-      for (int r = 0; r < 3; ++r) cv[k].p[r] = p[k][r];
-      cv[k].attr[0] = cv[k].attr[1] = cv[k].attr[2] = 0;
-    }
-    if (view.shading == Shading::flat) {
-      // Once per triangle: the original triangle's centroid, the normalized mean normal.
-      float c[3], n[3];
-      for (int r = 0; r < 3; ++r) {
-        c[r] = (p[0][r] + p[1][r] + p[2][r]) * (1.0f / 3.0f);
-      }
-      float n3[3][3];
-      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], n3[k]);
-      for (int r = 0; r < 3; ++r) n[r] = n3[0][r] + n3[1][r] + n3[2][r];
-      // Lit later with the rest of the batch; the records' colors are patched then.
-      for (int r = 0; r < 3; ++r) {
-        flat.p[r][flat.count] = c[r];
-        flat.n[r][flat.count] = n[r];
-      }
-      // Field by field: a temporary struct copied here stalls on store forwarding.
-      pending[flat.count].first = sink.count;
-      pending[flat.count].color = tri.color;
-    } else if (view.shading == Shading::gouraud) {
-      for (int k = 0; k < 3; ++k) cv[k].attr[0] = corner_light(view, g, *cv3[k], tri.position[k], tri.normal[k], cache);
-    } else {
-      for (int k = 0; k < 3; ++k) camera_normal(g, tri.normal[k], cv[k].attr);
-    }
-
-    if (projected) {
-      ScreenVertex sv[3];
-      for (int k = 0; k < 3; ++k) {
-        sv[k] = {cv3[k]->sx, cv3[k]->sy, cv3[k]->iz, {cv[k].attr[0], cv[k].attr[1], cv[k].attr[2]}};
-      }
-      PlaneSet planes;
-      if (!make_planes(sv, attrs, planes)) { ++counts.culled; return; }
-      store_triangle(snapped, planes, mat, sink);
-      if (flat_mode) queue_flat(sink.count);
-      return;
-    }
-    ClipVertex poly[4];
-    int n = 3;
-    if (p[0][2] < 1.0f || p[1][2] < 1.0f || p[2][2] < 1.0f) {
-      n = clip_near(cv, poly);
-      ++counts.clipped;
-    } else {
-      for (int k = 0; k < 3; ++k) poly[k] = cv[k];
-    }
-    ScreenVertex sv[4];
-    for (int k = 0; k < n; ++k) sv[k] = project(view, poly[k]);
-    PlaneSet planes;
-    if (!make_planes(sv, attrs, planes)) { ++counts.culled; return; }
-    int written = 0;
-    for (int k = 1; k + 1 < n; ++k) {
-      const double sx[3] = {sv[0].sx, sv[k].sx, sv[k + 1].sx};
-      const double sy[3] = {sv[0].sy, sv[k].sy, sv[k + 1].sy};
-      written += emit_triangle(sx, sy, planes, mat, view.width, view.height, sink);
-    }
-    if (written == 0) ++counts.culled;
-    else if (flat_mode) queue_flat(sink.count);
-  };
-
-  bool paired = false;  // this chunk's corners pair position i with normal i (set below)
-  // A survivor of the cull, every corner in its slot (no tag checks, no evictions): when
-  // all three are projected, straight to planes and records with the same float and
-  // double operations as set_up's projected branch; otherwise through set_up.
-  auto set_up_cached = [&](std::uint32_t t, auto mode) {
-    constexpr Shading kMode = decltype(mode)::value;
-    constexpr int kAttrs = attribute_planes(kMode);
-    constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
-    const Triangle& tri = model.triangles[t];
-    const CameraVertex* v[3] = {&cache.vertex[tri.position[0] & kMask], &cache.vertex[tri.position[1] & kMask],
-                                &cache.vertex[tri.position[2] & kMask]};
-    if (v[0]->X == CameraVertex::kNotProjected || v[1]->X == CameraVertex::kNotProjected ||
-        v[2]->X == CameraVertex::kNotProjected) {
-      set_up(t);
-      return;
-    }
-    SnappedTriangle snapped;
-    for (int k = 0; k < 3; ++k) {
-      snapped.X[k] = v[k]->X;
-      snapped.Y[k] = v[k]->Y;
-    }
-    // The cull kept it (snapped_visible is true): only the pixel box is left to set.
-    set_pixel_box(snapped, view.width, view.height);
-    ScreenVertex sv[3];
-    for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
-    // Corner normals: from the slots when paired (project_block transformed them).
-    auto corner_normal = [&](int k, float out[3]) {
-      if (paired) {
-        const float* n = cache.normal[tri.position[k] & kMask];
-        out[0] = n[0];
-        out[1] = n[1];
-        out[2] = n[2];
-      } else {
-        camera_normal(g, tri.normal[k], out);
-      }
-    };
-    if constexpr (kMode == Shading::flat) {
-      float n3[3][3];
-      for (int k = 0; k < 3; ++k) corner_normal(k, n3[k]);
-      for (int r = 0; r < 3; ++r) {
-        flat.p[r][flat.count] = (v[0]->p[r] + v[1]->p[r] + v[2]->p[r]) * (1.0f / 3.0f);
-        flat.n[r][flat.count] = n3[0][r] + n3[1][r] + n3[2][r];
-      }
-    } else if constexpr (kMode == Shading::gouraud) {
-      // Paired: light_kept_corners lit every corner of this block's survivors, each in its
-      // own slot (the chunk's positions span fewer than kSlots), so the light is there.
-      for (int k = 0; k < 3; ++k)
-        sv[k].attr[0] = paired ? cache.light[tri.position[k] & kMask]
-                               : corner_light(view, g, *v[k], tri.position[k], tri.normal[k], cache);
-    } else {
-      for (int k = 0; k < 3; ++k) corner_normal(k, sv[k].attr);
-    }
-    PlaneSet planes;
-    if (!make_planes(sv, kAttrs, planes)) { ++counts.culled; return; }
-    if constexpr (kMode == Shading::flat) {
-      pending[flat.count].first = sink.count;
-      pending[flat.count].color = tri.color;
-    }
-    store_triangle(snapped, planes, TriangleMaterial{material_rgba(tri.color), g.specular, g.specular_cut, g.id}, sink);
-    if constexpr (kMode == Shading::flat) queue_flat(sink.count);
-  };
-
   const ChunkCorners corners = project_chunk_vertices(view, g, begin, end, cache);
-  paired = corners.paired;
-  const std::uint32_t room = std::uint32_t(2 * kMaxPiecesPerTriangle);
-  if (!corners.cached) {
-    std::uint32_t t = begin;
-    for (; t < end && sink.capacity - sink.count >= room; ++t) set_up(t);
-    flush_flat();
-    return t;
+  FlatLights flat;
+  const ChunkState c{view, g, g.model->triangles.data(), cache, sink, counts, flat, corners.cached && corners.paired};
+  std::uint32_t next;
+  switch (view.shading) {
+    case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, begin, end); break;
+    case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, begin, end); break;
+    default: next = set_up_in_mode<Shading::phong>(c, corners.cached, begin, end); break;
   }
-  // Every corner is in the cache: cull a block at a time (SIMD), then set up the
-  // survivors in order. Triangles the cull drops count as culled only up to where the
-  // sink fills (the caller redoes the rest).
-  const TriangleCullFn cull = view.triangle_cull ? view.triangle_cull : &triangle_cull_scalar;
-  std::uint32_t keep[kCullKeep];
-  for (std::uint32_t block = begin; block < end; block += kCullBlock) {
-    const std::uint32_t block_end = std::min(end, block + kCullBlock);
-    const std::uint32_t kept =
-        cull(model.triangles.data(), block, block_end, cache.vertex, view.width, view.height, keep);
-    if (view.shading == Shading::gouraud && corners.paired) light_kept_corners(view, g, keep, kept, cache);
-    // The shading mode as a compile-time constant, so that each mode gets its own loop.
-    auto walk = [&](auto mode) {
-      for (std::uint32_t i = 0; i < kept; ++i) {
-        if (sink.capacity - sink.count < room) return i;
-        set_up_cached(keep[i], mode);
-      }
-      return kept;
-    };
-    const std::uint32_t done = flat_mode ? walk(std::integral_constant<Shading, Shading::flat>{})
-                               : view.shading == Shading::gouraud ? walk(std::integral_constant<Shading, Shading::gouraud>{})
-                                                                  : walk(std::integral_constant<Shading, Shading::phong>{});
-    if (done < kept) {
-      counts.culled += keep[done] - block - done;
-      flush_flat();
-      return keep[done];
-    }
-    counts.culled += block_end - block - kept;
-  }
-  flush_flat();
-  return end;
+  flush_flat_lights(view, g, flat, sink);
+  return next;
 }
 
 }  // namespace facet::pipeline

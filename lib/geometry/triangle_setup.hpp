@@ -34,7 +34,7 @@ inline bool make_planes(const ScreenVertex v[3], int attrs, PlaneSet& out) {
   const double det = x10 * y20 - x20 * y10;
   if (det == 0 || !std::isfinite(det)) return false;
   const double inv = 1.0 / det;
-  out.x0 = v[0].sx - 0.0;
+  out.x0 = v[0].sx;
   out.y0 = v[0].sy;
   out.attrs = attrs;
   auto plane = [&](int slot, double f0, double f1, double f2) {

@@ -32,25 +32,15 @@ struct EdgeSetup {
   std::int32_t a, b;
 };
 
-// A float plane over pixel-center coordinates: value(X, Y) = c + dx * X + dy * Y, where
-// X = px + 0.5 and Y = py + 0.5 relative to the triangle's own reference point
-// (ref_x, ref_y) of the TriangleSetup, so magnitudes stay small.
-struct Plane {
-  float c, dx, dy;
-};
-
-}  // namespace facet::pipeline
-
-namespace facet::pipeline {
-
 // What the tile stage reads once per (triangle, tile) in its coverage pass: array of
 // structures, since every field is used together and never gathered.
 struct RasterRecord {
   EdgeSetup edge[3];
-  // 1/z plane relative to (x0, y0) (see Plane), in double: the tile stage evaluates it in
-  // double once per row, then steps in float across at most 64 pixels. Float coefficients
-  // lose ~1e-7 of 1/z over a big triangle, enough to flip near-ties such as a sphere
-  // resting on the floor.
+  // 1/z plane over continuous screen coordinates (pixel px's center at X = px + 0.5),
+  // relative to the box corner: 1/z = inv_z_c + inv_z_dx (X - x0) + inv_z_dy (Y - y0).
+  // In double: the tile stage evaluates it in double once per row, then steps in float
+  // across at most 64 pixels. Float coefficients lose ~1e-7 of 1/z over a big triangle,
+  // enough to flip near-ties such as a sphere resting on the floor.
   double inv_z_c, inv_z_dx, inv_z_dy;
   std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
 };

@@ -3,13 +3,13 @@
 namespace facet::reference {
 namespace {
 
-bool inside(const CameraVertex& v) { return v.position.z >= kNearZ; }
+bool inside(const ReferenceCorner& v) { return v.position.z >= kNearZ; }
 
 // The point where segment kept -> dropped meets z = kNearZ: t = (1 - z_kept) / (z_dropped
 // - z_kept) lies in (0, 1] because z_kept >= 1 > z_dropped.
-CameraVertex cut(const CameraVertex& kept, const CameraVertex& dropped) {
+ReferenceCorner cut(const ReferenceCorner& kept, const ReferenceCorner& dropped) {
   const double t = (kNearZ - kept.position.z) / (dropped.position.z - kept.position.z);
-  CameraVertex v;
+  ReferenceCorner v;
   v.position = kept.position + t * (dropped.position - kept.position);
   v.position.z = kNearZ;  // exactly on the plane, whatever the rounding of the line above
   v.normal = kept.normal + t * (dropped.normal - kept.normal);
@@ -20,11 +20,11 @@ CameraVertex cut(const CameraVertex& kept, const CameraVertex& dropped) {
 }  // namespace
 
 int clip_near(const CameraTriangle& in, std::array<CameraTriangle, 2>& out) {
-  std::array<CameraVertex, 4> polygon;
+  std::array<ReferenceCorner, 4> polygon;
   int n = 0;
   for (int i = 0; i < 3; ++i) {
-    const CameraVertex& a = in[i];
-    const CameraVertex& b = in[(i + 1) % 3];
+    const ReferenceCorner& a = in[i];
+    const ReferenceCorner& b = in[(i + 1) % 3];
     // Sutherland-Hodgman, edge a -> b: emit a if kept, then the crossing if the edge
     // crosses the plane. At most 4 corners come out of one plane and a triangle.
     if (inside(a)) polygon[n++] = a;

@@ -12,7 +12,7 @@ double flat_illumination(const CameraSpaceLights& lights, const CameraTriangle& 
 }
 
 void light_corners(const CameraSpaceLights& lights, CameraTriangle& corners, double specular) {
-  for (CameraVertex& v : corners)
+  for (ReferenceCorner& v : corners)
     v.illumination = illuminate(lights, v.position, v.normal, -v.position, specular);
 }
 

@@ -1,4 +1,4 @@
-// A one-lane "batch" with the operations the tile kernel uses, so that Isa::scalar runs
+// A one-lane "batch" with the operations the kernels use (tile kernel, batch lighting), so
 // the same kernel source as the SIMD builds with one lane (the SIMD vs scalar ratio
 // then measures vectorization alone). Integer arithmetic wraps like SIMD lanes do.
 #pragma once
@@ -15,8 +15,6 @@ struct Lane1Bool {
   bool v;
 };
 inline Lane1Bool operator&(Lane1Bool a, Lane1Bool b) { return {a.v && b.v}; }
-inline Lane1Bool operator|(Lane1Bool a, Lane1Bool b) { return {a.v || b.v}; }
-inline Lane1Bool operator!(Lane1Bool a) { return {!a.v}; }
 
 struct Lane1Float {
   static constexpr std::size_t size = 1;
@@ -28,10 +26,7 @@ inline Lane1Float operator+(Lane1Float a, Lane1Float b) { return a.v + b.v; }
 inline Lane1Float operator-(Lane1Float a, Lane1Float b) { return a.v - b.v; }
 inline Lane1Float operator*(Lane1Float a, Lane1Float b) { return a.v * b.v; }
 inline Lane1Float operator/(Lane1Float a, Lane1Float b) { return a.v / b.v; }
-inline Lane1Float operator-(Lane1Float a) { return -a.v; }
-inline Lane1Bool operator<(Lane1Float a, Lane1Float b) { return {a.v < b.v}; }
 inline Lane1Bool operator>(Lane1Float a, Lane1Float b) { return {a.v > b.v}; }
-inline Lane1Bool operator!=(Lane1Float a, Lane1Float b) { return {a.v != b.v}; }
 
 struct Lane1Int {
   static constexpr std::size_t size = 1;
