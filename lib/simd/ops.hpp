@@ -76,8 +76,8 @@ struct XsimdOps {
   static F fma(F a, F b, F c) { return xsimd::fma(a, b, c); }
   // a * b + c rounded once wherever the ISA has FMA. xsimd 8.1 has no AVX-512 fma kernel
   // (its generic a * b + c is fused or not as GCC's contraction decides per context), so
-  // AVX-512 calls the instruction. The tile stage's attribute planes use this: the form
-  // their pass-2 evaluation compiled to (fused) no matter where they are evaluated.
+  // AVX-512 calls the instruction. The tile stage's attribute planes use this, so that
+  // their values do not depend on where GCC inlines them (docs/design.md section 10).
   static F fused_fma(F a, F b, F c) {
 #if defined(__AVX512F__)
     if constexpr (lanes == 16) return _mm512_fmadd_ps(a, b, c);
