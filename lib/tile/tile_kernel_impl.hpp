@@ -1,5 +1,6 @@
-// The tile kernel, written once over a lane layout `Ops` (see simd_traits.hpp) and
-// instantiated per ISA by tile_kernel_<isa>.cpp. Include only from those files.
+// The tile kernel, written once over a lane layout `Ops` (see simd/ops.hpp) and
+// instantiated per ISA by lib/kernels/kernels_<isa>.cpp (through kernels/kernel_row.hpp).
+// Include only from there.
 //
 // Exact 32-bit edge stepping: with pixel centers on the 256-subpixel grid, moving one
 // pixel changes E by 256 a (or 256 b), so inside a rectangle E(i, j) = 256 (q + a i + b j)
@@ -11,10 +12,10 @@
 // 64 pixels wide, |q + a i + b j| <= 64 (|a| + |b|) < 2^30, since the guard band bounds
 // |a|, |b| < 2^23: every intermediate fits int32.
 //
-// Three ways through a rectangle, all giving the same pixels: every edge accepted (inside
-// a big triangle): depth test only; a rectangle of at least kBlockMinPixels: the block
-// level (rasterize_blocks: blocks rejected, accepted or tested per pixel); otherwise per
-// pixel row by row.
+// Four ways through a rectangle, all giving the same pixels: a rectangle inside one vector
+// (rasterize_one_vector); every edge accepted (inside a big triangle): depth test only; a
+// rectangle of at least kBlockMinPixels: the block level (rasterize_blocks: blocks
+// rejected, accepted or tested per pixel); otherwise per pixel row by row.
 #pragma once
 
 #include <algorithm>
@@ -66,17 +67,12 @@ struct TileKernelImpl {
     shade_tile(f, tile, scratch, counts);
   }
 
-  // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. Measured
-  // on spheres divs 15 (1920x1080 and 3840x2160, where the floor and the big facets give
-  // large rectangles), thresholds 64 to 4096 against none, interleaved, medians:
-  //   AVX-512 (bench_stages raster, CPU ms): no threshold beat the plain path beyond the
-  //     machine's noise (+-15%); 128 to 2048 tended slower (1080p: 1.46 none, 1.67 at 128,
-  //     1.56 at 2048, 1.46 at 4096). With 16 lanes a vector's edge test is 4 instructions
-  //     next to the depth load/compare/store and winner store, so skipping it saves little.
-  //   scalar, SSE4.2 (facet render --isa, process CPU s over 11 frames, 4K flat): scalar
-  //     1.13 none, 1.11 at 256 and 1024, 1.09 at 4096; SSE4.2 0.72 none, 0.69 at 1024:
-  //     a small gain where a rejected block skips 64 (16) per-pixel iterations.
-  // So: 1024 pixels for up to 4 lanes; whole 64x64 rectangles only for 8 and 16 lanes.
+  // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. With up to
+  // 4 lanes a rejected block skips 64 (16) per-pixel iterations, a small gain from 1024
+  // pixels on; with 16 lanes a vector's edge test is 4 instructions next to the depth and
+  // winner work, and no threshold measured faster than none, so 8 and 16 lanes take it
+  // for whole 64x64 rectangles only (docs/performance.md, "Block level threshold"; AVX2
+  // takes the AVX-512 setting, not measured on its own).
   static constexpr int kBlockMinPixels = W <= 4 ? 1024 : T * T;
 
   // Pass 1: coverage and depth, triangles in submission order, and the winners' attribute
@@ -113,9 +109,8 @@ struct TileKernelImpl {
         const std::uint32_t t = block.entry[e];
         // A tile's records are scattered over the store (strips of a mesh), and on sphere(700)
         // most are cache misses; fetch them kRecordPrefetch entries ahead (all lines of the
-        // 80-byte record). Measured (bench_stages raster, CPU ms, median of 3): divs 700
-        // 1920x1080 29.7 -> 27.7, 600x600 10.1 -> 8.9; divs 150 unchanged; distance 2 and 8
-        // no better.
+        // 80-byte record): a gain on divs 700, none on divs 150; distances 2 and 8 no better
+        // (docs/performance.md, "Record prefetch").
         if (kRecordPrefetch > 0 && e + kRecordPrefetch < block.count) {
           const char* p = reinterpret_cast<const char*>(f.raster + block.entry[e + kRecordPrefetch]);
           __builtin_prefetch(p);
@@ -168,8 +163,8 @@ struct TileKernelImpl {
         // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
         // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
         // how far depends on the inlining context, so with several call sites the plain
-        // expression could round differently per path. Both forms are the ones the single
-        // inlined expression compiled to before (fused twice with -mfma, unfused without).
+        // expression could round differently per path (docs/design.md section 10). So: fused
+        // twice with -mfma, unfused without, on every path.
         auto row_z = [&](int j) {
           const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
 #if defined(__FMA__)
@@ -190,7 +185,7 @@ struct TileKernelImpl {
         }
         // Assigned member by member, never brace-initialized: the braced aggregate form
         // value-initializes the whole struct first (GCC 12: a `rep stos` over its ~700
-        // bytes with 16 lanes), which was a fifth of pass 1 on spheres divs 700.
+        // bytes with 16 lanes, per record; docs/performance.md, "Span initialization").
         Span<kPlanes> sp;
         for (int k = 0; k < 3; ++k) {
           sp.ea[k] = ea[k];
@@ -271,7 +266,7 @@ struct TileKernelImpl {
       if (!Ops::any(inside)) continue;
       // Fused explicitly: with AVX-512, Ops::fma is a * b + c, contracted or not as GCC
       // decides, and here the product is loop-invariant (hoisted: not contracted). The
-      // per-pixel path's row<true> computes it fused (pass-1 dump identical old vs new).
+      // per-pixel path's row<true> computes it fused, so both paths give the same bits.
       const F z = Ops::fused_fma(dz, zx, F(row_z(j)));
       const I zb = Ops::as_int(z);
       const I d = Ops::load(dp);
@@ -330,7 +325,7 @@ struct TileKernelImpl {
       std::int32_t* const drow = depth_bits + j * T;
       std::uint32_t* const wrow = winner + j * T;
       std::int32_t r0 = 0, r1 = 0, r2 = 0;
-      // The planes at the pixel centers, as pass 2 computed them from gathered data before
+      // The planes at the pixel centers, with the same operations as rasterize_one_vector
       // (bit for bit): X = px + 0.5 - ref_x, Y = py + 0.5 - ref_y in float, then
       // fma(dy, Y, fma(dx, X, c)). The coefficients are the triangle's: broadcasts.
       [[maybe_unused]] F Y(0.0f), rx(0.0f), pc[kPlanes > 0 ? kPlanes : 1], pdx[kPlanes > 0 ? kPlanes : 1],
