@@ -12,6 +12,13 @@
 // (docs/design.md section 10), so on a vendor other than the one that recorded the
 // file those cells are reported and skipped; scalar and AVX-512 (vrsqrt14ps is specified
 // bit-exactly) are checked on any x86-64 CPU.
+//
+// The hashes are those of the optimized build. GCC fuses a * b + c into FMA where it sees
+// the pattern after inlining (the project does not pin -ffp-contract yet: docs/design.md
+// section 10), and sanitizer instrumentation changes what it sees, so a sanitizer build's
+// AVX2 and AVX-512 frames differ in the last bits (measured: 9 AVX2 and 18 AVX-512 cells,
+// the same ones -ffp-contract=off changes). There only the scalar and SSE4.2 cells, which
+// have no FMA to contract to, are checked.
 #include <doctest/doctest.h>
 
 #include <cpuid.h>
@@ -27,6 +34,7 @@
 #include <vector>
 
 #include "facet/renderer.hpp"
+#include "support/build_flavor.hpp"
 #include "support/describe.hpp"
 #include "support/frame_buffers.hpp"
 #include "support/scene_cache.hpp"
@@ -56,6 +64,9 @@ std::string cpu_vendor() {
   std::memcpy(v + 8, &c, 4);
   return v;
 }
+
+// Whether an ISA's kernels are built with FMA, whose use depends on GCC's contraction.
+bool contracts(Isa isa) { return isa == Isa::avx2 || isa == Isa::avx512; }
 
 // Whether an ISA's output depends on the CPU vendor (hardware reciprocal square root
 // estimates: rsqrtps is not specified bit-exactly, vrsqrt14ps is).
@@ -109,6 +120,7 @@ std::string hex(std::uint64_t h) {
 
 TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
   const bool update = std::getenv("FACET_GOLDEN_UPDATE") != nullptr;
+  REQUIRE_MESSAGE(!(update && facet::test::kSanitized), "re-baseline from the optimized build, not a sanitizer build");
   GoldenFile golden = read_golden();
   if (!update) REQUIRE_MESSAGE(!golden.hashes.empty(), "no golden hashes in ", golden_path());
   const std::string vendor = cpu_vendor();
@@ -124,6 +136,10 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
       continue;
     }
     if (!update && !same_vendor && vendor_specific(isa)) continue;
+    if (facet::test::kSanitized && contracts(isa)) {
+      MESSAGE("sanitizer build: ", to_string(isa), " cells not checked (FMA contraction differs; see the file comment)");
+      continue;
+    }
     RendererSettings settings;
     settings.max_width = 1920;
     settings.max_height = 1080;
