@@ -13,6 +13,11 @@ set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined 
 option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# No implicit FMA contraction: whether GCC fuses a * b + c depends on what it inlined where,
+# so one expression could round differently in two call sites or two builds. Fused
+# multiply-adds are written where they are wanted (Ops::fma, std::fma); docs/design.md
+# section 10.
+add_compile_options(-ffp-contract=off)
 if(FACET_SANITIZE)
   add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g1)  # -g1: line tables for reports
   add_link_options(-fsanitize=${FACET_SANITIZE})

@@ -13,12 +13,14 @@
 // file those cells are reported and skipped; scalar and AVX-512 (vrsqrt14ps is specified
 // bit-exactly) are checked on any x86-64 CPU.
 //
-// The hashes are those of the optimized build. GCC fuses a * b + c into FMA where it sees
-// the pattern after inlining (the project does not pin -ffp-contract yet: docs/design.md
-// section 10), and sanitizer instrumentation changes what it sees, so a sanitizer build's
-// AVX2 and AVX-512 frames differ in the last bits (measured: 9 AVX2 and 18 AVX-512 cells,
-// the same ones -ffp-contract=off changes). There only the scalar and SSE4.2 cells, which
-// have no FMA to contract to, are checked.
+// Each cell stores three hashes, of the color, the 1/z and the id plane, so that a
+// failure says which plane moved. To see which pixels and by how much, dump the planes of
+// two builds and compare them:
+//   FACET_GOLDEN_DUMP=dir build/test_golden      (raw planes, one file per cell and plane)
+//
+// The project builds with -ffp-contract=off (docs/design.md section 10): every fused
+// multiply-add is written out, so the optimized and the sanitizer builds give the same
+// bits and every cell is checked in both.
 #include <doctest/doctest.h>
 
 #include <cpuid.h>
@@ -65,9 +67,6 @@ std::string cpu_vendor() {
   return v;
 }
 
-// Whether an ISA's kernels are built with FMA, whose use depends on GCC's contraction.
-bool contracts(Isa isa) { return isa == Isa::avx2 || isa == Isa::avx512; }
-
 // Whether an ISA's output depends on the CPU vendor (hardware reciprocal square root
 // estimates: rsqrtps is not specified bit-exactly, vrsqrt14ps is).
 bool vendor_specific(Isa isa) { return isa == Isa::sse4_2 || isa == Isa::avx2; }
@@ -78,11 +77,42 @@ std::uint64_t fnv1a(std::uint64_t h, const void* data, std::size_t n) {
   return h;
 }
 
-std::uint64_t frame_hash(const facet::test::FrameBuffers& fb) {
-  std::uint64_t h = 0xcbf29ce484222325ull;
-  h = fnv1a(h, fb.color.data(), fb.color.size());
-  h = fnv1a(h, fb.depth.data(), fb.depth.size() * sizeof(float));
-  return fnv1a(h, fb.ids.data(), fb.ids.size() * sizeof(std::uint32_t));
+constexpr std::uint64_t kFnvBasis = 0xcbf29ce484222325ull;
+
+std::string hex(std::uint64_t h) {
+  char s[17];
+  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
+  return s;
+}
+
+// "color depth ids": the three planes' hashes, in that order.
+std::string frame_hashes(const facet::test::FrameBuffers& fb) {
+  return hex(fnv1a(kFnvBasis, fb.color.data(), fb.color.size())) + ' ' +
+         hex(fnv1a(kFnvBasis, fb.depth.data(), fb.depth.size() * sizeof(float))) + ' ' +
+         hex(fnv1a(kFnvBasis, fb.ids.data(), fb.ids.size() * sizeof(std::uint32_t)));
+}
+
+// Which of the three planes differ between two frame_hashes strings.
+std::string planes_differing(const std::string& a, const std::string& b) {
+  static const char* const kPlane[] = {"color", "1/z", "ids"};
+  std::string out;
+  for (int p = 0; p < 3; ++p)
+    if (a.compare(std::size_t(p) * 17, 16, b, std::size_t(p) * 17, 16) != 0)
+      out += out.empty() ? kPlane[p] : std::string(", ") + kPlane[p];
+  return out;
+}
+
+void dump_planes(const std::string& dir, std::string key, const facet::test::FrameBuffers& fb) {
+  for (char& c : key)
+    if (c == ' ') c = '_';
+  auto write = [&](const char* ext, const void* data, std::size_t bytes) {
+    std::ofstream out(dir + "/" + key + ext, std::ios::binary | std::ios::trunc);
+    out.write(static_cast<const char*>(data), std::streamsize(bytes));
+    REQUIRE_MESSAGE(out.good(), "could not write ", dir, "/", key, ext);
+  };
+  write(".rgba", fb.color.data(), fb.color.size());
+  write(".depth", fb.depth.data(), fb.depth.size() * sizeof(float));
+  write(".ids", fb.ids.data(), fb.ids.size() * sizeof(std::uint32_t));
 }
 
 std::string cell_key(std::string_view scene, const GoldenSize& size, Shading mode, Isa isa) {
@@ -104,22 +134,19 @@ GoldenFile read_golden() {
   while (std::getline(in, line)) {
     if (line.rfind("# vendor: ", 0) == 0) g.vendor = line.substr(10);
     if (line.empty() || line[0] == '#') continue;
-    const std::size_t cut = line.rfind(' ');
-    if (cut != std::string::npos) g.hashes[line.substr(0, cut)] = line.substr(cut + 1);
+    // "<key> <color> <depth> <ids>": the key is everything before the last three fields.
+    const std::size_t fields = 3 * 17;
+    if (line.size() > fields && line[line.size() - fields] == ' ')
+      g.hashes[line.substr(0, line.size() - fields)] = line.substr(line.size() - fields + 1);
   }
   return g;
-}
-
-std::string hex(std::uint64_t h) {
-  char s[17];
-  std::snprintf(s, sizeof s, "%016llx", static_cast<unsigned long long>(h));
-  return s;
 }
 
 }  // namespace
 
 TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
   const bool update = std::getenv("FACET_GOLDEN_UPDATE") != nullptr;
+  const char* dump_dir = std::getenv("FACET_GOLDEN_DUMP");
   REQUIRE_MESSAGE(!(update && facet::test::kSanitized), "re-baseline from the optimized build, not a sanitizer build");
   GoldenFile golden = read_golden();
   if (!update) REQUIRE_MESSAGE(!golden.hashes.empty(), "no golden hashes in ", golden_path());
@@ -136,10 +163,6 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
       continue;
     }
     if (!update && !same_vendor && vendor_specific(isa)) continue;
-    if (facet::test::kSanitized && contracts(isa)) {
-      MESSAGE("sanitizer build: ", to_string(isa), " cells not checked (FMA contraction differs; see the file comment)");
-      continue;
-    }
     RendererSettings settings;
     settings.max_width = 1920;
     settings.max_height = 1080;
@@ -157,14 +180,17 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
           fb.fill(0x5A, -7.0f, 0xDEADBEEF);  // a pixel left unwritten cannot pass for a cleared one
           const Status st = renderer->render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view());
           REQUIRE_MESSAGE(st.ok(), key, ": ", facet::test::describe(st));
-          const std::string h = hex(frame_hash(fb));
+          const std::string h = frame_hashes(fb);
+          if (dump_dir) dump_planes(dump_dir, key, fb);
           if (update) {
             golden.hashes[key] = h;
             continue;
           }
           const auto it = golden.hashes.find(key);
           CHECK_MESSAGE(it != golden.hashes.end(), "no golden hash for ", key);
-          if (it != golden.hashes.end()) CHECK_MESSAGE(it->second == h, key, ": hash ", h, ", golden ", it->second);
+          if (it != golden.hashes.end())
+            CHECK_MESSAGE(it->second == h, key, ": ", planes_differing(it->second, h), " differ (hashes ", h,
+                          ", golden ", it->second, ")");
           ++checked;
         }
       }
@@ -173,7 +199,8 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
   if (update) {
     std::ofstream out(golden_path(), std::ios::trunc);
     out << "# Golden hashes of the fast path's output (tests/test_golden.cpp): FNV-1a 64 of the\n"
-           "# RGBA8 color, the 1/z floats and the ids of one frame, per scene, size, divs, mode, ISA.\n"
+           "# RGBA8 color, of the 1/z floats and of the ids of one frame (in that order), per scene,\n"
+           "# size, divs, mode, ISA.\n"
            "# Regenerate only for a deliberate change of output, and say why in the commit:\n"
            "#   FACET_GOLDEN_UPDATE=1 build/test_golden\n"
         << "# vendor: " << vendor << "\n";

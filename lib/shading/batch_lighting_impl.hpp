@@ -26,9 +26,9 @@ struct BatchLightingImpl {
     for (int i = 0; i < b.count; i += L) {
       const F p[3] = {Ops::load(b.p[0] + i), Ops::load(b.p[1] + i), Ops::load(b.p[2] + i)};
       F n[3] = {Ops::load(b.n[0] + i), Ops::load(b.n[1] + i), Ops::load(b.n[2] + i)};
-      // Normalize with IEEE sqrt and divide, not the rsqrt estimate: once per triangle or corner,
-      // exactness costs little. A zero normal stays zero.
-      const F len = Ops::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+      // Normalized with IEEE sqrt and divide (per triangle or corner, not per pixel: no
+      // estimate needed); a zero normal stays zero.
+      const F len = Ops::sqrt(simd::dot3<Ops>(n, n));
       const F inv = Ops::select(len > F(0.0f), F(1.0f) / len, F(0.0f));
       for (auto& c : n) c = c * inv;
       const F intensity = simd::illuminate<Ops>(lights, p, n, F(specular), F(cut), specular != kMatte);

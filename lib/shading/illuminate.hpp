@@ -8,6 +8,7 @@
 
 #include "shading/light_set.hpp"
 #include "simd/fast_math.hpp"
+#include "simd/ops.hpp"
 #include "simd/isa_namespace.hpp"
 
 namespace facet::simd {
@@ -18,26 +19,25 @@ inline namespace FACET_ISA {
 // `cut` = specular_cut(s): where cos(R, V) <= cut, (cos)^s < 2^-24 and the term is taken
 // as 0 (an error below 1e-5 of a level), so batches far from every highlight skip the
 // power entirely; matte materials have cut = 2 and are never lit.
-// With v = -p: <N, V> = -<N, P>, <L, V> = -<L, P>, and for unit N,
-// <R, V> = 2 <N, L> <N, V> - <L, V>, |R| = |L|.
+// With v = -p and unit N: <R, V> = 2 <N, L> <N, V> - <L, V> = <L, P> - 2 <N, L> <N, P>
+// (one fnma, no negations), |R| = |L|.
 template <class Ops>
 [[gnu::always_inline]] inline typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3],
                                                          const typename Ops::F n[3], typename Ops::F s,
                                                          typename Ops::F cut, bool specular) {
   using F = typename Ops::F;
   F intensity(lights.ambient);
-  F inv_v(1.0f), n_dot_v(0.0f);
+  F inv_v(1.0f), n_dot_p(0.0f);
   if (specular) {
-    inv_v = Ops::rsqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    n_dot_v = F(0.0f) - (n[0] * p[0] + n[1] * p[1] + n[2] * p[2]);
+    inv_v = Ops::rsqrt(dot3<Ops>(p, p));
+    n_dot_p = dot3<Ops>(n, p);
   }
   auto add_light = [&](const F l[3], F inv_l, float light_intensity) {
-    const F n_dot_l = n[0] * l[0] + n[1] * l[1] + n[2] * l[2];
+    const F n_dot_l = dot3<Ops>(n, l);
     const F li(light_intensity);
     intensity = intensity + Ops::select(n_dot_l > F(0.0f), li * n_dot_l * inv_l, F(0.0f));
     if (specular) {
-      const F l_dot_v = F(0.0f) - (l[0] * p[0] + l[1] * p[1] + l[2] * p[2]);
-      const F r_dot_v = (n_dot_l + n_dot_l) * n_dot_v - l_dot_v;
+      const F r_dot_v = Ops::fnma(n_dot_l + n_dot_l, n_dot_p, dot3<Ops>(l, p));
       const F cos_rv_raw = r_dot_v * inv_l * inv_v;
       const auto lit = (r_dot_v > F(0.0f)) & (cos_rv_raw > cut);
       if (Ops::any(lit)) {
@@ -49,7 +49,7 @@ template <class Ops>
   for (int i = 0; i < lights.points; ++i) {
     const F l[3] = {F(lights.point_pos[i][0]) - p[0], F(lights.point_pos[i][1]) - p[1],
                     F(lights.point_pos[i][2]) - p[2]};
-    add_light(l, Ops::rsqrt(l[0] * l[0] + l[1] * l[1] + l[2] * l[2]), lights.point_intensity[i]);
+    add_light(l, Ops::rsqrt(dot3<Ops>(l, l)), lights.point_intensity[i]);
   }
   for (int i = 0; i < lights.directionals; ++i) {
     const float* d = lights.dir_vec[i];

@@ -73,17 +73,25 @@ struct XsimdOps {
   }
   template <class M, class V>
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
-  static F fma(F a, F b, F c) { return xsimd::fma(a, b, c); }
-  // a * b + c rounded once wherever the ISA has FMA. xsimd 8.1 has no AVX-512 fma kernel
-  // (its generic a * b + c is fused or not as GCC's contraction decides per context), so
-  // AVX-512 calls the instruction. The tile stage's attribute planes use this, so that
-  // their values do not depend on where GCC inlines them (docs/design.md section 10).
-  static F fused_fma(F a, F b, F c) {
+  // a * b + c, rounded once wherever the ISA has FMA (AVX2, AVX-512), twice otherwise.
+  // The project builds with -ffp-contract=off, so this is the only way a kernel fuses.
+  // xsimd 8.1 has no AVX-512 fma kernel (its generic one is a * b + c), so AVX-512 calls
+  // the instruction.
+  static F fma(F a, F b, F c) {
 #if defined(__AVX512F__)
     if constexpr (lanes == 16) return _mm512_fmadd_ps(a, b, c);
     else
 #endif
     return xsimd::fma(a, b, c);
+  }
+  // c - a * b, rounded as fma is. Not fma(0 - a, b, c): with -ffp-contract=off, 0 - a is
+  // an instruction of its own (it is not -a for a = +0), one more step on the chain.
+  static F fnma(F a, F b, F c) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm512_fnmadd_ps(a, b, c);
+    else
+#endif
+    return xsimd::fnma(a, b, c);
   }
   static F sqrt(F a) { return xsimd::sqrt(a); }
   // 1/sqrt(a): the hardware estimate (14 bits on AVX-512, 12 otherwise) and one Newton
@@ -99,7 +107,8 @@ struct XsimdOps {
     else
 #endif
     y = _mm_rsqrt_ps(a);
-    return y * (F(1.5f) - F(0.5f) * a * y * y);
+    // y (1.5 - 0.5 a y^2), with 1.5 - (0.5 a y) y one fnma where the ISA has FMA.
+    return y * fnma(F(0.5f) * a * y, y, F(1.5f));
   }
   static F min(F a, F b) { return xsimd::min(a, b); }
   static F max(F a, F b) { return xsimd::max(a, b); }
@@ -133,6 +142,13 @@ struct XsimdOps {
 };
 #endif
 
+// <a, b> for 3-vectors of lanes, a0 b0 + a1 b1 + a2 b2, with the last two terms fused
+// (Ops::fma): the form the illumination equation and the normalizations use everywhere.
+template <class Ops>
+[[gnu::always_inline]] inline typename Ops::F dot3(const typename Ops::F a[3], const typename Ops::F b[3]) {
+  return Ops::fma(a[2], b[2], Ops::fma(a[1], b[1], a[0] * b[0]));
+}
+
 struct Lane1Ops {
   using F = Lane1Float;
   using I = Lane1Int;
@@ -148,8 +164,8 @@ struct Lane1Ops {
   static I gather(const std::uint32_t* p, I idx) { return std::int32_t(p[idx.v]); }
   static F select(Lane1Bool m, F a, F b) { return m.v ? a : b; }
   static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
-  static F fma(F a, F b, F c) { return a.v * b.v + c.v; }
-  static F fused_fma(F a, F b, F c) { return fma(a, b, c); }  // no FMA in the one-lane build
+  static F fma(F a, F b, F c) { return a.v * b.v + c.v; }  // baseline x86-64: no FMA
+  static F fnma(F a, F b, F c) { return c.v - a.v * b.v; }
   static F sqrt(F a) { return std::sqrt(a.v); }
   static F rsqrt(F a) { return 1.0f / std::sqrt(a.v); }
   static F min(F a, F b) { return a.v < b.v ? a : b; }

@@ -41,7 +41,9 @@ struct TileKernelImpl {
   static constexpr std::uint32_t kNone = TileScratch::kNoWinner;
   static constexpr std::uint32_t kRecordPrefetch = 4;
 
-  // RGBA8 from the material color (packed, alpha 255) and the illumination.
+  // RGBA8 from the material color (packed, alpha 255) and the illumination. The rounding
+  // c I + 0.5 is left unfused on purpose: as Ops::fma it gives the same colors, but Phong's
+  // pass 2 measured ~25% slower on AVX-512 (docs/design.md section 10).
   static I shade(I rgba, F intensity) {
     auto channel = [&](I c) {
       const F v = Ops::floor(Ops::to_float(c & I(255)) * intensity + F(0.5f));
@@ -160,11 +162,9 @@ struct TileKernelImpl {
         cx0 = std::min(cx0, x0);
         cx1 = std::max(cx1, x1);
 
-        // 1/z at the row's first vector, in double (see RasterRecord). Spelled out as the
-        // fused form where the ISA has FMA: GCC contracts a * b + c by default in C++, and
-        // how far depends on the inlining context, so with several call sites the plain
-        // expression could round differently per path (docs/design.md section 10). So: fused
-        // twice with -mfma, unfused without, on every path.
+        // 1/z at the row's first vector, in double (see RasterRecord): fused twice where the
+        // ISA has FMA, unfused without (the project builds with -ffp-contract=off, so the
+        // plain expression is never fused behind our back; docs/design.md section 10).
         auto row_z = [&](int j) {
           const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
 #if defined(__FMA__)
@@ -174,10 +174,8 @@ struct TileKernelImpl {
 #endif
         };
         const bool all_accepted = (ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0;
-        // Rectangles inside one vector with a stepped edge take the short path. Not the
-        // accepted ones (rare there, and in the flat AVX-512 build their first vector's 1/z is the
-        // unfused product + row term: GCC hoists the loop-invariant product out of the
-        // row<false> loop, so it does not contract it; the short path's is fused, as in row<true>).
+        // Rectangles inside one vector with a stepped edge take the short path; accepted ones
+        // (rare there) keep the span path, which gives the same bits.
         if (x1 < xs + W && !all_accepted) {
           rasterize_one_vector<kPlanes>(f, s, t, ea, eb, eq, ox, oy, xs, x0, x1, y0, y1, lane, lane_f, float(r.inv_z_dx),
                                         row_z, depth_bits, winner);
@@ -254,7 +252,7 @@ struct TileKernelImpl {
       ry = F(pb[ShadeStore::kRefY]);
       for (int k = 0; k < kPlanes; ++k) {
         pdy[k] = F(pb[ShadeStore::plane_c(k) + 2]);
-        pcx[k] = Ops::fused_fma(F(pb[ShadeStore::plane_c(k) + 1]), X, F(pb[ShadeStore::plane_c(k)]));
+        pcx[k] = Ops::fma(F(pb[ShadeStore::plane_c(k) + 1]), X, F(pb[ShadeStore::plane_c(k)]));
         pcol[k] = s.plane[k] + xs;
       }
     }
@@ -264,10 +262,8 @@ struct TileKernelImpl {
       const auto inside = ((e0 | e1 | e2) >= I(0)) & cols;
       e0 = e0 + b0, e1 = e1 + b1, e2 = e2 + b2;
       if (!Ops::any(inside)) continue;
-      // Fused explicitly: with AVX-512, Ops::fma is a * b + c, contracted or not as GCC
-      // decides, and here the product is loop-invariant (hoisted: not contracted). The
-      // per-pixel path's row<true> computes it fused, so both paths give the same bits.
-      const F z = Ops::fused_fma(dz, zx, F(row_z(j)));
+      // Fused, as Span::row computes it, so that both paths give the same bits.
+      const F z = Ops::fma(dz, zx, F(row_z(j)));
       const I zb = Ops::as_int(z);
       const I d = Ops::load(dp);
       const auto pass = inside & (zb > d);
@@ -277,7 +273,7 @@ struct TileKernelImpl {
         const F Y = F(float(oy + j) + 0.5f) - ry;
         for (int k = 0; k < kPlanes; ++k) {
           float* pp = pcol[k] + j * T;
-          const F v = Ops::fused_fma(pdy[k], Y, pcx[k]);
+          const F v = Ops::fma(pdy[k], Y, pcx[k]);
           Ops::store(pp, Ops::as_float(Ops::select(pass, Ops::as_int(v), Ops::as_int(Ops::load(pp)))));
         }
       }
@@ -373,7 +369,7 @@ struct TileKernelImpl {
           const F X = Ops::to_float(I(px0 + i) + lanes) + F(0.5f) - rx;
           for (int k = 0; k < kPlanes; ++k) {
             float* pp = prow[k] + i;
-            const F v = Ops::fused_fma(pdy[k], Y, Ops::fused_fma(pdx[k], X, pc[k]));
+            const F v = Ops::fma(pdy[k], Y, Ops::fma(pdx[k], X, pc[k]));
             // Selected as bits: the depth test's mask is an int32 lane mask.
             Ops::store(pp, Ops::as_float(Ops::select(pass, Ops::as_int(v), Ops::as_int(Ops::load(pp)))));
           }
@@ -443,6 +439,8 @@ struct TileKernelImpl {
     std::uint64_t shaded = 0;
     for (int j = cy0; j <= cy1; ++j) {
       const int py = oy + j;
+      // The row's viewport y' (docs/design.md section 1), once per row.
+      const float view_y = (0.5f * float(f.height) - 0.5f - float(py)) * inv_h;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
       for (int i = cx0 & ~(W - 1); i <= cx1; i += W) {
@@ -476,9 +474,9 @@ struct TileKernelImpl {
             rgba = shade(material, plane(0) / iz);
           } else {
             const F z = F(1.0f) / iz;
-            const F p[3] = {(px + F(x_bias)) * F(inv_h) * z, F((0.5f * float(f.height) - 0.5f - float(py)) * inv_h) * z, z};
+            const F p[3] = {(px + F(x_bias)) * F(inv_h) * z, F(view_y) * z, z};
             F n[3] = {plane(0), plane(1), plane(2)};
-            const F inv_len = Ops::rsqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+            const F inv_len = Ops::rsqrt(simd::dot3<Ops>(n, n));
             for (auto& c : n) c = c * inv_len;
             const F spec = fetch(s.specular);
             const F cut = fetch(s.specular_cut);
