@@ -1,6 +1,5 @@
 // The tile kernel, written once over a lane layout `Ops` (see simd/ops.hpp) and
-// instantiated per ISA by lib/kernels/kernels_<isa>.cpp (through kernels/kernel_row.hpp).
-// Include only from there.
+// instantiated per ISA by kernels/kernels_<isa>.cpp. Include only from those files.
 //
 // Exact 32-bit edge stepping: with pixel centers on the 256-subpixel grid, moving one
 // pixel changes E by 256 a (or 256 b), so inside a rectangle E(i, j) = 256 (q + a i + b j)
@@ -39,7 +38,6 @@ struct TileKernelImpl {
   static constexpr int W = Ops::lanes;
   static constexpr int T = kTileSize;
   static constexpr std::uint32_t kNone = TileScratch::kNoWinner;
-  static constexpr std::uint32_t kRecordPrefetch = 4;
 
   // RGBA8 from the material color (packed, alpha 255) and the illumination. The rounding
   // c I + 0.5 is left unfused on purpose: as Ops::fma it gives the same colors, but Phong's
@@ -72,9 +70,9 @@ struct TileKernelImpl {
   // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. With up to
   // 4 lanes a rejected block skips 64 (16) per-pixel iterations, a small gain from 1024
   // pixels on; with 16 lanes a vector's edge test is 4 instructions next to the depth and
-  // winner work, and no threshold measured faster than none, so 8 and 16 lanes take it
-  // for whole 64x64 rectangles only (docs/performance.md, "Block level threshold"; AVX2
-  // takes the AVX-512 setting, not measured on its own).
+  // winner work, and no threshold measured faster than none, so 16 lanes, and 8 with them
+  // (not measured on their own), take it for whole 64x64 rectangles only
+  // (docs/performance.md, "Block level threshold").
   static constexpr int kBlockMinPixels = W <= 4 ? 1024 : T * T;
 
   // Pass 1: coverage and depth, triangles in submission order, and the winners' attribute
@@ -87,144 +85,184 @@ struct TileKernelImpl {
     }
   }
 
+  // The tile's first pixel (ox, oy) in the frame and its size, cut at the frame's edge.
+  struct TilePlace {
+    int ox, oy, w, h;
+  };
+
+  // What pass 1 holds fixed over a tile's triangles: where the tile is, its 1/z as int32
+  // bits (1/z > 0: float order == int order of the bits), its winner rows, the lane index.
+  struct TileTargets {
+    TilePlace at;
+    std::int32_t* depth_bits;
+    std::uint32_t* winner;
+    I lane;
+    F lane_f;
+  };
+
+  // A triangle's box cut to the tile, in tile pixels: [x0, x1] x [y0, y1]; xs is x0 rounded
+  // down to a whole vector, where the rectangle's rows of vectors start.
+  struct Rect {
+    int x0, x1, y0, y1, xs;
+    bool empty() const { return x0 > x1 || y0 > y1; }
+  };
+
+  // The three edges over a Rect (header comment): reject, the triangle misses it; or per
+  // edge the int32 terms of e(i, j) = q + a i + b j counted from (xs, y0): ea = a, eb = b,
+  // eq = q, all three 0 for an edge that accepts the whole rectangle. Not set on reject.
+  struct Edges {
+    bool reject;
+    std::int32_t ea[3], eb[3], eq[3];
+    bool all_accepted() const { return (ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0; }
+  };
+
+  // Its steps below are forced inline: they share the per-triangle loop's registers. The
+  // structs the steps return (at, box, ed) are not const locals: GCC 12 does not split into
+  // registers a const local that an inlined call builds in place (SRA: "a store to a
+  // read-only decl"), so it stays in memory, and a box in memory loses its bounds
+  // (x1, y1 <= 63) by the block level, which then does not unroll its row loops.
   template <int kPlanes>
   static void rasterize_planes(const TileFrame& f, int tile, TileScratch& s) {
-    const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
-    const int w = std::min(T, f.width - ox), h = std::min(T, f.height - oy);
+    TilePlace at = tile_origin_and_size(f, tile);
     float* depth = f.depth + std::size_t(tile) * T * T;
-    auto* depth_bits = reinterpret_cast<std::int32_t*>(depth);
     if (f.tile_epoch[tile] != f.epoch) {
-      clear_tile(f, depth, ox, oy, w, h);
+      clear_tile(f, depth, at.ox, at.oy, at.w, at.h);
       f.tile_epoch[tile] = f.epoch;
     }
-    // Winner rows are reset to kNone lazily, as triangles reach them: rows [cy0, cy1].
-    std::uint32_t* winner = s.winner;
     int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;  // rectangle of possibly changed pixels
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
     if (f.bins->tile_empty(tile)) return;
     const I lane = Ops::lane_index();
-    const F lane_f = Ops::to_float(lane);
+    TileTargets tt{at, reinterpret_cast<std::int32_t*>(depth), s.winner, lane, Ops::to_float(lane)};
 
     for (std::uint32_t b = f.bins->head(tile); b != TileBins::kNone; b = f.bins->block(b).next) {
       const BinBlock& block = f.bins->block(b);
       for (std::uint32_t e = 0; e < block.count; ++e) {
         const std::uint32_t t = block.entry[e];
-        // A tile's records are scattered over the store (strips of a mesh), and on sphere(700)
-        // most are cache misses; fetch them kRecordPrefetch entries ahead (all lines of the
-        // 80-byte record): a gain on divs 700, none on divs 150; distances 2 and 8 no better
-        // (docs/performance.md, "Record prefetch").
         if (kRecordPrefetch > 0 && e + kRecordPrefetch < block.count) {
-          const char* p = reinterpret_cast<const char*>(f.raster + block.entry[e + kRecordPrefetch]);
-          __builtin_prefetch(p);
-          __builtin_prefetch(p + sizeof(RasterRecord) - 1);
-          __builtin_prefetch(p + 64);
-          if constexpr (kPlanes > 0) {
-            // The plane block too (reference point and coefficients side by side: one
-            // or two lines), read below for every triangle, covered or occluded.
-            const float* pb = f.store.plane_block(block.entry[e + kRecordPrefetch]);
-            __builtin_prefetch(pb);
-            __builtin_prefetch(pb + 2 + 3 * kPlanes - 1);
-          }
+          prefetch_record<kPlanes>(f, block.entry[e + kRecordPrefetch]);
         }
         const RasterRecord& r = f.raster[t];
-        const int x0 = std::max(r.x0 - ox, 0), x1 = std::min(r.x1 - ox, w - 1);
-        const int y0 = std::max(r.y0 - oy, 0), y1 = std::min(r.y1 - oy, h - 1);
-        if (x0 > x1 || y0 > y1) continue;
-        const int xs = x0 & ~(W - 1);
-        const std::int64_t X0 = std::int64_t(ox + x0) * kSubpixelScale + kSubpixelScale / 2;
-        const std::int64_t X1 = std::int64_t(ox + x1) * kSubpixelScale + kSubpixelScale / 2;
-        const std::int64_t Xs = std::int64_t(ox + xs) * kSubpixelScale + kSubpixelScale / 2;
-        const std::int64_t Y0 = std::int64_t(oy + y0) * kSubpixelScale + kSubpixelScale / 2;
-        const std::int64_t Y1 = std::int64_t(oy + y1) * kSubpixelScale + kSubpixelScale / 2;
-        std::int32_t ea[3], eb[3], eq[3];
-        bool reject = false;
-        for (int k = 0; k < 3; ++k) {
-          const EdgeSetup& es = r.edge[k];
-          const std::int64_t lo = es.c + (es.a >= 0 ? es.a * X0 : es.a * X1) + (es.b >= 0 ? es.b * Y0 : es.b * Y1);
-          const std::int64_t hi = es.c + (es.a >= 0 ? es.a * X1 : es.a * X0) + (es.b >= 0 ? es.b * Y1 : es.b * Y0);
-          if (hi < 0) { reject = true; break; }
-          if (lo >= 0) { ea[k] = eb[k] = eq[k] = 0; continue; }
-          ea[k] = es.a;
-          eb[k] = es.b;
-          eq[k] = std::int32_t((es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits);
-        }
-        if (reject) continue;
-        if (cy1 < 0) {
-          std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - y0 + 1));
-          cy0 = y0;
-          cy1 = y1;
-        } else {
-          if (y0 < cy0) std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(cy0 - y0));
-          if (y1 > cy1) std::memset(winner + (cy1 + 1) * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - cy1));
-          cy0 = std::min(cy0, y0);
-          cy1 = std::max(cy1, y1);
-        }
-        cx0 = std::min(cx0, x0);
-        cx1 = std::max(cx1, x1);
-
-        // 1/z at the row's first vector, in double (see RasterRecord): fused twice where the
-        // ISA has FMA, unfused without (the project builds with -ffp-contract=off, so the
-        // plain expression is never fused behind our back; docs/design.md section 10).
-        auto row_z = [&](int j) {
-          const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
-#if defined(__FMA__)
-          return float(std::fma(r.inv_z_dx, x, std::fma(r.inv_z_dy, y, r.inv_z_c)));
-#else
-          return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
-#endif
-        };
-        const bool all_accepted = (ea[0] | eb[0] | ea[1] | eb[1] | ea[2] | eb[2]) == 0;
-        // Rectangles inside one vector with a stepped edge take the short path; accepted ones
-        // (rare there) keep the span path, which gives the same bits.
-        if (x1 < xs + W && !all_accepted) {
-          rasterize_one_vector<kPlanes>(f, s, t, ea, eb, eq, ox, oy, xs, x0, x1, y0, y1, lane, lane_f, float(r.inv_z_dx),
-                                        row_z, depth_bits, winner);
-          continue;
-        }
-        // Assigned member by member, never brace-initialized: the braced aggregate form
-        // value-initializes the whole struct first (GCC 12: a `rep stos` over its ~700
-        // bytes with 16 lanes, per record; docs/performance.md, "Span initialization").
-        Span<kPlanes> sp;
-        for (int k = 0; k < 3; ++k) {
-          sp.ea[k] = ea[k];
-          sp.eb[k] = eb[k];
-          sp.eq[k] = eq[k];
-          sp.ea_lane[k] = I(ea[k]) * lane;
-        }
-        sp.lane = lane;
-        sp.tri = I(std::int32_t(t));
-        sp.col_lo = I(x0);
-        sp.col_hi = I(x1);
-        sp.zdx = F(float(r.inv_z_dx));
-        sp.lane_f = lane_f;
-        sp.xs = xs;
-        sp.y0 = y0;
-        sp.depth_bits = depth_bits;
-        sp.winner = winner;
-        if constexpr (kPlanes > 0) {
-          sp.pl.ox = ox;
-          sp.pl.oy = oy;
-          const float* pb = f.store.plane_block(t);
-          sp.pl.ref_x = pb[ShadeStore::kRefX];
-          sp.pl.ref_y = pb[ShadeStore::kRefY];
-          for (int k = 0; k < kPlanes; ++k) {
-            sp.pl.pc[k] = pb[ShadeStore::plane_c(k)];
-            sp.pl.pdx[k] = pb[ShadeStore::plane_c(k) + 1];
-            sp.pl.pdy[k] = pb[ShadeStore::plane_c(k) + 2];
-            sp.pl.plane[k] = s.plane[k];
-          }
-        }
-        if (all_accepted) {
-          // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
-          for (int j = y0; j <= y1; ++j) sp.template row<false>(j, xs, x1, row_z(j));
-        } else if ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
-          rasterize_blocks(sp, x0, x1, y0, y1, row_z);
-        } else {
-          for (int j = y0; j <= y1; ++j) sp.template row<true>(j, xs, x1, row_z(j));
-        }
+        Rect box = clip_to_tile(r, at);
+        if (box.empty()) continue;
+        Edges ed = classify_edges(r, at, box);
+        if (ed.reject) continue;
+        reset_winner_rows(tt.winner, box, cy0, cy1);
+        cx0 = std::min(cx0, box.x0);
+        cx1 = std::max(cx1, box.x1);
+        rasterize_rectangle<kPlanes>(f, s, t, r, tt, box, ed);
       }
     }
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
+  }
+
+  [[gnu::always_inline]] static TilePlace tile_origin_and_size(const TileFrame& f, int tile) {
+    const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
+    return {ox, oy, std::min(T, f.width - ox), std::min(T, f.height - oy)};
+  }
+
+  // Record t's cache lines, kRecordPrefetch entries before its turn: all lines of the
+  // 80-byte RasterRecord and, with planes, of its plane block (reference point and
+  // coefficients side by side: one or two lines), which every triangle that is not rejected
+  // reads, covered or occluded. A tile's records are scattered over the store (strips of a
+  // mesh), and on fine meshes most are cache misses (docs/performance.md, "Record prefetch").
+  static constexpr std::uint32_t kRecordPrefetch = 4;
+
+  template <int kPlanes>
+  [[gnu::always_inline]] static void prefetch_record(const TileFrame& f, std::uint32_t t) {
+    const char* p = reinterpret_cast<const char*>(f.raster + t);
+    __builtin_prefetch(p);
+    __builtin_prefetch(p + sizeof(RasterRecord) - 1);
+    __builtin_prefetch(p + 64);
+    if constexpr (kPlanes > 0) {
+      const float* pb = f.store.plane_block(t);
+      __builtin_prefetch(pb);
+      __builtin_prefetch(pb + 2 + 3 * kPlanes - 1);
+    }
+  }
+
+  [[gnu::always_inline]] static Rect clip_to_tile(const RasterRecord& r, const TilePlace& at) {
+    const int x0 = std::max(r.x0 - at.ox, 0), x1 = std::min(r.x1 - at.ox, at.w - 1);
+    const int y0 = std::max(r.y0 - at.oy, 0), y1 = std::min(r.y1 - at.oy, at.h - 1);
+    return {x0, x1, y0, y1, x0 & ~(W - 1)};
+  }
+
+  // Each edge's sign over the rectangle from its corners, in 64 bits (header comment).
+  [[gnu::always_inline]] static Edges classify_edges(const RasterRecord& r, const TilePlace& at, const Rect& box) {
+    const int ox = at.ox, oy = at.oy;
+    const std::int64_t X0 = std::int64_t(ox + box.x0) * kSubpixelScale + kSubpixelScale / 2;
+    const std::int64_t X1 = std::int64_t(ox + box.x1) * kSubpixelScale + kSubpixelScale / 2;
+    const std::int64_t Xs = std::int64_t(ox + box.xs) * kSubpixelScale + kSubpixelScale / 2;
+    const std::int64_t Y0 = std::int64_t(oy + box.y0) * kSubpixelScale + kSubpixelScale / 2;
+    const std::int64_t Y1 = std::int64_t(oy + box.y1) * kSubpixelScale + kSubpixelScale / 2;
+    Edges ed;
+    ed.reject = false;
+    for (int k = 0; k < 3; ++k) {
+      const EdgeSetup& es = r.edge[k];
+      const std::int64_t lo = es.c + (es.a >= 0 ? es.a * X0 : es.a * X1) + (es.b >= 0 ? es.b * Y0 : es.b * Y1);
+      const std::int64_t hi = es.c + (es.a >= 0 ? es.a * X1 : es.a * X0) + (es.b >= 0 ? es.b * Y1 : es.b * Y0);
+      if (hi < 0) { ed.reject = true; break; }
+      if (lo >= 0) { ed.ea[k] = ed.eb[k] = ed.eq[k] = 0; continue; }
+      ed.ea[k] = es.a;
+      ed.eb[k] = es.b;
+      ed.eq[k] = std::int32_t((es.c + es.a * Xs + es.b * Y0) >> kSubpixelBits);
+    }
+    return ed;
+  }
+
+  // Winner rows are reset to kNone lazily, as triangles reach them: rows [cy0, cy1] hold
+  // this pass's winners (cy1 < 0: no rows yet). Grows them to the box's rows, resetting
+  // the rows it adds.
+  [[gnu::always_inline]] static void reset_winner_rows(std::uint32_t* winner, const Rect& box, int& cy0, int& cy1) {
+    const int y0 = box.y0, y1 = box.y1;
+    if (cy1 < 0) {
+      std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - y0 + 1));
+      cy0 = y0;
+      cy1 = y1;
+    } else {
+      if (y0 < cy0) std::memset(winner + y0 * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(cy0 - y0));
+      if (y1 > cy1) std::memset(winner + (cy1 + 1) * T, 0xff, sizeof(std::uint32_t) * T * std::size_t(y1 - cy1));
+      cy0 = std::min(cy0, y0);
+      cy1 = std::max(cy1, y1);
+    }
+  }
+
+  // One triangle's rectangle, by one of the ways of the header comment (the same pixels
+  // from each): inside one vector, every edge accepted, the block level, or per pixel.
+  template <int kPlanes>
+  [[gnu::always_inline]] static void rasterize_rectangle(const TileFrame& f, TileScratch& s, std::uint32_t t,
+                                                         const RasterRecord& r, const TileTargets& tt, const Rect& box,
+                                                         const Edges& ed) {
+    const int ox = tt.at.ox, oy = tt.at.oy, xs = box.xs;
+    const int x0 = box.x0, x1 = box.x1, y0 = box.y0, y1 = box.y1;
+    // 1/z at the row's first vector, in double (see RasterRecord): fused twice where the
+    // ISA has FMA, unfused without (the project builds with -ffp-contract=off, so the
+    // plain expression is never fused behind our back; docs/design.md section 10).
+    auto row_z = [&](int j) {
+      const double y = double(oy + j - r.y0) + 0.5, x = double(ox + xs - r.x0) + 0.5;
+#if defined(__FMA__)
+      return float(std::fma(r.inv_z_dx, x, std::fma(r.inv_z_dy, y, r.inv_z_c)));
+#else
+      return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
+#endif
+    };
+    const bool all_accepted = ed.all_accepted();
+    // Rectangles inside one vector with a stepped edge take the short path; accepted ones
+    // (rare there) keep the span path, which gives the same bits.
+    if (x1 < xs + W && !all_accepted) {
+      rasterize_one_vector<kPlanes>(f, s, t, ed.ea, ed.eb, ed.eq, ox, oy, xs, x0, x1, y0, y1, tt.lane, tt.lane_f,
+                                    float(r.inv_z_dx), row_z, tt.depth_bits, tt.winner);
+      return;
+    }
+    Span<kPlanes> sp = make_span<kPlanes>(f, s, t, r, tt, box, ed);
+    if (all_accepted) {
+      // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
+      for (int j = y0; j <= y1; ++j) sp.template row<false>(j, xs, x1, row_z(j));
+    } else if ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
+      rasterize_blocks(sp, x0, x1, y0, y1, row_z);
+    } else {
+      for (int j = y0; j <= y1; ++j) sp.template row<true>(j, xs, x1, row_z(j));
+    }
   }
 
   // A rectangle inside one vector (x0..x1 within [xs, xs + W)): most records of a finely
@@ -281,7 +319,7 @@ struct TileKernelImpl {
   }
 
   // Attribute planes of one triangle for pass 1 (kPlanes of them; none: no members).
-  // No default member initializers: every member is assigned before use (see the caller).
+  // No default member initializers: every member is assigned before use (make_span).
   template <int kPlanes>
   struct SpanPlanes {
     int ox, oy;
@@ -321,9 +359,9 @@ struct TileKernelImpl {
       std::int32_t* const drow = depth_bits + j * T;
       std::uint32_t* const wrow = winner + j * T;
       std::int32_t r0 = 0, r1 = 0, r2 = 0;
-      // The planes at the pixel centers, with the same operations as rasterize_one_vector
-      // (bit for bit): X = px + 0.5 - ref_x, Y = py + 0.5 - ref_y in float, then
-      // fma(dy, Y, fma(dx, X, c)). The coefficients are the triangle's: broadcasts.
+      // The planes at the pixel centers: X = px + 0.5 - ref_x, Y = py + 0.5 - ref_y in
+      // float, then fma(dy, Y, fma(dx, X, c)), fused on every ISA with FMA (the bits
+      // tests/golden/fast_path.txt holds). The coefficients are the triangle's: broadcasts.
       [[maybe_unused]] F Y(0.0f), rx(0.0f), pc[kPlanes > 0 ? kPlanes : 1], pdx[kPlanes > 0 ? kPlanes : 1],
           pdy[kPlanes > 0 ? kPlanes : 1];
       [[maybe_unused]] std::int32_t px0 = 0;
@@ -378,6 +416,47 @@ struct TileKernelImpl {
     }
   };
 
+  // The Span of a triangle's rectangle for the row paths. Assigned member by member, never
+  // brace-initialized: the braced aggregate form value-initializes the whole struct first
+  // (GCC 12: a `rep stos` over its ~700 bytes with 16 lanes), about a fifth of pass 1 on
+  // spheres divs 700 (docs/performance.md, "Span initialization").
+  template <int kPlanes>
+  [[gnu::always_inline]] static Span<kPlanes> make_span(const TileFrame& f, TileScratch& s, std::uint32_t t,
+                                                        const RasterRecord& r, const TileTargets& tt, const Rect& box,
+                                                        const Edges& ed) {
+    Span<kPlanes> sp;
+    for (int k = 0; k < 3; ++k) {
+      sp.ea[k] = ed.ea[k];
+      sp.eb[k] = ed.eb[k];
+      sp.eq[k] = ed.eq[k];
+      sp.ea_lane[k] = I(ed.ea[k]) * tt.lane;
+    }
+    sp.lane = tt.lane;
+    sp.tri = I(std::int32_t(t));
+    sp.col_lo = I(box.x0);
+    sp.col_hi = I(box.x1);
+    sp.zdx = F(float(r.inv_z_dx));
+    sp.lane_f = tt.lane_f;
+    sp.xs = box.xs;
+    sp.y0 = box.y0;
+    sp.depth_bits = tt.depth_bits;
+    sp.winner = tt.winner;
+    if constexpr (kPlanes > 0) {
+      sp.pl.ox = tt.at.ox;
+      sp.pl.oy = tt.at.oy;
+      const float* pb = f.store.plane_block(t);
+      sp.pl.ref_x = pb[ShadeStore::kRefX];
+      sp.pl.ref_y = pb[ShadeStore::kRefY];
+      for (int k = 0; k < kPlanes; ++k) {
+        sp.pl.pc[k] = pb[ShadeStore::plane_c(k)];
+        sp.pl.pdx[k] = pb[ShadeStore::plane_c(k) + 1];
+        sp.pl.pdy[k] = pb[ShadeStore::plane_c(k) + 2];
+        sp.pl.plane[k] = s.plane[k];
+      }
+    }
+    return sp;
+  }
+
   // The block level (hierarchical half-space test) over rectangle [x0, x1] x [y0, y1]:
   // blocks of kBlockH rows by kBlockW columns aligned to the tile (8x8, or one vector wide
   // when a vector has more than 8 lanes: a row of a block is then whole vectors). Each
@@ -427,8 +506,8 @@ struct TileKernelImpl {
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     if (cx1 < 0) return;
     const std::uint32_t* winner = scratch.winner;
-    const int ox = (tile % f.tiles_x) * T, oy = (tile / f.tiles_x) * T;
-    const int w = std::min(T, f.width - ox);
+    const TilePlace at = tile_origin_and_size(f, tile);
+    const int ox = at.ox, oy = at.oy, w = at.w;
     const float* depth = f.depth + std::size_t(tile) * T * T;
     const I lane = Ops::lane_index();
     const ShadeStore s = f.store;  // by value: the pointers stay in registers
