@@ -5,7 +5,10 @@
 #include <cstdint>
 #include <vector>
 
+#include <memory>
+
 #include "facet/reference.hpp"
+#include "facet/renderer.hpp"
 #include "facet/scene.hpp"
 #include "support/frame_buffers.hpp"
 
@@ -18,6 +21,24 @@ struct Canvas : FrameBuffers {
     return render_reference(scene, shading, color_view(), depth_view(), id_view(), stats);
   }
 };
+
+// The ISAs the fast path can be forced to, in the order tests report them.
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+
+// A frame rendered by the fast path with a forced ISA (one thread, 1 MiB budget: enough
+// for the small scenes these tests draw). The scene must pass validate().
+inline Status render_fast(const Scene& scene, Shading shading, Isa isa, FrameBuffers& out,
+                          FrameStats* stats = nullptr) {
+  RendererSettings settings;
+  settings.max_width = out.width, settings.max_height = out.height;
+  settings.threads = 1;
+  settings.isa = isa;
+  settings.bin_budget_bytes = std::size_t(1) << 20;
+  std::unique_ptr<Renderer> renderer;
+  if (Status st = Renderer::create(settings, renderer); !st.ok()) return st;
+  if (Status st = validate(scene); !st.ok()) return st;
+  return renderer->render(scene, shading, out.color_view(), out.depth_view(), out.id_view(), stats);
+}
 
 // The camera-space point (camera at the origin, identity orientation) at depth z that
 // projects to screen position (xs, ys) on a width x height canvas: the inverse of

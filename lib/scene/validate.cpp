@@ -16,6 +16,28 @@ std::string model_label(std::size_t i, const Model& m) {
 
 Status fail(std::string msg) { return Status::error(StatusCode::invalid_scene, std::move(msg)); }
 
+// Orientations must be rotations (or reflections): rows of unit length, pairwise
+// orthogonal, each entry of O O^T within kOrthonormalTolerance of the identity's. Both
+// renderers transform normals by the orientations themselves (docs/design.md section 1),
+// which is right only for such matrices (the inverse transpose of O is O); a skew or a
+// non-uniform scale in O would tilt normals. The tolerance admits matrices written with
+// 3-4 decimals (0.7071); at it, a normal's direction is off by at most about 1e-3 rad.
+constexpr double kOrthonormalTolerance = 1e-3;
+
+// "" when m is orthonormal within the tolerance, else which rows fail and by how much.
+std::string orthonormal_problem(const Mat3& m) {
+  const Vec3* r = m.row;
+  for (int i = 0; i < 3; ++i)
+    for (int j = i; j < 3; ++j) {
+      const double d = double(r[i].x) * r[j].x + double(r[i].y) * r[j].y + double(r[i].z) * r[j].z;
+      if (std::fabs(d - (i == j ? 1.0 : 0.0)) > kOrthonormalTolerance)
+        return "orientation is not a rotation: row " + std::to_string(i) + " . row " + std::to_string(j) + " = " +
+               std::to_string(d) + ", expected " + (i == j ? "1" : "0") +
+               " (rows must be orthogonal unit vectors within 1e-3; use 'scale' to scale)";
+    }
+  return "";
+}
+
 Status validate_model(std::size_t mi, const Model& m) {
   for (std::size_t i = 0; i < m.positions.size(); ++i)
     if (!finite(m.positions[i]))
@@ -61,6 +83,8 @@ Status validate(const Scene& s) {
                   std::to_string(s.models.size()) + " models)");
     if (!finite(in.position) || !finite(in.orientation))
       return fail(label + ": position or orientation is not finite");
+    if (const std::string problem = orthonormal_problem(in.orientation); !problem.empty())
+      return fail(label + ": " + problem);
     if (!std::isfinite(in.scale) || !(in.scale > 0))
       return fail(label + ": scale must be positive, got " + std::to_string(in.scale));
     if (!std::isfinite(in.specular) || !(in.specular == kMatte || in.specular >= 0))
@@ -70,6 +94,8 @@ Status validate(const Scene& s) {
   }
   if (!finite(s.camera.position) || !finite(s.camera.orientation))
     return fail("camera: position or orientation is not finite");
+  if (const std::string problem = orthonormal_problem(s.camera.orientation); !problem.empty())
+    return fail("camera: " + problem);
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const Light& l = s.lights[i];
     const std::string label = "light " + std::to_string(i);
