@@ -31,7 +31,13 @@ struct ClipVertex {
 };
 
 // Sutherland-Hodgman against z >= 1; attributes are affine over the triangle, so
-// interpolating them linearly along the cut edge in camera space is exact.
+// interpolating them linearly along the cut edge in camera space is exact. A cut point is
+// emitted only where an edge crosses the plane strictly (one end at z > 1, the other at
+// z < 1): a corner exactly on z = 1 is its own crossing, and emitting a cut there as well
+// duplicated it (a zero-area first triple, and the triangle vanished). The cut is computed
+// from the kept corner toward the dropped one, as the reference does
+// (reference/clip_near.hpp), so an edge two triangles share is cut at the same bits
+// whichever way each walks it.
 int clip_near(const ClipVertex in[3], ClipVertex out[4]) {
   int m = 0;
   for (int i = 0; i < 3; ++i) {
@@ -39,17 +45,43 @@ int clip_near(const ClipVertex in[3], ClipVertex out[4]) {
     const ClipVertex& b = in[(i + 1) % 3];
     const float da = a.p[2] - 1.0f, db = b.p[2] - 1.0f;
     if (da >= 0) out[m++] = a;
-    if ((da >= 0) != (db >= 0)) {
-      const float t = da / (da - db);
+    if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
+      const ClipVertex& kept = da > 0 ? a : b;
+      const ClipVertex& dropped = da > 0 ? b : a;
+      const float dk = kept.p[2] - 1.0f, dd = dropped.p[2] - 1.0f;
+      const float t = dk / (dk - dd);  // in (0, 1]
       ClipVertex& c = out[m++];
       for (int k = 0; k < 3; ++k) {
-        c.p[k] = a.p[k] + t * (b.p[k] - a.p[k]);
-        c.attr[k] = a.attr[k] + t * (b.attr[k] - a.attr[k]);
+        c.p[k] = kept.p[k] + t * (dropped.p[k] - kept.p[k]);
+        c.attr[k] = kept.attr[k] + t * (dropped.attr[k] - kept.attr[k]);
       }
       c.p[2] = 1.0f;
     }
   }
   return m;
+}
+
+// The corner triple of a clipped polygon (3 or 4 corners, in winding order) to build the
+// attribute planes from: the one with the largest screen area. Any non-collinear triple
+// spans the same planes in exact arithmetic (the polygon is planar and its attributes
+// affine), but one of a quad's triples can be a sliver: a corner just in front of z = 1
+// whose neighbour is behind it gets a cut point a hair away, and planes solved from those
+// two points and a third amplify rounding by the ratio of the areas (Gouraud was 24 levels
+// off). Dropping one corner of a quad keeps the other three in winding order.
+void well_conditioned_triple(const ScreenVertex* v, int n, ScreenVertex out[3]) {
+  auto area = [&](int i, int j, int k) {
+    return std::fabs((v[j].sx - v[i].sx) * (v[k].sy - v[i].sy) - (v[k].sx - v[i].sx) * (v[j].sy - v[i].sy));
+  };
+  int skip = n;  // n == 3: none
+  if (n == 4) {
+    double best = -1;
+    for (int k = 3; k >= 0; --k) {  // ties keep the first three; a NaN area never wins
+      const double a = area((k + 1) % 4, (k + 2) % 4, (k + 3) % 4);
+      if (a > best) best = a, skip = k;
+    }
+  }
+  for (int i = 0, m = 0; i < n; ++i)
+    if (i != skip) out[m++] = v[i];
 }
 
 ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
@@ -502,10 +534,13 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   } else {
     for (int k = 0; k < 3; ++k) poly[k] = cv[k];
   }
+  if (n < 3) { ++c.counts.culled; return; }  // two corners on z = 1, the third behind: a line
   ScreenVertex sv[4];
   for (int k = 0; k < n; ++k) sv[k] = project(c.view, poly[k]);
+  ScreenVertex triple[3];
+  well_conditioned_triple(sv, n, triple);
   PlaneSet planes;
-  if (!make_planes(sv, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
+  if (!make_planes(triple, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
   const TriangleMaterial mat = material(c.g, tri);
   int written = 0;
   for (int k = 1; k + 1 < n; ++k) {

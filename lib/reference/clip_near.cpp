@@ -27,8 +27,12 @@ int clip_near(const CameraTriangle& in, std::array<CameraTriangle, 2>& out) {
     const ReferenceCorner& b = in[(i + 1) % 3];
     // Sutherland-Hodgman, edge a -> b: emit a if kept, then the crossing if the edge
     // crosses the plane. At most 4 corners come out of one plane and a triangle.
+    // The crossing is emitted only where the edge crosses strictly: a corner exactly on
+    // the plane is its own crossing, and cutting there too would duplicate it.
     if (inside(a)) polygon[n++] = a;
-    if (inside(a) != inside(b)) polygon[n++] = inside(a) ? cut(a, b) : cut(b, a);
+    const double za = a.position.z, zb = b.position.z;
+    if ((za > kNearZ && zb < kNearZ) || (za < kNearZ && zb > kNearZ))
+      polygon[n++] = inside(a) ? cut(a, b) : cut(b, a);
   }
   if (n < 3) return 0;
   out[0] = {polygon[0], polygon[1], polygon[2]};
