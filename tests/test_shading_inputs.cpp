@@ -1,7 +1,7 @@
 // Shading inputs at the edge of what validation accepts (docs/design.md sections 2 and 11),
 // in both rasterizers and, for the fast path, every ISA the CPU has: corner normals of any
 // non-zero length (huge and denormal included) give the picture of their unit normals;
-// orientations that are not rotations are refused.
+// orientations that are not rotations are refused; specular exponent 0 is lit, not matte.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -58,13 +58,20 @@ Scene one_triangle(const std::array<Vec3, 3>& normals, bool unpaired, float spec
   return s;
 }
 
-// The largest channel difference over pixels covered in both; coverage must be identical.
-int max_difference(const FrameBuffers& a, const FrameBuffers& b) {
-  int worst = 0, covered = 0;
+// The largest channel difference over pixels covered in both. Coverage must be identical,
+// or, with `snapped` (the fast path against the reference: snapping moves edges by up to
+// 1/512 px), differ on at most 2 pixels.
+int max_difference(const FrameBuffers& a, const FrameBuffers& b, bool snapped = false) {
+  int worst = 0, covered = 0, mismatch = 0;
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
       INFO("pixel (" << x << ", " << y << ")");
-      REQUIRE(a.covered(x, y) == b.covered(x, y));
+      if (a.covered(x, y) != b.covered(x, y)) {
+        ++mismatch;
+        REQUIRE(snapped);
+        REQUIRE(mismatch <= 2);
+        continue;
+      }
       if (!a.covered(x, y)) continue;
       ++covered;
       const auto p = a.pixel(x, y), q = b.pixel(x, y);
@@ -174,5 +181,49 @@ TEST_CASE("orientations that are not rotations are refused, rotations and reflec
     CHECK(validate(s).ok());
     s.instances[0].orientation = {{{-1, 0, 0}, {0, 1, 0}, {0, 0, 1}}};
     CHECK(validate(s).ok());
+  }
+}
+
+TEST_CASE("specular exponent 0 adds the light wherever R.V > 0; only -1 is matte") {
+  // Corner normals toward the camera, one directional light from the camera: <N, L> = 1,
+  // R = 2 N <N, L> - L = (0, 0, -1) and <R, V> = z > 0 at every visible point, so
+  // I = 0.1 + 0.4 (diffuse) + 0.4 (specular, (R.V)^0 = 1) = 0.9: 200 * 0.9 = 180 on every
+  // pixel; matte: 200 * 0.5 = 100. Before, the fast path treated 0 as matte.
+  const std::array<Vec3, 3> toward = {Vec3{0, 0, -1}, Vec3{0, 0, -1}, Vec3{0, 0, -1}};
+  for (const float specular : {0.0f, kMatte}) {
+    Scene s = one_triangle(toward, false, specular);
+    s.lights = {{LightType::ambient, 0.1f, {}}, {LightType::directional, 0.4f, {0, 0, -1}}};
+    s.models[0].triangles[0].color = {200, 200, 200};
+    const int expected = specular == 0 ? 180 : 100;
+    for (const Shading mode : kModes)
+      each_renderer(s, mode, [&](const std::string& label, const FrameBuffers& f) {
+        int covered = 0, right = 0;
+        for (int y = 0; y < kSize; ++y)
+          for (int x = 0; x < kSize; ++x) {
+            if (!f.covered(x, y)) continue;
+            ++covered;
+            right += f.pixel(x, y)[0] == expected;
+          }
+        INFO(label << ", " << name(mode) << ", specular " << specular << ": " << right << " of " << covered
+                   << " pixels at " << expected);
+        CHECK(covered > 500);
+        CHECK(right == covered);
+      });
+  }
+  // With a point light and off-axis normals, exponent 0 agrees with the reference in every
+  // mode and ISA within the accuracy bar's 1 level.
+  const Scene zero = one_triangle(kUnitNormals, false, 0.0f);
+  for (const Shading mode : kModes) {
+    FrameBuffers ref(kSize, kSize);
+    bool first = true;
+    each_renderer(zero, mode, [&](const std::string& label, const FrameBuffers& f) {
+      if (first) {
+        ref = f, first = false;
+        return;
+      }
+      const int worst = max_difference(f, ref, true);
+      INFO(label << ", " << name(mode) << ": at most " << worst << " levels from the reference");
+      CHECK(worst <= 1);
+    });
   }
 }

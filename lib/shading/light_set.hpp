@@ -16,7 +16,8 @@ struct LightSet {
   int overflow = 0;  // lights beyond kMax (reported, not drawn)
 };
 
-// The cosine below which x^s < 2^-24: 2^(-24 / s); 2 (never reached) for matte. Per
+// The cosine below which x^s < 2^-24: 2^(-24 / s); 0 for s = 0 (lit wherever cos > 0);
+// 2 (never reached) for matte (-1). Per
 // material, once per instance: illuminate() drops the specular term below it.
 float specular_cut(float s);
 
