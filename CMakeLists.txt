@@ -105,6 +105,14 @@ foreach(test_src ${FACET_TESTS})
   endif()
 endforeach()
 
+# The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
+# path too, once per ISA (tests/test_reference_rules.cpp; 77 = the CPU lacks the ISA).
+foreach(isa scalar sse4.2 avx2 avx512)
+  add_test(NAME test_fast_rules_${isa} COMMAND test_reference_rules)
+  set_tests_properties(test_fast_rules_${isa} PROPERTIES ENVIRONMENT FACET_RULES_RENDERER=fast:${isa}
+                       SKIP_RETURN_CODE 77)
+endforeach()
+
 # Structure checks: includes point down the layer order (docs/design.md section 8), and
 # each ISA's kernel object keeps its inline code in its own namespace. The symbol check
 # needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers

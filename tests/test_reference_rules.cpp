@@ -1,13 +1,22 @@
-// The reference rasterizer's rules (docs/design.md sections 1 and 4): the top-left fill rule,
-// near-plane clipping, back-face culling, the depth test, and argument checking. Coverage
-// is counted per pixel, one render per triangle, never inferred from colors.
+// The rasterizers' rules (docs/design.md sections 1 and 4): the top-left fill rule,
+// near-plane clipping, back-face culling, the depth test, clearing and argument checking.
+// Coverage is counted per pixel, one render per triangle, never inferred from colors.
+//
+// The same program checks the reference rasterizer (the default) or the fast path at one
+// forced ISA: FACET_RULES_RENDERER=fast:scalar|fast:sse4.2|fast:avx2|fast:avx512 (ctest
+// runs it once per ISA as test_fast_rules_<isa>; an ISA the CPU lacks exits with 77,
+// which ctest reports as skipped). Checks of the reference's own counters or internals are
+// marked where they are left out for the fast path.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "facet/raytrace.hpp"
@@ -18,9 +27,82 @@
 
 using namespace facet;
 using facet::test::at_screen;
-using facet::test::Canvas;
 using facet::test::scene_of;
 using facet::test::TriangleSoup;
+
+namespace {
+
+// The renderer under test, from FACET_RULES_RENDERER, read once.
+struct RulesRenderer {
+  bool fast = false;
+  Isa isa = Isa::automatic;
+};
+
+const RulesRenderer& rules_renderer() {
+  static const RulesRenderer chosen = [] {
+    RulesRenderer r;
+    const char* env = std::getenv("FACET_RULES_RENDERER");
+    const std::string v = env ? env : "reference";
+    if (v == "reference") return r;
+    r.fast = true;
+    for (const Isa isa : facet::test::kIsas)
+      if (v == std::string("fast:") + to_string(isa)) r.isa = isa;
+    if (r.isa == Isa::automatic) {
+      std::fprintf(stderr, "FACET_RULES_RENDERER='%s': expected reference or fast:<isa>\n", v.c_str());
+      std::exit(2);
+    }
+    if (!isa_supported(r.isa)) {
+      std::printf("isa %s not supported by this CPU: skipped\n", to_string(r.isa));
+      std::exit(77);
+    }
+    std::printf("rules checked on the fast path, isa %s\n", to_string(r.isa));
+    return r;
+  }();
+  return chosen;
+}
+// Read at start-up, so that an unsupported ISA skips before any test runs.
+[[maybe_unused]] const bool kRendererChosen = rules_renderer().fast;
+
+bool on_fast_path() { return rules_renderer().fast; }
+
+// Renders into caller views with the renderer under test. The fast path's counters are
+// mapped onto the reference's: triangles_rasterized from triangles_binned (records after
+// near and guard-band clipping; the fast path also culls triangles that cover no pixel
+// center), fragments_shaded counts visible pixels (the fast path shades after the depth
+// pass, so overdraw is not counted; these tests have none where they compare it).
+Status render_views(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
+                    const IdView& ids, ReferenceStats* stats) {
+  if (!on_fast_path()) return render_reference(scene, shading, color, depth, ids, stats);
+  if (Status st = validate(scene); !st.ok()) return st;
+  RendererSettings settings;
+  settings.max_width = color.width, settings.max_height = color.height;
+  settings.threads = 1;
+  settings.isa = rules_renderer().isa;
+  settings.bin_budget_bytes = std::size_t(1) << 20;
+  std::unique_ptr<Renderer> renderer;
+  if (Status st = Renderer::create(settings, renderer); !st.ok()) return st;
+  FrameStats f;
+  if (Status st = renderer->render(scene, shading, color, depth, ids, &f); !st.ok()) return st;
+  if (stats) {
+    *stats = {};
+    stats->triangles_in = f.triangles_in;
+    stats->triangles_culled = f.triangles_culled;
+    stats->triangles_clipped = f.triangles_clipped;
+    stats->triangles_rasterized = f.triangles_binned;
+    stats->fragments_shaded = f.fragments_shaded;
+  }
+  return Status::success();
+}
+
+// A frame rendered by the renderer under test.
+struct Canvas : facet::test::FrameBuffers {
+  using FrameBuffers::FrameBuffers;
+  Status render(const Scene& scene, Shading shading, ReferenceStats* stats = nullptr) {
+    return render_views(scene, shading, color_view(), depth_view(), id_view(), stats);
+  }
+};
+
+}  // namespace
 
 namespace {
 
@@ -38,7 +120,9 @@ std::vector<int> coverage_counts(const std::vector<std::array<Vec3, 3>>& triangl
     Canvas c(width, height);
     ReferenceStats stats;
     REQUIRE(c.render(s, Shading::flat, &stats).ok());
-    REQUIRE(stats.triangles_culled == 0);  // the tests build front faces only
+    // The tests build front faces only. (The fast path also counts as culled a triangle
+    // wholly nearer than z = 1 or covering no pixel center; the reference does not.)
+    if (!on_fast_path()) REQUIRE(stats.triangles_culled == 0);
     for (int y = 0; y < height; ++y)
       for (int x = 0; x < width; ++x) counts[std::size_t(y) * width + x] += c.covered(x, y);
   }
@@ -176,7 +260,10 @@ TEST_CASE("fill rule: a jittered mesh with non-planar depths covers its rectangl
     }
 }
 
-TEST_CASE("fill rule: shared edges through pixel centers up to rounding are exactly antisymmetric") {
+// The reference's screen-space rasterizer itself: nothing of the fast path runs here (its
+// snapped integer edges are exact; the fill-rule tests above check it).
+TEST_CASE("fill rule: shared edges through pixel centers up to rounding are exactly antisymmetric" *
+          doctest::skip(on_fast_path())) {
   // The screen-space rasterizer on its own (lib/reference/raster_triangle.hpp). Each edge
   // A B is laid, in real numbers, through the pixel centers P0 + k (dx, dy), with
   // endpoints A = P0 - 0.3 d, B = P0 + 1.7 d that are not representable in binary; the
@@ -474,8 +561,10 @@ TEST_CASE("sphere pole triangles (exactly zero area) are culled") {
     REQUIRE(two_equal);
   }
   Scene s = scene_of({poles});
-  // Seen from below and from above, so that either pole cap faces the camera.
-  for (const float y : {-3.0f, 3.0f}) {
+  // Seen from above and from below, so that either pole cap faces the camera; the sphere
+  // stays in the view frustum (|y| <= z / 2 at its pole), or the fast path culls the
+  // instance whole before it looks at a triangle.
+  for (const float y : {-1.2f, 1.2f}) {
     s.instances[0].position = {0, y, 3};
     s.lights = {{LightType::ambient, 1.0f, {}}};
     Canvas c(32, 32);
@@ -548,6 +637,28 @@ TEST_CASE("depth: at equal depth the first submitted triangle wins") {
   CHECK(overlap > 200);
 }
 
+TEST_CASE("depth: at equal depth the first submitted wins on narrow triangles too") {
+  // Slivers 1 to 16 pixel columns wide at several offsets: the fast path takes a short way
+  // through a (triangle, tile) rectangle that fits in one vector (1, 4, 8 or 16 lanes by
+  // ISA), with its own depth test; the wide triangles above take the others.
+  int checked = 0;
+  for (const double width : {0.7, 1.6, 3.6, 7.6, 15.6})
+    for (const double x0 : {8.2, 9.3, 13.1}) {
+      const std::array<Vec3, 3> sliver = {at_screen(x0, 3, 3, 32, 32), at_screen(x0 + width, 3, 3, 32, 32),
+                                          at_screen(x0, 29, 3, 32, 32)};
+      const Canvas red_first = render_pair(sliver, kRed, sliver, kBlue);
+      for (int y = 0; y < 32; ++y)
+        for (int x = 0; x < 32; ++x) {
+          if (!red_first.covered(x, y)) continue;
+          ++checked;
+          INFO("sliver " << width << " px wide at x " << x0 << ", pixel (" << x << ", " << y << ")");
+          CHECK(red_first.pixel(x, y)[0] == 255);
+          CHECK(red_first.id_at(x, y) == 1);
+        }
+    }
+  CHECK(checked > 300);
+}
+
 TEST_CASE("depth: interpenetrating triangles, the nearer surface at each pixel") {
   // One upright at z = 3, one tilted from z = 1.5 (left) to z = 5 (right): they cross at
   // about the middle. The visible instance at each pixel must be the one the ray meets first.
@@ -582,8 +693,8 @@ TEST_CASE("clears to the background with alpha 0, depth 0 and id 0, and respects
   std::vector<std::uint8_t> rgba(std::size_t(pitch) * h, 0xAB);
   std::vector<float> depth(std::size_t(w) * h, 7.0f);
   std::vector<std::uint32_t> ids(std::size_t(w + 3) * h, 99);
-  REQUIRE(render_reference(s, Shading::gouraud, ColorView{rgba.data(), w, h, pitch}, DepthView{depth.data(), w, h, w},
-                           IdView{ids.data(), w, h, w + 3})
+  REQUIRE(render_views(s, Shading::gouraud, ColorView{rgba.data(), w, h, pitch}, DepthView{depth.data(), w, h, w},
+                       IdView{ids.data(), w, h, w + 3}, nullptr)
               .ok());
   int background = 0;
   for (int y = 0; y < h; ++y) {
