@@ -94,10 +94,21 @@ struct Scene {
   Color8 background;              // black unless the scene says otherwise
 };
 
+// The supported numeric envelope (docs/design.md section 12), enforced by validate():
+// every world-space coordinate a scene can produce (instance and camera positions, point
+// light positions, and each instance's reach |position| + scale * (|bounds center| +
+// bounds radius)) at most kMaxCoordinate in magnitude; instance scale at least kMinScale;
+// light intensities at most kMaxIntensity; directional light vectors with a largest
+// |component| in [1 / kMaxCoordinate, kMaxCoordinate]. Inside it both rasterizers are
+// free of overflow and underflow; outside it a scene is refused rather than drawn wrong.
+constexpr double kMaxCoordinate = 1e9;
+constexpr double kMinScale = 1e-12;
+constexpr double kMaxIntensity = 1e6;
+
 // Checks indices in range, finite numbers, non-zero normals, positive scale and canvas
-// size, known light types. The message names the offending model (by index and name),
-// triangle, instance or light, e.g. "model 0 'cube': triangle 3: normal index 9 out of
-// range (model has 6 normals)".
+// size, known light types, orientations that are rotations, and the envelope above. The
+// message names the offending model (by index and name), triangle, instance or light, e.g.
+// "model 0 'cube': triangle 3: normal index 9 out of range (model has 6 normals)".
 Status validate(const Scene& scene);
 
 }  // namespace facet

@@ -1,5 +1,7 @@
 // Scene validation: every renderer may assume a scene that passed it.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 #include "facet/scene.hpp"
@@ -15,6 +17,22 @@ std::string model_label(std::size_t i, const Model& m) {
 }
 
 Status fail(std::string msg) { return Status::error(StatusCode::invalid_scene, std::move(msg)); }
+
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+double max_abs(const Vec3& v) { return std::max({std::fabs(double(v.x)), std::fabs(double(v.y)), std::fabs(double(v.z))}); }
+double length(const Vec3& v) { return std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z); }
+
+// "" inside the coordinate envelope, else what is outside it (docs/design.md section 12).
+std::string coordinate_problem(const char* what, const Vec3& v) {
+  if (max_abs(v) <= kMaxCoordinate) return "";
+  return std::string(what) + " (" + number(v.x) + ", " + number(v.y) + ", " + number(v.z) +
+         ") is outside the supported range: each coordinate at most " + number(kMaxCoordinate) + " in magnitude";
+}
 
 // Orientations must be rotations (or reflections): rows of unit length, pairwise
 // orthogonal, each entry of O O^T within kOrthonormalTolerance of the identity's. Both
@@ -87,6 +105,17 @@ Status validate(const Scene& s) {
       return fail(label + ": " + problem);
     if (!std::isfinite(in.scale) || !(in.scale > 0))
       return fail(label + ": scale must be positive, got " + std::to_string(in.scale));
+    if (in.scale < float(kMinScale))  // as the float a caller writes, kMinScale passes
+      return fail(label + ": scale " + number(in.scale) + " is below the supported minimum " + number(kMinScale));
+    if (const std::string p = coordinate_problem("position", in.position); !p.empty()) return fail(label + ": " + p);
+    // Where the model's vertices can reach in the world: its bounding sphere, scaled and
+    // moved (the orientation keeps lengths).
+    const Model& m = s.models[in.model];
+    const double reach = max_abs(in.position) + double(in.scale) * (length(m.bounds_center) + m.bounds_radius);
+    if (!(reach <= kMaxCoordinate))
+      return fail(label + ": model " + std::to_string(in.model) + " '" + m.name + "' at scale " + number(in.scale) +
+                  " reaches " + number(reach) + " from the world origin, outside the supported range (at most " +
+                  number(kMaxCoordinate) + ")");
     if (!std::isfinite(in.specular) || !(in.specular == kMatte || in.specular >= 0))
       return fail(label + ": specular must be -1 (matte) or >= 0, got " + std::to_string(in.specular));
     if (!std::isfinite(in.reflective) || in.reflective < 0 || in.reflective > 1)
@@ -94,6 +123,7 @@ Status validate(const Scene& s) {
   }
   if (!finite(s.camera.position) || !finite(s.camera.orientation))
     return fail("camera: position or orientation is not finite");
+  if (const std::string p = coordinate_problem("position", s.camera.position); !p.empty()) return fail("camera: " + p);
   if (const std::string problem = orthonormal_problem(s.camera.orientation); !problem.empty())
     return fail("camera: " + problem);
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
@@ -106,6 +136,20 @@ Status validate(const Scene& s) {
     if (!finite(l.vector)) return fail(label + ": position/direction is not finite");
     if (l.type == LightType::directional && l.vector.x == 0 && l.vector.y == 0 && l.vector.z == 0)
       return fail(label + ": directional light has a zero direction");
+    if (l.intensity > kMaxIntensity)
+      return fail(label + ": intensity " + number(l.intensity) + " is above the supported maximum " +
+                  number(kMaxIntensity));
+    if (l.type == LightType::point) {
+      if (const std::string p = coordinate_problem("position", l.vector); !p.empty()) return fail(label + ": " + p);
+    } else if (l.type == LightType::directional) {
+      // The fast path normalizes it in float: its squared length must neither overflow nor
+      // underflow.
+      const double m = max_abs(l.vector);
+      if (m > kMaxCoordinate || m < 1 / kMaxCoordinate)
+        return fail(label + ": direction (" + number(l.vector.x) + ", " + number(l.vector.y) + ", " +
+                    number(l.vector.z) + ") is outside the supported range: largest |component| in [" +
+                    number(1 / kMaxCoordinate) + ", " + number(kMaxCoordinate) + "]");
+    }
   }
   return Status::success();
 }
