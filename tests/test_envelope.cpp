@@ -97,25 +97,29 @@ TEST_CASE("outside the envelope: refused, naming the object and the field") {
   }
   SUBCASE("point light position") {
     s.lights[1].vector = {0, 2e9f, 0};
-    check_refused(s, "light 1: position (0, 2e+09, 0) is outside the supported range: each coordinate at most "
-                     "1e+09 in magnitude");
+    check_refused(s,
+                  "light 1: position (0, 2e+09, 0) is outside the supported range: each coordinate at most "
+                  "1e+09 in magnitude");
   }
   SUBCASE("directional light direction, too long and too short") {
     s.lights.push_back({LightType::directional, 0.5f, {0, 0, -3e38f}});
-    check_refused(s, "light 2: direction (0, 0, -3e+38) is outside the supported range: largest |component| in "
-                     "[1e-09, 1e+09]");
+    check_refused(s,
+                  "light 2: direction (0, 0, -3e+38) is outside the supported range: largest |component| in "
+                  "[1e-09, 1e+09]");
     s.lights[2].vector = {1e-20f, 0, 0};
     CHECK(validate(s).code == StatusCode::invalid_scene);
   }
   SUBCASE("camera position") {
     s.camera.position = {1e10f, 0, 0};
-    check_refused(s, "camera: position (1e+10, 0, 0) is outside the supported range: each coordinate at most 1e+09 "
-                     "in magnitude");
+    check_refused(s,
+                  "camera: position (1e+10, 0, 0) is outside the supported range: each coordinate at most 1e+09 "
+                  "in magnitude");
   }
   SUBCASE("instance position") {
     s.instances[0].position = {0, 0, -5e9f};
-    check_refused(s, "instance 0: position (0, 0, -5e+09) is outside the supported range: each coordinate at most "
-                     "1e+09 in magnitude");
+    check_refused(s,
+                  "instance 0: position (0, 0, -5e+09) is outside the supported range: each coordinate at most "
+                  "1e+09 in magnitude");
   }
   SUBCASE("instance scale: too large for the model, and below the minimum") {
     s.instances[0].scale = 1e37f;

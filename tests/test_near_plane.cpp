@@ -154,9 +154,7 @@ void check_against_reference(float zb) {
 
 }  // namespace
 
-TEST_CASE("near plane: a corner exactly on z = 1 next to one behind the camera") {
-  check_against_reference(1.0f);
-}
+TEST_CASE("near plane: a corner exactly on z = 1 next to one behind the camera") { check_against_reference(1.0f); }
 
 TEST_CASE("near plane: a corner one ulp in front of z = 1 next to one behind the camera") {
   check_against_reference(std::nextafter(1.0f, 2.0f));

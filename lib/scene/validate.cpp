@@ -24,7 +24,9 @@ std::string number(double v) {
   return buf;
 }
 
-double max_abs(const Vec3& v) { return std::max({std::fabs(double(v.x)), std::fabs(double(v.y)), std::fabs(double(v.z))}); }
+double max_abs(const Vec3& v) {
+  return std::max({std::fabs(double(v.x)), std::fabs(double(v.y)), std::fabs(double(v.z))});
+}
 double length(const Vec3& v) { return std::sqrt(double(v.x) * v.x + double(v.y) * v.y + double(v.z) * v.z); }
 
 // "" inside the coordinate envelope, else what is outside it (docs/design.md section 12).
