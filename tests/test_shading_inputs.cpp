@@ -1,16 +1,21 @@
 // Shading inputs at the edge of what validation accepts (docs/design.md sections 2 and 11),
 // in both rasterizers and, for the fast path, every ISA the CPU has: corner normals of any
 // non-zero length (huge and denormal included) give the picture of their unit normals;
-// orientations that are not rotations are refused; specular exponent 0 is lit, not matte.
+// orientations that are not rotations are refused; specular exponent 0 is lit, not matte;
+// an OBJ file's normals of mixed lengths give the picture of unit ones.
 #include <doctest/doctest.h>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <functional>
 #include <string>
 
+#include "facet/io.hpp"
 #include "facet/reference.hpp"
 #include "reference_test_helpers.hpp"
 #include "support/describe.hpp"
@@ -226,4 +231,56 @@ TEST_CASE("specular exponent 0 adds the light wherever R.V > 0; only -1 is matte
       CHECK(worst <= 1);
     });
   }
+}
+
+TEST_CASE("an OBJ whose vn have mixed lengths renders as with unit vn") {
+  // A 4x4-quad patch bulging toward the OBJ viewer (+z), smooth normals from the file:
+  // the same directions written unit and with lengths 0.25 to 8. Loaded through facet_io
+  // (z negated, winding reversed) and placed in front of the camera.
+  const auto write_obj = [](const std::string& path, bool mixed) {
+    std::string text;
+    const int n = 4;
+    for (int j = 0; j <= n; ++j)
+      for (int i = 0; i <= n; ++i) {
+        const double x = -1 + 2.0 * i / n, y = -1 + 2.0 * j / n;
+        text +=
+            "v " + std::to_string(x) + " " + std::to_string(y) + " " + std::to_string(0.3 * (2 - x * x - y * y)) + "\n";
+        const double nx = 0.6 * x, ny = 0.6 * y, nz = 1, len = std::sqrt(nx * nx + ny * ny + nz * nz);
+        const double scale = mixed ? std::array<double, 4>{0.25, 1, 3, 8}[(i + 2 * j) % 4] : 1.0;
+        text += "vn " + std::to_string(scale * nx / len) + " " + std::to_string(scale * ny / len) + " " +
+                std::to_string(scale * nz / len) + "\n";
+      }
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const int a = j * (n + 1) + i + 1, b = a + 1, c = a + n + 2, d = a + n + 1;
+        text += "f " + std::to_string(a) + "//" + std::to_string(a) + " " + std::to_string(b) + "//" +
+                std::to_string(b) + " " + std::to_string(c) + "//" + std::to_string(c) + " " + std::to_string(d) +
+                "//" + std::to_string(d) + "\n";
+      }
+    std::FILE* f = std::fopen(path.c_str(), "wb");
+    REQUIRE(f);
+    std::fwrite(text.data(), 1, text.size(), f);
+    std::fclose(f);
+  };
+  const std::string dir = std::filesystem::temp_directory_path().string();
+  const std::string tag = std::to_string(std::rand()) + "-" + std::to_string(reinterpret_cast<std::uintptr_t>(&dir));
+  const std::string unit_path = dir + "/facet-unit-vn-" + tag + ".obj",
+                    mixed_path = dir + "/facet-mixed-vn-" + tag + ".obj";
+  write_obj(unit_path, false);
+  write_obj(mixed_path, true);
+  const auto scene_from = [](const std::string& path) {
+    Model m;
+    const Status st = io::load_obj(path, io::ObjNormals::from_file, {230, 190, 150}, m);
+    REQUIRE_MESSAGE(st.ok(), describe(st));
+    Scene s = scene_of({m}, 20);
+    s.instances[0].position = {0, 0, 3.2f};
+    s.lights = {{LightType::ambient, 0.1f, {}},
+                {LightType::point, 0.6f, {0.5f, 0.8f, -0.5f}},
+                {LightType::directional, 0.3f, {-1, 1, -2}}};
+    return s;
+  };
+  const Scene unit = scene_from(unit_path), mixed = scene_from(mixed_path);
+  std::remove(unit_path.c_str());
+  std::remove(mixed_path.c_str());
+  check_same_picture(mixed, unit, 1);
 }
