@@ -31,7 +31,13 @@ struct ClipVertex {
 };
 
 // Sutherland-Hodgman against z >= 1; attributes are affine over the triangle, so
-// interpolating them linearly along the cut edge in camera space is exact.
+// interpolating them linearly along the cut edge in camera space is exact. A cut point is
+// emitted only where an edge crosses the plane strictly (one end at z > 1, the other at
+// z < 1): a corner exactly on z = 1 is its own crossing, and emitting a cut there as well
+// duplicated it (a zero-area first triple, and the triangle vanished). The cut is computed
+// from the kept corner toward the dropped one, as the reference does
+// (reference/clip_near.hpp), so an edge two triangles share is cut at the same bits
+// whichever way each walks it.
 int clip_near(const ClipVertex in[3], ClipVertex out[4]) {
   int m = 0;
   for (int i = 0; i < 3; ++i) {
@@ -39,17 +45,43 @@ int clip_near(const ClipVertex in[3], ClipVertex out[4]) {
     const ClipVertex& b = in[(i + 1) % 3];
     const float da = a.p[2] - 1.0f, db = b.p[2] - 1.0f;
     if (da >= 0) out[m++] = a;
-    if ((da >= 0) != (db >= 0)) {
-      const float t = da / (da - db);
+    if ((da > 0 && db < 0) || (da < 0 && db > 0)) {
+      const ClipVertex& kept = da > 0 ? a : b;
+      const ClipVertex& dropped = da > 0 ? b : a;
+      const float dk = kept.p[2] - 1.0f, dd = dropped.p[2] - 1.0f;
+      const float t = dk / (dk - dd);  // in (0, 1]
       ClipVertex& c = out[m++];
       for (int k = 0; k < 3; ++k) {
-        c.p[k] = a.p[k] + t * (b.p[k] - a.p[k]);
-        c.attr[k] = a.attr[k] + t * (b.attr[k] - a.attr[k]);
+        c.p[k] = kept.p[k] + t * (dropped.p[k] - kept.p[k]);
+        c.attr[k] = kept.attr[k] + t * (dropped.attr[k] - kept.attr[k]);
       }
       c.p[2] = 1.0f;
     }
   }
   return m;
+}
+
+// The corner triple of a clipped polygon (3 or 4 corners, in winding order) to build the
+// attribute planes from: the one with the largest screen area. Any non-collinear triple
+// spans the same planes in exact arithmetic (the polygon is planar and its attributes
+// affine), but one of a quad's triples can be a sliver: a corner just in front of z = 1
+// whose neighbour is behind it gets a cut point a hair away, and planes solved from those
+// two points and a third amplify rounding by the ratio of the areas (Gouraud was 24 levels
+// off). Dropping one corner of a quad keeps the other three in winding order.
+void well_conditioned_triple(const ScreenVertex* v, int n, ScreenVertex out[3]) {
+  auto area = [&](int i, int j, int k) {
+    return std::fabs((v[j].sx - v[i].sx) * (v[k].sy - v[i].sy) - (v[k].sx - v[i].sx) * (v[j].sy - v[i].sy));
+  };
+  int skip = n;  // n == 3: none
+  if (n == 4) {
+    double best = -1;
+    for (int k = 3; k >= 0; --k) {  // ties keep the first three; a NaN area never wins
+      const double a = area((k + 1) % 4, (k + 2) % 4, (k + 3) % 4);
+      if (a > best) best = a, skip = k;
+    }
+  }
+  for (int i = 0, m = 0; i < n; ++i)
+    if (i != skip) out[m++] = v[i];
 }
 
 ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
@@ -64,6 +96,29 @@ ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
 }
 
 }  // namespace
+
+// Corner normals are made unit before use (docs/design.md section 2), as the references
+// make theirs, so that the flat mean and Phong's interpolation weight every corner equally
+// whatever length the model stored. Done on the model normal, before the instance's
+// rotation (which keeps lengths, section 11), so that a tiny normal cannot underflow to
+// zero in the transform. A normal whose squared length is within 2^-20 of 1 is kept as it
+// is: its length is then within 2^-21 of 1, a weight error far below float interpolation
+// error, and the unit normals of the generators and the OBJ loader keep their bits.
+// Otherwise it is divided by its largest |component| m first, so that the squared length
+// is in [1, 3]: no overflow for components near FLT_MAX, no underflow for denormal
+// normals (validation refuses only exact zeros); then by that length. Branch-free and
+// written once, so project_block's vectorized loop and camera_normal give the same bits
+// (division and sqrt are correctly rounded in every lane).
+[[gnu::always_inline]] inline void make_unit(float& x, float& y, float& z) {
+  const float len2 = x * x + y * y + z * z;
+  const float m = std::max(std::fabs(x), std::max(std::fabs(y), std::fabs(z)));
+  const float a = x / m, b = y / m, c = z / m;
+  const float inv = 1.0f / std::sqrt(a * a + b * b + c * c);
+  const bool unit = std::fabs(len2 - 1.0f) <= 0x1p-20f;
+  x = unit ? x : a * inv;
+  y = unit ? y : b * inv;
+  z = unit ? z : c * inv;
+}
 
 void VertexCache::clear() {
   std::memset(vertex_tag, 0xff, sizeof(vertex_tag));
@@ -178,6 +233,7 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     y[i] = nrm[i].y;
     z[i] = nrm[i].z;
   }
+  for (int i = 0; i < n; ++i) make_unit(x[i], y[i], z[i]);
   for (int i = 0; i < n; ++i) {
     c0[i] = xf.n[0][0] * x[i] + xf.n[0][1] * y[i] + xf.n[0][2] * z[i];
     c1[i] = xf.n[1][0] * x[i] + xf.n[1][1] * y[i] + xf.n[1][2] * z[i];
@@ -286,9 +342,11 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
-  const Vec3& n = g.model->normals[index];
+  const Vec3& model_normal = g.model->normals[index];
+  float x = model_normal.x, y = model_normal.y, z = model_normal.z;
+  make_unit(x, y, z);
   const InstanceTransform& xf = g.transform;
-  for (int r = 0; r < 3; ++r) out[r] = xf.n[r][0] * n.x + xf.n[r][1] * n.y + xf.n[r][2] * n.z;
+  for (int r = 0; r < 3; ++r) out[r] = xf.n[r][0] * x + xf.n[r][1] * y + xf.n[r][2] * z;
 }
 
 float corner_light(const ViewSetup& view, const InstanceGeometry& g, const CameraVertex& v, std::uint32_t position,
@@ -476,10 +534,13 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   } else {
     for (int k = 0; k < 3; ++k) poly[k] = cv[k];
   }
+  if (n < 3) { ++c.counts.culled; return; }  // two corners on z = 1, the third behind: a line
   ScreenVertex sv[4];
   for (int k = 0; k < n; ++k) sv[k] = project(c.view, poly[k]);
+  ScreenVertex triple[3];
+  well_conditioned_triple(sv, n, triple);
   PlaneSet planes;
-  if (!make_planes(sv, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
+  if (!make_planes(triple, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
   const TriangleMaterial mat = material(c.g, tri);
   int written = 0;
   for (int k = 1; k + 1 < n; ++k) {
