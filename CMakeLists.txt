@@ -82,6 +82,20 @@ set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
 target_include_directories(facet_cli PRIVATE lib)
 target_link_libraries(facet_cli PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# --- the llvmpipe peer: Mesa's llvmpipe on the same scenes (docs/performance.md) ---------
+# Optional: built when OSMesa is found (Debian package libosmesa6-dev), for `facet sweep
+# --peer llvmpipe` and the benchmark scripts; its test is skipped without it.
+pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  file(GLOB FACET_PEER_SOURCES CONFIGURE_DEPENDS bench/llvmpipe_peer/*.cpp)
+  add_executable(facet_llvmpipe_peer ${FACET_PEER_SOURCES})
+  target_link_libraries(facet_llvmpipe_peer PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json
+                        PkgConfig::OSMESA)
+  message(STATUS "facet: OSMesa ${OSMESA_VERSION} found, building facet_llvmpipe_peer")
+else()
+  message(STATUS "facet: OSMesa not found (Debian package libosmesa6-dev): facet_llvmpipe_peer not built")
+endif()
+
 # --- tests: each tests/test_*.cpp is one doctest program, run by ctest ---------------
 enable_testing()
 add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)

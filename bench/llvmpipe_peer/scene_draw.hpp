@@ -1,0 +1,44 @@
+// A facet::Scene as GL objects: one vertex buffer per model, uploaded once, and one draw
+// per instance with its instance-to-camera transform (docs/design.md section 1) as uniforms.
+#pragma once
+
+#include <vector>
+
+#include "facet/scene.hpp"
+#include "facet/shading.hpp"
+#include "facet/status.hpp"
+
+namespace facet::peer {
+
+class SceneDraw {
+ public:
+  // Uploads the scene's models for `mode` and sets the program's per-frame uniforms (the
+  // lights moved to camera space). Flat models are unrolled to three vertices per
+  // triangle, each carrying the triangle's centroid and mean normal; Gouraud and Phong
+  // share one vertex per distinct (position, normal, color) corner. The scene must have
+  // passed facet::validate. Errors: capacity_exceeded for more than 16 point or 16
+  // directional lights (the shaders' arrays, as facet's fast path).
+  Status upload(const Scene& scene, Shading mode, unsigned program, int width, int height);
+
+  // One frame: glClear, one draw per instance, glFinish.
+  void draw_frame() const;
+
+ private:
+  struct ModelBuffers {
+    unsigned vertex_array = 0;
+    int count = 0;       // vertices (flat) or indices to draw
+    bool indexed = false;
+  };
+  struct InstanceDraw {
+    int model = 0;
+    float position_matrix[9], normal_matrix[9], translation[3];
+    float specular = 0, alpha = 0;
+  };
+  std::vector<ModelBuffers> models_;
+  std::vector<InstanceDraw> instances_;
+  unsigned program_ = 0;
+  float background_[3] = {};
+  int u_position_matrix_ = -1, u_normal_matrix_ = -1, u_translation_ = -1, u_specular_ = -1, u_alpha_ = -1;
+};
+
+}  // namespace facet::peer
