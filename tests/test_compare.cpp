@@ -71,6 +71,56 @@ TEST_CASE("a known difference gives the exact RMSE, PSNR, max and shares") {
   CHECK(compare_images(b.view(), a.view()).rmse == doctest::Approx(rmse));
 }
 
+TEST_CASE("p99_abs_error: the nearest-rank 99th percentile of each pixel's largest channel error") {
+  // 200 pixels: 197 exact, then 1, 5 and 40 levels off in one channel each. Rank
+  // ceil(0.99 * 200) = 198: the 198th smallest error is 1; with one more pixel 5 levels off
+  // (a 5 replacing an exact pixel) the 198th is 5.
+  const Image a = filled(200, 1, 1);
+  Image b = a;
+  b.at(197, 0)[1] += 1, b.at(198, 0)[2] += 5, b.at(199, 0)[0] += 40;
+  ImageMetrics m = compare_images(a.view(), b.view());
+  CHECK(m.p99_abs_error == 1);
+  CHECK(m.max_abs_error == 40);
+  b.at(0, 0)[0] += 5;
+  m = compare_images(a.view(), b.view());
+  CHECK(m.p99_abs_error == 5);
+  CHECK(compare_images(a.view(), a.view()).p99_abs_error == 0);
+  // One pixel: the percentile is that pixel's error.
+  const Image c = filled(1, 1, 1);
+  Image d = c;
+  d.at(0, 0)[2] += 7;
+  CHECK(compare_images(c.view(), d.view()).p99_abs_error == 7);
+}
+
+TEST_CASE("object > 0: the figures of one object alone") {
+  // ids 1 on x < 4, 2 on x >= 4 in A; B shows object 2 from x >= 3 (one pixel of object 1
+  // taken) and differs by 9 levels on object 2 at x = 6, by 3 on object 1 at x = 0.
+  Image a(8, 1), b(8, 1);
+  for (int x = 0; x < 8; ++x) {
+    a.set(x, 0, 50, 50, 50, x < 4 ? 1 : 2);
+    b.set(x, 0, 50, 50, 50, x < 3 ? 1 : 2);
+  }
+  b.at(6, 0)[0] += 9;
+  b.at(0, 0)[1] += 3;
+  const ImageMetrics one = compare_images(a.view(), b.view(), 0, 1);
+  CHECK(one.covered_a == 4);
+  CHECK(one.covered_b == 3);
+  CHECK(one.coverage_mismatch == 1);  // x = 3
+  CHECK(one.pixels_compared == 3);
+  CHECK(one.max_abs_error == 3);
+  CHECK(one.rmse == doctest::Approx(std::sqrt(9.0 / 9.0)));
+  const ImageMetrics two = compare_images(a.view(), b.view(), 0, 2);
+  CHECK(two.covered_a == 4);
+  CHECK(two.covered_b == 5);
+  CHECK(two.coverage_mismatch == 1);
+  CHECK(two.pixels_compared == 4);
+  CHECK(two.max_abs_error == 9);
+  const ImageMetrics all = compare_images(a.view(), b.view());
+  CHECK(all.pixels_compared == 8);  // both covered everywhere, whatever the object
+  CHECK(all.coverage_mismatch == 0);
+  CHECK(compare_images(a.view(), b.view(), 0, 3).pixels_compared == 0);  // no such object
+}
+
 TEST_CASE("coverage: only pixels covered in both are compared; mismatches are counted") {
   Image a = filled(4, 1, 1), b = filled(4, 1, 1);
   a.set(3, 0, 0, 0, 0, 0);    // A covers 0, 1, 2

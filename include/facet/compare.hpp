@@ -22,6 +22,7 @@ struct ImageMetrics {
   double rmse = 0;                     // over RGB channels, 8-bit levels
   double psnr_db = 0;                  // 20 log10(255 / rmse); +inf when identical
   int max_abs_error = 0;
+  int p99_abs_error = 0;               // 99th percentile (nearest rank) of a pixel's largest channel error
   double share_over_1 = 0;             // share of compared pixels off by > 1 level
   double share_over_8 = 0;             // ... by > 8 levels (any channel)
 };
@@ -30,6 +31,10 @@ struct ImageMetrics {
 // pixels within interior_k pixels (Chebyshev distance) of an object boundary of A (a
 // change of object id between 4-neighbours, coverage edges included) are left out.
 // A and B must have the same size (else the metrics are empty: pixels_compared == 0).
-ImageMetrics compare_images(const ImageView& a, const ImageView& b, int interior_k = 0);
+// With object > 0 only that object counts: a pixel is "covered" in an image where its
+// label (id, or 1 where alpha is non-zero without an id plane) equals `object`, so the
+// figures are that object's alone (compared where both images show it, mismatch where
+// one does); the interior still leaves out every boundary of A, not only the object's.
+ImageMetrics compare_images(const ImageView& a, const ImageView& b, int interior_k = 0, std::uint32_t object = 0);
 
 }  // namespace facet

@@ -37,6 +37,7 @@ nlohmann::ordered_json to_json(const CompareOptions& o, const ImageMetrics& m) {
   // JSON has no infinity: identical images (rmse 0) give psnr_db null.
   j["psnr_db"] = std::isfinite(m.psnr_db) ? nlohmann::ordered_json(m.psnr_db) : nlohmann::ordered_json();
   j["max_abs_error"] = m.max_abs_error;
+  j["p99_abs_error"] = m.p99_abs_error;
   j["share_over_1"] = m.share_over_1;
   j["share_over_8"] = m.share_over_8;
   return j;
@@ -48,9 +49,11 @@ void print_human(const CompareOptions& o, const ImageMetrics& m) {
   if (m.pixels_compared == 0)
     std::printf("  no pixel is covered in both images%s\n", o.interior > 0 ? " (and interior)" : "");
   else if (std::isfinite(m.psnr_db))
-    std::printf("  rmse %.4f, psnr %.2f dB, max abs %d levels\n", m.rmse, m.psnr_db, m.max_abs_error);
+    std::printf("  rmse %.4f, psnr %.2f dB, max abs %d levels, 99th percentile %d\n", m.rmse, m.psnr_db,
+                m.max_abs_error, m.p99_abs_error);
   else
-    std::printf("  rmse %.4f, psnr inf dB, max abs %d levels\n", m.rmse, m.max_abs_error);
+    std::printf("  rmse %.4f, psnr inf dB, max abs %d levels, 99th percentile %d\n", m.rmse, m.max_abs_error,
+                m.p99_abs_error);
   std::printf("  off by > 1: %.4f%%, by > 8: %.4f%% of %llu pixels compared\n",
               100 * m.share_over_1, 100 * m.share_over_8, (unsigned long long)m.pixels_compared);
   std::printf("  covered: %llu in A, %llu in B, %llu in one only\n",
@@ -94,6 +97,7 @@ Command add_compare_command(CLI::App& parent) {
       "Pixels covered in both images are compared (coverage and object ids from the PNG\n"
       "alpha channel written by render/raytrace: 0 = background, each other value one\n"
       "object). Metrics: rmse and psnr_db (8-bit levels, over RGB), max_abs_error,\n"
+      "p99_abs_error (99th percentile of a pixel's largest channel error, nearest rank),\n"
       "share_over_1 / share_over_8 (share of compared pixels off by more than 1 / 8\n"
       "levels in any channel), coverage_mismatch (covered in exactly one image),\n"
       "covered_a, covered_b, pixels_compared. --json keys: a, b, interior and those;\n"
