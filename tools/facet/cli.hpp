@@ -32,5 +32,6 @@ struct Command {
 Command add_render_command(CLI::App& parent);
 Command add_raytrace_command(CLI::App& parent);
 Command add_compare_command(CLI::App& parent);
+Command add_sweep_command(CLI::App& parent);
 
 }  // namespace facet::cli

@@ -2,6 +2,7 @@
 //   facet render   - rasterize a scene (fast or reference renderer), time it, write a PNG
 //   facet raytrace - the analytic ray-traced ground truth of a scene
 //   facet compare  - error metrics between two images (docs/design.md section 5)
+//   facet sweep    - run time against error over modes x divs x sizes, llvmpipe beside
 #include <iostream>
 #include <vector>
 
@@ -35,7 +36,7 @@ int main(int argc, char** argv) {
   app.footer("Run 'facet <command> --help' for a command's options.");
 
   const std::vector<Command> commands = {add_render_command(app), add_raytrace_command(app),
-                                         add_compare_command(app)};
+                                         add_compare_command(app), add_sweep_command(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -64,20 +64,22 @@ void add_scene_options(CLI::App& app, SceneOptions& options) {
 }
 
 Status resolve_scene(const SceneOptions& options, Scene& out) {
+  return build_scene(options.scene, options.divs, options.divs_option->count() > 0, options.size, out);
+}
+
+Status build_scene(const std::string& name, int divs, bool override_file_divs, const std::string& size, Scene& out) {
   Scene scene;
-  if (is_builtin_scene(options.scene)) {
-    if (Status s = make_builtin_scene(options.scene, options.divs, scene); !s.ok()) return s;
+  if (is_builtin_scene(name)) {
+    if (Status s = make_builtin_scene(name, divs, scene); !s.ok()) return s;
   } else {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(options.scene, ec))
+    if (!std::filesystem::is_regular_file(name, ec))
       return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + options.scene + "': not a built-in scene (" +
-                               builtin_list() + ") and no such file");
-    const int divs_override = options.divs_option->count() ? options.divs : 0;
-    if (Status s = io::load_scene_file(options.scene, scene, divs_override); !s.ok()) return s;
+                           "unknown scene '" + name + "': not a built-in scene (" + builtin_list() + ") and no such file");
+    if (Status s = io::load_scene_file(name, scene, override_file_divs ? divs : 0); !s.ok()) return s;
   }
-  if (!options.size.empty() && !parse_size(options.size, scene.width, scene.height))
-    return Status::error(StatusCode::invalid_argument, "bad --size '" + options.size + "'");
+  if (!size.empty() && !parse_size(size, scene.width, scene.height))
+    return Status::error(StatusCode::invalid_argument, "bad --size '" + size + "'");
   if (scene.width > kMaxCanvasSide || scene.height > kMaxCanvasSide)
     return Status::error(StatusCode::invalid_argument,
                          "canvas " + std::to_string(scene.width) + "x" +

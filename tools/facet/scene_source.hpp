@@ -35,4 +35,8 @@ bool parse_size(const std::string& text, int& width, int& height);
 // canvas beyond kMaxCanvasSide), parse_error / invalid_scene / io_error from the loader.
 Status resolve_scene(const SceneOptions& options, Scene& out);
 
+// The same for a scene named by value: `divs` tessellates a built-in, and a scene file's
+// sphere primitives too when `override_file_divs`; `size` "" keeps the scene's canvas.
+Status build_scene(const std::string& name, int divs, bool override_file_divs, const std::string& size, Scene& out);
+
 }  // namespace facet::cli

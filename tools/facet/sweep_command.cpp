@@ -1,0 +1,325 @@
+// `facet sweep`: run time against error over shading modes x divs x sizes (docs/performance.md,
+// "Run time against error"). Each point: the fast renderer's median ms per frame and its
+// error against the analytic ray tracer and against the reference rasterizer; with
+// `--peer llvmpipe`, Mesa's llvmpipe at the same point, run right after facet's so that
+// both are timed at the same moment. Writes CSV, JSON and a gnuplot PNG; prints a summary.
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include <oneapi/tbb/info.h>
+
+#include "cli.hpp"
+#include "facet/raytrace.hpp"
+#include "facet/reference.hpp"
+#include "render_report.hpp"
+#include "scene_source.hpp"
+#include "sweep_peer.hpp"
+#include "sweep_plot.hpp"
+#include "sweep_point.hpp"
+#include "sweep_report.hpp"
+
+namespace facet::cli {
+namespace {
+
+struct SweepOptions {
+  std::string scene = "spheres";
+  std::vector<std::string> shading = {"flat", "gouraud", "phong"};
+  std::vector<int> divs = {4, 8, 15, 30, 60, 120, 240, 480};
+  std::vector<std::string> sizes = {"600x600", "1920x1080"};
+  bool quick = false;
+  int threads = 0;
+  std::string isa = "auto";
+  int frames = 0;
+  double min_ms = 250;
+  int interior = 2;
+  bool no_reference = false;
+  int reference_max_divs = 4096;
+  std::string peer;
+  std::string peer_path;
+  std::string out = "sweep";
+  std::string plotter = "gnuplot";
+  double target_rmse = 1.0;
+  double budget_ms = 16.7;
+  bool quiet = false;
+  // Which of the options above were given (--quick only changes the others' defaults).
+  CLI::Option *divs_option = nullptr, *sizes_option = nullptr, *min_ms_option = nullptr;
+};
+
+std::string duration_text(double seconds) {
+  if (seconds < 60) return std::to_string(int(std::lround(seconds))) + " s";
+  const long s = std::lround(seconds);
+  return std::to_string(s / 60) + " min " + std::to_string(s % 60) + " s";
+}
+
+std::string point_name(const SweepPoint& p) {
+  return p.renderer + " " + to_string(p.shading) + " divs " + std::to_string(p.divs) + " " + std::to_string(p.width) +
+         "x" + std::to_string(p.height);
+}
+
+class Progress {
+ public:
+  Progress(std::size_t total, bool quiet) : total_(total), quiet_(quiet), start_(std::chrono::steady_clock::now()) {}
+  void point_done(const SweepPoint& p) {
+    ++done_;
+    if (quiet_) return;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double left = elapsed / double(done_) * double(total_ - done_);
+    std::fprintf(stderr, "facet sweep: [%zu/%zu] %s: %.3f ms", done_, total_, point_name(p).c_str(), p.median_ms);
+    if (p.vs_raytrace.measured) std::fprintf(stderr, ", RMSE %.3f", p.vs_raytrace.all.rmse);
+    std::fprintf(stderr, " | %s elapsed%s\n", duration_text(elapsed).c_str(),
+                 done_ < total_ ? (", about " + duration_text(left) + " left").c_str() : "");
+  }
+  double elapsed_s() const { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count(); }
+
+ private:
+  std::size_t total_, done_ = 0;
+  bool quiet_;
+  std::chrono::steady_clock::time_point start_;
+};
+
+struct Size {
+  int width = 0, height = 0;
+  std::string text;
+};
+
+Status check_output_prefix(const std::string& prefix) {
+  const std::filesystem::path p(prefix);
+  const std::filesystem::path folder = p.parent_path().empty() ? "." : p.parent_path();
+  std::error_code ec;
+  if (p.filename().empty() || !std::filesystem::is_directory(folder, ec))
+    return Status::error(StatusCode::invalid_argument,
+                         "--out '" + prefix + "': expected a file prefix in an existing folder (writes PREFIX.csv, "
+                         "PREFIX.json, PREFIX.gp, PREFIX.png)");
+  return Status::success();
+}
+
+int run_sweep(SweepOptions o) {
+  if (o.quick) {  // well under a minute on two cores: small frames, few divs
+    if (!o.divs_option->count()) o.divs = {4, 15, 60};
+    if (!o.sizes_option->count()) o.sizes = {"300x300"};
+    if (!o.min_ms_option->count()) o.min_ms = 60;
+  }
+  // Everything that can be checked is checked before the first render.
+  std::vector<Shading> modes;
+  for (const std::string& name : o.shading) modes.push_back(*parse_shading(name));  // checked by the option
+  std::vector<Size> sizes;
+  for (const std::string& text : o.sizes) {
+    Size s{0, 0, text};
+    if (!parse_size(text, s.width, s.height))
+      return report(Status::error(StatusCode::invalid_argument,
+                                  "--sizes: bad size '" + text + "': expected WxH with W and H in 1..8192"));
+    sizes.push_back(s);
+  }
+  if (Status s = check_output_prefix(o.out); !s.ok()) return report(s);
+  const bool with_peer = !o.peer.empty();
+  const std::string peer_path = o.peer_path.empty() ? default_peer_path() : o.peer_path;
+  if (with_peer)
+    if (Status s = check_peer(peer_path); !s.ok()) return report(s);
+  Scene probe;
+  if (Status s = build_scene(o.scene, o.divs.front(), true, sizes.front().text, probe); !s.ok()) return report(s);
+  const int objects = int(probe.instances.size());
+
+  const std::size_t total = sizes.size() * o.divs.size() * modes.size() * (with_peer ? 2 : 1);
+  Progress progress(total, o.quiet);
+  std::vector<SweepPoint> points;
+  points.reserve(total);
+  std::string isa, gl_renderer;
+  int threads = 0;
+  const std::string peer_png =
+      (std::filesystem::temp_directory_path() / ("facet-sweep-" + std::to_string(::getpid()) + "-peer.png")).string();
+  FramePolicy policy;
+  policy.frames = o.frames;
+  policy.min_total_ms = o.min_ms;
+
+  for (const Size& size : sizes) {
+    std::unique_ptr<RenderBackend> backend;
+    if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok()) return report(s);
+    isa = backend->isa();
+    threads = backend->threads();
+    // The ray tracer intersects true spheres, so its image does not depend on divs: once per size.
+    Framebuffer truth(size.width, size.height);
+    RaytraceOptions trace;
+    trace.threads = o.threads;
+    if (Status s = raytrace(probe.width == size.width && probe.height == size.height ? probe : [&] {
+          Scene sized = probe;
+          sized.width = size.width, sized.height = size.height;
+          return sized;
+        }(), trace, truth.color(), {}, truth.id_view());
+        !s.ok())
+      return report(s);
+    const ImageView truth_view = view_of(truth.image, truth.ids);
+
+    for (int divs : o.divs) {
+      Scene scene;
+      if (Status s = build_scene(o.scene, divs, true, size.text, scene); !s.ok()) return report(s);
+      std::uint64_t triangles = 0;
+      for (const Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
+      for (Shading mode : modes) {
+        // The reference rasterizer's image serves facet's point and the peer's.
+        std::optional<Framebuffer> reference;
+        if (!o.no_reference && divs <= o.reference_max_divs) {
+          reference.emplace(size.width, size.height);
+          if (Status s = render_reference(scene, mode, reference->color(), {}, reference->id_view()); !s.ok())
+            return report(s);
+        }
+        auto measure = [&](SweepPoint& p, const ImageView& image) {
+          p.vs_raytrace = measure_error(truth_view, image, o.interior, objects);
+          if (reference) p.vs_reference = measure_error(view_of(reference->image, reference->ids), image, o.interior, objects);
+        };
+
+        SweepPoint fast;
+        fast.renderer = "facet";
+        fast.scene = o.scene;
+        fast.shading = mode;
+        fast.divs = divs;
+        fast.width = size.width, fast.height = size.height;
+        fast.triangles = triangles;
+        Framebuffer fb(size.width, size.height);
+        if (Status s = time_fast_point(*backend, scene, mode, policy, fb, fast); !s.ok()) return report(s);
+        measure(fast, view_of(fb.image, fb.ids));
+        points.push_back(fast);
+        progress.point_done(points.back());
+
+        if (!with_peer) continue;
+        SweepPoint peer = fast;
+        peer.renderer = "llvmpipe";
+        PeerRequest request;
+        request.path = peer_path;
+        request.scene = o.scene;
+        request.divs = divs;
+        request.shading = mode;
+        request.width = size.width, request.height = size.height;
+        request.threads = threads;
+        request.frames = o.frames > 0 ? o.frames : std::clamp(int(fast.frame_ms.size()), FramePolicy::kMinFrames, 100);
+        request.png = peer_png;
+        ImageWithIds image;
+        const Status s = run_peer(request, peer, gl_renderer, image);
+        std::error_code ec;
+        std::filesystem::remove(peer_png, ec);
+        if (!s.ok()) return report(s);
+        measure(peer, view_of(image.image, image.ids));
+        points.push_back(peer);
+        progress.point_done(points.back());
+      }
+    }
+  }
+
+  Machine machine = describe_machine(threads, isa);
+  machine.gl_renderer = gl_renderer;
+  nlohmann::ordered_json settings;
+  settings["scene"] = o.scene;
+  settings["shading"] = o.shading;
+  settings["divs"] = o.divs;
+  settings["sizes"] = o.sizes;
+  settings["interior"] = o.interior;
+  settings["frames"] = o.frames > 0 ? nlohmann::ordered_json(o.frames) : nlohmann::ordered_json();
+  settings["min_ms"] = o.min_ms;
+  settings["reference"] = !o.no_reference;
+  settings["reference_max_divs"] = o.reference_max_divs;
+  settings["peer"] = with_peer ? nlohmann::ordered_json(o.peer) : nlohmann::ordered_json();
+  settings["seconds"] = progress.elapsed_s();
+  const std::vector<SeriesSummary> summary = summarize(points, o.target_rmse, o.budget_ms);
+  if (Status s = write_text_file(o.out + ".csv", to_csv(points, objects)); !s.ok()) return report(s);
+  if (Status s = write_text_file(o.out + ".json",
+                                 to_json(machine, settings, points, objects, summary, o.target_rmse, o.budget_ms).dump(2) + "\n");
+      !s.ok())
+    return report(s);
+  const std::string title = "facet sweep: " + o.scene + ", " + std::to_string(threads) + " threads, " + isa + ", " +
+                            machine.cpu_model + (gl_renderer.empty() ? "" : "; " + gl_renderer);
+  if (Status s = write_text_file(o.out + ".gp", gnuplot_script(points, o.out + ".png", title)); !s.ok()) return report(s);
+  std::string why;
+  const bool plotted = run_plotter(o.plotter, o.out + ".gp", why);
+  if (!plotted) std::cerr << "facet sweep: no plot: " << why << "; wrote " << o.out << ".csv, .json and .gp\n";
+
+  std::cout << summary_text(points, summary, o.target_rmse, o.budget_ms);
+  std::cout << "Wrote " << o.out << ".csv, " << o.out << ".json, " << o.out << ".gp"
+            << (plotted ? ", " + o.out + ".png" : std::string()) << " (" << points.size() << " points, "
+            << duration_text(progress.elapsed_s()) << ")\n";
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_sweep_command(CLI::App& parent) {
+  auto options = std::make_shared<SweepOptions>();
+  SweepOptions& o = *options;
+  CLI::App* app = parent.add_subcommand(
+      "sweep", "run time against error over modes x divs x sizes: CSV, JSON, a Pareto plot, llvmpipe beside");
+  app->add_option("--scene", o.scene, "a built-in scene or a JSON scene file (--divs replaces its sphere divs)")
+      ->type_name("NAME|FILE")
+      ->capture_default_str();
+  app->add_option("--shading", o.shading, "modes, comma-separated")
+      ->type_name("MODES")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember({"flat", "gouraud", "phong"}).description(""));
+  o.divs_option = app->add_option("--divs", o.divs, "sphere tessellations, comma-separated, each 3..4096")
+                      ->type_name("LIST")
+                      ->delimiter(',')
+                      ->capture_default_str()
+                      ->check(CLI::Range(3, 4096).description(""));
+  o.sizes_option = app->add_option("--sizes", o.sizes, "canvas sizes WxH, comma-separated")
+                       ->type_name("LIST")
+                       ->delimiter(',')
+                       ->capture_default_str();
+  app->add_flag("--quick", o.quick, "a short sweep: divs 4,15,60 at 300x300, 60 ms a point (options given win)");
+  app->add_option("--threads", o.threads, "threads of the fast renderer, the ray tracer and llvmpipe; 0 = all cores")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 256).description(""));
+  app->add_option("--isa", o.isa, "kernels of the fast renderer: auto, scalar, sse4.2, avx2 or avx512")
+      ->type_name("NAME")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
+  app->add_option("--frames", o.frames,
+                  "exactly N timed frames a point after one warm-up (default: at least 5, until --min-ms)")
+      ->type_name("N")
+      ->check(CLI::Range(1, 1000000).description(""));
+  o.min_ms_option = app->add_option("--min-ms", o.min_ms, "without --frames: time at least this long a point (ms)")
+                        ->type_name("MS")
+                        ->capture_default_str()
+                        ->check(CLI::Range(0.0, 1e6).description(""));
+  app->add_option("--interior", o.interior, "leave out pixels within K pixels of an object boundary of the reference")
+      ->type_name("K")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000).description(""));
+  app->add_flag("--no-reference", o.no_reference, "skip the error against the reference rasterizer");
+  app->add_option("--reference-max-divs", o.reference_max_divs,
+                  "measure against the reference rasterizer only up to this divs")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(CLI::Range(3, 4096).description(""));
+  app->add_option("--peer", o.peer, "also measure llvmpipe (the facet_llvmpipe_peer program), interleaved")
+      ->type_name("llvmpipe")
+      ->check(CLI::IsMember({"llvmpipe"}).description(""));
+  app->add_option("--peer-path", o.peer_path, "the peer program (default: facet_llvmpipe_peer next to facet)")
+      ->type_name("FILE");
+  app->add_option("--out", o.out, "output prefix: writes PREFIX.csv, PREFIX.json, PREFIX.gp and PREFIX.png")
+      ->type_name("PREFIX")
+      ->capture_default_str();
+  app->add_option("--plotter", o.plotter, "gnuplot program (name on PATH or path)")
+      ->type_name("PROGRAM")
+      ->capture_default_str();
+  app->add_option("--target-rmse", o.target_rmse, "summary: the cheapest point reaching this RMSE (levels)")
+      ->type_name("LEVELS")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 255.0).description(""));
+  app->add_option("--budget-ms", o.budget_ms, "summary: the lowest error within this many ms per frame")
+      ->type_name("MS")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9).description(""));
+  app->add_flag("--quiet", o.quiet, "no progress on stderr");
+  app->footer(std::string("Error is measured over the interior (compare --interior) against the ray tracer, which is\n"
+                          "run once per size (it traces true spheres, so divs do not change it), and against the\n"
+                          "reference rasterizer for each point. The plot and the summary use the ray tracer's RMSE.\n"
+                          "Without gnuplot the sweep says so and still writes CSV, JSON and the script.\n") +
+              kSweepColumns + "\nExit status: 0 ok; 2 usage, scene parse or validation error; 1 other failures.");
+  return {app, [options] { return run_sweep(*options); }};
+}
+
+}  // namespace facet::cli
