@@ -101,6 +101,11 @@ enable_testing()
 add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
 target_link_libraries(facet_test_main PUBLIC doctest::doctest)
 file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
+if(NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
+  list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
+  add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
+  set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
+endif()
 file(GLOB FACET_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
 list(FILTER FACET_TEST_SUPPORT EXCLUDE REGEX "doctest_main\\.cpp$")
 foreach(test_src ${FACET_TESTS})
@@ -127,6 +132,11 @@ add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_test(NAME test_isa_symbols
            COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+endif()
+
+if(OSMESA_FOUND)
+  target_compile_definitions(test_llvmpipe_peer PRIVATE FACET_PEER="$<TARGET_FILE:facet_llvmpipe_peer>")
+  add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
 endif()
 
 # --- benchmarks ----------------------------------------------------------------------

@@ -8,6 +8,7 @@ packages=(
   libxsimd-dev xtl-dev libtbb-dev libglm-dev
   doctest-dev libbenchmark-dev
   nlohmann-json3-dev libtinyobjloader-dev libstb-dev libcli11-dev
+  gnuplot-nox libosmesa6-dev
 )
 
 missing=()

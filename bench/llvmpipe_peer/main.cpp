@@ -18,7 +18,6 @@
 #include "facet/scene.hpp"
 #include "gl_context.hpp"
 #include "scene_draw.hpp"
-#include "shaders.hpp"
 
 namespace {
 
@@ -80,10 +79,8 @@ int run(const PeerOptions& o) {
   if (Status s = load_scene(o, scene); !s.ok()) return fail(s);
   facet::peer::GlContext gl;
   if (Status s = gl.create(scene.width, scene.height, o.threads); !s.ok()) return fail(s);
-  unsigned program = 0;
-  if (Status s = facet::peer::build_program(mode, program); !s.ok()) return fail(s);
   facet::peer::SceneDraw draw;
-  if (Status s = draw.upload(scene, mode, program, scene.width, scene.height); !s.ok()) return fail(s);
+  if (Status s = draw.upload(scene, mode, scene.width, scene.height); !s.ok()) return fail(s);
 
   // One warm-up frame (llvmpipe compiles its shader variants on first use), then N timed.
   const int timed = std::max(o.frames, 1);

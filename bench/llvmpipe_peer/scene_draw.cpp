@@ -95,13 +95,15 @@ void set_matrix(float out[9], const M3& m) {
 
 }  // namespace
 
-Status SceneDraw::upload(const Scene& scene, Shading mode, unsigned program, int width, int height) {
+Status SceneDraw::upload(const Scene& scene, Shading mode, int width, int height) {
   int points = 0, directionals = 0;
   for (const Light& light : scene.lights) points += light.type == LightType::point, directionals += light.type == LightType::directional;
   if (points > 16 || directionals > 16)
     return Status::error(StatusCode::capacity_exceeded,
                          "the scene has " + std::to_string(points) + " point and " + std::to_string(directionals) +
                              " directional lights; the shaders take at most 16 of each");
+  unsigned program = 0;
+  if (Status s = build_program(mode, points, directionals, program); !s.ok()) return s;
   program_ = program;
   glUseProgram(program);
   const bool flat = mode == Shading::flat;
@@ -171,8 +173,6 @@ Status SceneDraw::upload(const Scene& scene, Shading mode, unsigned program, int
     }
   }
   glUniform1f(glGetUniformLocation(program, "u_ambient"), ambient);
-  glUniform1i(glGetUniformLocation(program, "u_point_count"), points);
-  glUniform1i(glGetUniformLocation(program, "u_directional_count"), directionals);
   if (points) {
     glUniform3fv(glGetUniformLocation(program, "u_point_position"), points, point_position.data());
     glUniform1fv(glGetUniformLocation(program, "u_point_intensity"), points, point_intensity.data());

@@ -12,13 +12,13 @@ namespace facet::peer {
 
 class SceneDraw {
  public:
-  // Uploads the scene's models for `mode` and sets the program's per-frame uniforms (the
-  // lights moved to camera space). Flat models are unrolled to three vertices per
+  // Builds the program for `mode` and the scene's lights (build_program), uploads the
+  // scene's models and sets the per-frame uniforms (the lights moved to camera space). Flat models are unrolled to three vertices per
   // triangle, each carrying the triangle's centroid and mean normal; Gouraud and Phong
   // share one vertex per distinct (position, normal, color) corner. The scene must have
   // passed facet::validate. Errors: capacity_exceeded for more than 16 point or 16
-  // directional lights (the shaders' arrays, as facet's fast path).
-  Status upload(const Scene& scene, Shading mode, unsigned program, int width, int height);
+  // directional lights (as facet's fast path); build_program's errors.
+  Status upload(const Scene& scene, Shading mode, int width, int height);
 
   // One frame: glClear, one draw per instance, glFinish.
   void draw_frame() const;

@@ -18,19 +18,19 @@ namespace {
 // image is flipped on read-back), and z_ndc = 1 - 2/z is -1 at the near plane z = 1 and
 // below 1 for every z beyond it: the near plane clips, there is no far plane, and depth
 // 1 - 1/z orders like facet's 1/z (GL_LESS keeps the first of two equal depths).
-const char* const kCommon = R"(#version 330 core
+// The light counts are compile-time constants (kPrelude's #defines), as an application
+// specializes its shaders for a scene's lights, so the loops unroll.
+const char* const kCommon = R"(
 uniform mat3 u_position_matrix;  // model to camera, scale included
 uniform vec3 u_translation;
 uniform mat3 u_normal_matrix;    // model to camera for normals (rotations only)
 uniform float u_h_over_w;
 uniform float u_specular;        // -1: matte
 uniform float u_ambient;
-uniform int u_point_count;
-uniform vec3 u_point_position[16];
-uniform float u_point_intensity[16];
-uniform int u_directional_count;
-uniform vec3 u_directional_vector[16];
-uniform float u_directional_intensity[16];
+uniform vec3 u_point_position[POINT_ARRAY];
+uniform float u_point_intensity[POINT_ARRAY];
+uniform vec3 u_directional_vector[DIRECTIONAL_ARRAY];
+uniform float u_directional_intensity[DIRECTIONAL_ARRAY];
 
 float light_one(vec3 N, vec3 L, vec3 V, float intensity) {
   float I = 0.0;
@@ -47,8 +47,8 @@ float light_one(vec3 N, vec3 L, vec3 V, float intensity) {
 float illuminate(vec3 P, vec3 N) {
   float I = u_ambient;
   vec3 V = -P;
-  for (int i = 0; i < u_point_count; ++i) I += light_one(N, u_point_position[i] - P, V, u_point_intensity[i]);
-  for (int i = 0; i < u_directional_count; ++i) I += light_one(N, u_directional_vector[i], V, u_directional_intensity[i]);
+  for (int i = 0; i < POINTS; ++i) I += light_one(N, u_point_position[i] - P, V, u_point_intensity[i]);
+  for (int i = 0; i < DIRECTIONALS; ++i) I += light_one(N, u_directional_vector[i], V, u_directional_intensity[i]);
   return I;
 }
 
@@ -130,10 +130,10 @@ out vec4 o_color;
 void main() { o_color = vec4(shade(v_color, illuminate(v_position, normalize(v_normal))), u_alpha); }
 )";
 
-Status compile(GLenum kind, const char* body, GLuint& shader) {
+Status compile(GLenum kind, const std::string& prelude, const char* body, GLuint& shader) {
   shader = glCreateShader(kind);
-  const char* sources[] = {kCommon, body};
-  glShaderSource(shader, 2, sources, nullptr);
+  const char* sources[] = {prelude.c_str(), kCommon, body};
+  glShaderSource(shader, 3, sources, nullptr);
   glCompileShader(shader);
   GLint ok = 0;
   glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
@@ -147,13 +147,18 @@ Status compile(GLenum kind, const char* body, GLuint& shader) {
 
 }  // namespace
 
-Status build_program(Shading mode, unsigned& program) {
+Status build_program(Shading mode, int points, int directionals, unsigned& program) {
+  // GLSL arrays cannot be empty: a scene without lights of a kind keeps one unused slot.
+  const std::string prelude = "#version 330 core\n#define POINTS " + std::to_string(points) +
+                              "\n#define DIRECTIONALS " + std::to_string(directionals) + "\n#define POINT_ARRAY " +
+                              std::to_string(points > 0 ? points : 1) + "\n#define DIRECTIONAL_ARRAY " +
+                              std::to_string(directionals > 0 ? directionals : 1) + "\n";
   const char* vertex = mode == Shading::flat ? kFlatVertex : mode == Shading::gouraud ? kGouraudVertex : kPhongVertex;
   const char* fragment =
       mode == Shading::flat ? kFlatFragment : mode == Shading::gouraud ? kGouraudFragment : kPhongFragment;
   GLuint vs = 0, fs = 0;
-  if (Status s = compile(GL_VERTEX_SHADER, vertex, vs); !s.ok()) return s;
-  if (Status s = compile(GL_FRAGMENT_SHADER, fragment, fs); !s.ok()) return s;
+  if (Status s = compile(GL_VERTEX_SHADER, prelude, vertex, vs); !s.ok()) return s;
+  if (Status s = compile(GL_FRAGMENT_SHADER, prelude, fragment, fs); !s.ok()) return s;
   program = glCreateProgram();
   glAttachShader(program, vs);
   glAttachShader(program, fs);

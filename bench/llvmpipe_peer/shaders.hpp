@@ -13,7 +13,9 @@ constexpr unsigned kNormalAttribute = 1;    // model-space normal (flat: the tri
 constexpr unsigned kColorAttribute = 2;     // material color, 0..255
 constexpr unsigned kCentroidAttribute = 3;  // flat only: the triangle's model-space centroid
 
-// Compiles and links the program of `mode`; `program` receives its GL name.
-Status build_program(Shading mode, unsigned& program);
+// Compiles and links the program of `mode` for a scene with `points` point and
+// `directionals` directional lights (0..16 each); `program` receives its GL name.
+// Errors: io_error with the GLSL compiler's or linker's log.
+Status build_program(Shading mode, int points, int directionals, unsigned& program);
 
 }  // namespace facet::peer

@@ -1,0 +1,159 @@
+// `facet sweep` (docs/performance.md, "Run time against error"), run as a user would on a
+// tiny sweep: the files it promises are written completely, with the documented columns,
+// sane figures, and Phong's error falling as divs rises; bad options fail before any work.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <map>
+#include <sstream>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/run_program.hpp"
+
+using namespace facet::test;
+namespace fs = std::filesystem;
+
+namespace {
+
+using Row = std::map<std::string, std::string>;
+
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> fields;
+  std::stringstream in(line);
+  for (std::string field; std::getline(in, field, ',');) fields.push_back(field);
+  if (!line.empty() && line.back() == ',') fields.push_back("");
+  return fields;
+}
+
+// Every row must have the header's number of fields.
+std::vector<Row> read_csv(const std::string& text, std::vector<std::string>& header) {
+  std::stringstream in(text);
+  std::string line;
+  REQUIRE(std::getline(in, line));
+  header = split(line);
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    const std::vector<std::string> fields = split(line);
+    REQUIRE(fields.size() == header.size());
+    Row row;
+    for (std::size_t i = 0; i < fields.size(); ++i) row[header[i]] = fields[i];
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+double number(const Row& row, const std::string& column) {
+  INFO(column);
+  REQUIRE(row.count(column));
+  REQUIRE(!row.at(column).empty());
+  return std::stod(row.at(column));
+}
+
+const std::string kTinySweep = "sweep --shading phong --divs 8,30 --sizes 64x64 --threads 2 --min-ms 5 --out s";
+
+}  // namespace
+
+TEST_CASE("a tiny sweep writes CSV, JSON and the plot script; Phong's error falls with divs") {
+  TempFolder folder("sweep");
+  const ProgramRun run = run_program(folder, FACET_CLI, kTinySweep);
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(contains(run.err, "[1/2] facet phong divs 8 64x64"));  // progress
+  CHECK(contains(run.err, "[2/2] facet phong divs 30 64x64"));
+  CHECK(contains(run.out, "Summary"));
+  CHECK(contains(run.out, "facet 64x64 phong"));
+
+  std::vector<std::string> header;
+  const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
+  REQUIRE(rows.size() == 2);
+  // 10 point columns, then 8 figures x (all + 4 objects of `spheres`) x 2 references.
+  CHECK(header.size() == 10 + 8 * 5 * 2);
+  for (const char* column : {"renderer", "scene", "shading", "divs", "width", "height", "triangles", "frames",
+                             "median_ms", "min_ms", "rt_all_rmse", "rt_all_psnr_db", "rt_all_p99_abs",
+                             "rt_all_max_abs", "rt_all_share_over_1", "rt_all_share_over_8",
+                             "rt_all_coverage_mismatch", "rt_all_pixels_compared", "rt_id1_rmse", "rt_id4_rmse",
+                             "ref_all_rmse", "ref_id3_pixels_compared"})
+    CHECK(std::find(header.begin(), header.end(), column) != header.end());
+  for (const Row& row : rows) {
+    CHECK(row.at("renderer") == "facet");
+    CHECK(row.at("shading") == "phong");
+    CHECK(number(row, "width") == 64);
+    CHECK(number(row, "frames") >= 5);
+    CHECK(number(row, "median_ms") > 0);
+    CHECK(number(row, "min_ms") <= number(row, "median_ms"));
+    CHECK(number(row, "rt_all_pixels_compared") > 500);
+    CHECK(number(row, "rt_all_p99_abs") <= number(row, "rt_all_max_abs"));
+    for (const char* share : {"rt_all_share_over_1", "rt_all_share_over_8", "ref_all_share_over_1"}) {
+      CHECK(number(row, share) >= 0);
+      CHECK(number(row, share) <= 1);
+    }
+    // The fast path against its reference: within a level (docs/design.md section 5).
+    CHECK(number(row, "ref_all_rmse") < 1);
+  }
+  CHECK(number(rows[0], "divs") == 8);
+  CHECK(number(rows[1], "divs") == 30);
+  CHECK(number(rows[1], "triangles") > number(rows[0], "triangles"));
+  CHECK(number(rows[1], "rt_all_rmse") < 0.5 * number(rows[0], "rt_all_rmse"));
+  CHECK(number(rows[1], "rt_id1_rmse") < number(rows[0], "rt_id1_rmse"));
+
+  const nlohmann::json j = nlohmann::json::parse(slurp(folder.path / "s.json"));
+  for (const char* key : {"cpu_model", "cores", "threads", "isa", "compiler", "gl_renderer"})
+    CHECK(j["machine"].contains(key));
+  CHECK(j["machine"]["threads"] == 2);
+  REQUIRE(j["points"].size() == 2);
+  CHECK(j["points"][1]["vs_raytrace"]["all"]["rmse"].get<double>() ==
+        doctest::Approx(number(rows[1], "rt_all_rmse")).epsilon(1e-5));
+  CHECK(j["points"][0]["vs_reference"]["objects"].size() == 4);
+  CHECK(j["points"][0]["frame_ms"].size() == j["points"][0]["frames"].get<std::size_t>());
+  REQUIRE(j["summary"].size() == 1);
+  CHECK(j["summary"][0]["shading"] == "phong");
+
+  CHECK(contains(slurp(folder.path / "s.gp"), "set output"));
+  if (contains(run.err, "no plot")) {
+    MESSAGE("gnuplot missing: the sweep said so (" << run.err << ")");
+    CHECK(!fs::exists(folder.path / "s.png"));
+  } else {
+    CHECK(slurp(folder.path / "s.png").substr(1, 3) == "PNG");
+  }
+  for (const auto& entry : fs::directory_iterator(folder.path))  // no temporary files left
+    CHECK(!contains(entry.path().filename().string(), ".tmp."));
+}
+
+TEST_CASE("without the plotter the sweep says so and still writes CSV and JSON") {
+  TempFolder folder("sweep");
+  const ProgramRun run =
+      run_program(folder, FACET_CLI, "sweep --shading flat --divs 4 --sizes 32x32 --min-ms 1 --quiet --plotter /nonexistent/gnuplot --out s");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(contains(run.err, "no plot: '/nonexistent/gnuplot' not found"));
+  CHECK(!contains(run.err, "[1/1]"));  // --quiet
+  CHECK(fs::exists(folder.path / "s.csv"));
+  CHECK(fs::exists(folder.path / "s.json"));
+  CHECK(!fs::exists(folder.path / "s.png"));
+}
+
+TEST_CASE("bad sweep options fail before any work, with a message and no file") {
+  TempFolder folder("sweep");
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"sweep --sizes 0x5 --out s", "bad size '0x5'"},
+      {"sweep --shading toon --out s", "toon"},
+      {"sweep --divs 2 --out s", "--divs"},
+      {"sweep --out no-such-folder/s", "no-such-folder/s"},
+      {"sweep --scene no-such-scene --out s", "unknown scene 'no-such-scene'"},
+      {"sweep --peer llvmpipe --peer-path /nonexistent/peer --out s", "no peer program at '/nonexistent/peer'"},
+  };
+  for (const Case& c : cases) {
+    const ProgramRun run = run_program(folder, FACET_CLI, c.args);
+    INFO(c.args << "\n" << run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(contains(run.err, c.message));
+    CHECK(!fs::exists(folder.path / "s.csv"));
+    CHECK(!fs::exists(folder.path / "s.json"));
+  }
+}
