@@ -71,3 +71,82 @@ TEST_CASE("rotation_y matches the book's MakeOYRotationMatrix") {
   CHECK(m.row[0].z == doctest::Approx(-1));
   CHECK(m.row[2].x == doctest::Approx(1));
 }
+
+namespace {
+
+// cross(v1 - v0, v2 - v0) of a triangle, in double.
+void face_normal(const Model& m, const Triangle& t, double n[3]) {
+  const Vec3 a = m.positions[t.position[0]], b = m.positions[t.position[1]], c = m.positions[t.position[2]];
+  const double ux = double(b.x) - a.x, uy = double(b.y) - a.y, uz = double(b.z) - a.z;
+  const double vx = double(c.x) - a.x, vy = double(c.y) - a.y, vz = double(c.z) - a.z;
+  n[0] = uy * vz - uz * vy, n[1] = uz * vx - ux * vz, n[2] = ux * vy - uy * vx;
+}
+
+}  // namespace
+
+TEST_CASE("sphere rings even in angle: same layout, rings at even latitudes, faces outward") {
+  const int divs = 12;
+  const Model book = make_sphere(divs, {255, 0, 0});
+  const Model even = make_sphere(divs, {255, 0, 0}, SphereRings::even_in_angle);
+  REQUIRE(even.positions.size() == book.positions.size());
+  REQUIRE(even.triangles.size() == book.triangles.size());
+  for (std::size_t t = 0; t < even.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k) CHECK(even.triangles[t].position[k] == book.triangles[t].position[k]);
+  for (int d = 0; d <= divs; ++d) {
+    const Vec3 p = even.positions[std::size_t(d * divs)];
+    CHECK(p.y == doctest::Approx(-std::cos(M_PI * d / divs)).epsilon(1e-6));
+    CHECK(std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z) == doctest::Approx(1.0).epsilon(1e-6));
+  }
+  // The rings differ from the book's between the poles (d = 3: y = -0.5 against -0.707).
+  CHECK(book.positions[3 * divs].y == doctest::Approx(-0.5));
+  CHECK(even.positions[3 * divs].y == doctest::Approx(-std::sqrt(0.5)));
+  // Every non-degenerate triangle faces away from the center (outward, section 1).
+  int outward = 0;
+  for (const Triangle& t : even.triangles) {
+    double n[3];
+    face_normal(even, t, n);
+    const Vec3 a = even.positions[t.position[0]];
+    const double length = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+    if (length < 1e-9) continue;  // the pole triangles
+    CHECK(n[0] * a.x + n[1] * a.y + n[2] * a.z > 0);
+    ++outward;
+  }
+  CHECK(outward == 2 * divs * divs - 2 * divs);
+}
+
+TEST_CASE("the spheres floor as an N x N grid: the same plane and outline, facing up") {
+  Scene book, grid;
+  REQUIRE(make_builtin_scene("spheres", 15, book).ok());
+  BuiltinSceneOptions options;
+  options.divs = 15;
+  CHECK(make_builtin_scene("spheres", options, grid).ok());  // the defaults: the same scene
+  const Model& book_floor = book.models[book.instances[3].model];
+  CHECK(grid.models[grid.instances[3].model].positions.size() == book_floor.positions.size());
+  options.floor_divs = 8;
+  REQUIRE(make_builtin_scene("spheres", options, grid).ok());
+  CHECK(validate(grid).ok());
+  const Model& floor = grid.models[grid.instances[3].model];
+  CHECK(floor.triangles.size() == 2 * 8 * 8);
+  CHECK(floor.positions.size() == 9 * 9);
+  double area = 0;
+  for (const Triangle& t : floor.triangles) {
+    double n[3];
+    face_normal(floor, t, n);
+    CHECK(n[1] > 0);  // faces up, as the book's floor
+    area += 0.5 * n[1];
+  }
+  // The trapezoid's area: mean of the far (98) and near (1.998) edges times the depth 48.99.
+  CHECK(area == doctest::Approx(0.5 * (98 + 1.998) * (50 - 1.01)).epsilon(1e-5));
+  for (const Vec3& p : floor.positions) {
+    CHECK(p.y == 0);
+    CHECK(p.z >= 1.01f);
+    CHECK(p.z <= 50);
+    // Inside the trapezoid: |x| grows linearly from 0.999 at z = 1.01 to 49 at z = 50.
+    CHECK(std::fabs(p.x) <= 0.999 + (49 - 0.999) * (p.z - 1.01) / (50 - 1.01) + 1e-4);
+  }
+  CHECK(floor.bounds_radius >= book_floor.bounds_radius * 0.999f);
+  options.floor_divs = 0;
+  CHECK(make_builtin_scene("spheres", options, grid).code == StatusCode::invalid_argument);
+  options.floor_divs = 1025;
+  CHECK(make_builtin_scene("spheres", options, grid).code == StatusCode::invalid_argument);
+}

@@ -68,9 +68,9 @@ TEST_CASE("a tiny sweep writes CSV, JSON and the plot script; Phong's error fall
   std::vector<std::string> header;
   const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
   REQUIRE(rows.size() == 2);
-  // 10 point columns, then 8 figures x (all + 4 objects of `spheres`) x 2 references.
-  CHECK(header.size() == 10 + 8 * 5 * 2);
-  for (const char* column : {"renderer", "scene", "shading", "divs", "width", "height", "triangles", "frames",
+  // 12 point columns, then 8 figures x (all + 4 objects of `spheres`) x 2 references.
+  CHECK(header.size() == 12 + 8 * 5 * 2);
+  for (const char* column : {"renderer", "scene", "shading", "divs", "rings", "floor_divs", "width", "height", "triangles", "frames",
                              "median_ms", "min_ms", "rt_all_rmse", "rt_all_psnr_db", "rt_all_p99_abs",
                              "rt_all_max_abs", "rt_all_share_over_1", "rt_all_share_over_8",
                              "rt_all_coverage_mismatch", "rt_all_pixels_compared", "rt_id1_rmse", "rt_id4_rmse",
@@ -156,4 +156,35 @@ TEST_CASE("bad sweep options fail before any work, with a message and no file") 
     CHECK(!fs::exists(folder.path / "s.csv"));
     CHECK(!fs::exists(folder.path / "s.json"));
   }
+}
+
+TEST_CASE("tessellation axes: each sphere mesh and floor grid is its own series; a finer floor helps Gouraud") {
+  TempFolder folder("sweep");
+  const ProgramRun run = run_program(
+      folder, FACET_CLI,
+      "sweep --shading gouraud --divs 30 --rings y,angle --floor-divs 1,16 --sizes 64x64 --min-ms 1 --quiet --out s");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  std::vector<std::string> header;
+  const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
+  REQUIRE(rows.size() == 4);
+  CHECK(rows[0].at("rings") == "y");
+  CHECK(number(rows[0], "floor_divs") == 1);
+  CHECK(number(rows[1], "floor_divs") == 16);
+  CHECK(rows[2].at("rings") == "angle");
+  CHECK(number(rows[1], "triangles") == number(rows[0], "triangles") + 2 * 16 * 16 - 2);
+  // The floor (id 4) lit at 16 x 16 corners instead of 4 is closer to the ray tracer.
+  CHECK(number(rows[1], "rt_id4_rmse") < number(rows[0], "rt_id4_rmse"));
+  // The spheres' own error changes with the rings, the floor's does not.
+  CHECK(number(rows[2], "rt_id1_rmse") != number(rows[0], "rt_id1_rmse"));
+  CHECK(number(rows[2], "rt_id4_rmse") == number(rows[0], "rt_id4_rmse"));
+  CHECK(contains(run.out, "gouraud rings-angle floor-16"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(folder.path / "s.json"));
+  CHECK(j["summary"].size() == 4);
+  CHECK(contains(slurp(folder.path / "s.gp"), "facet gouraud rings-angle floor-16"));
+
+  const ProgramRun file = run_program(folder, FACET_CLI,
+                                      "sweep --scene '" FACET_SOURCE_DIR "/scenes/spheres.json' --floor-divs 4 --out s2");
+  CHECK(file.exit_code == 2);
+  CHECK(contains(file.err, "apply to built-in scenes only"));
 }

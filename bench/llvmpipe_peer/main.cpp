@@ -27,6 +27,8 @@ using facet::StatusCode;
 struct PeerOptions {
   std::string scene = "spheres";
   int divs = 15;
+  std::string rings = "y";
+  int floor_divs = 1;
   std::string shading = "phong";
   std::string size;
   int threads = 0;
@@ -43,7 +45,13 @@ bool is_builtin(const std::string& name) {
 
 Status load_scene(const PeerOptions& o, facet::Scene& scene) {
   if (is_builtin(o.scene)) {
-    if (Status s = facet::make_builtin_scene(o.scene, o.divs, scene); !s.ok()) return s;
+    facet::BuiltinSceneOptions tessellation;
+    tessellation.divs = o.divs;
+    tessellation.rings = o.rings == "angle" ? facet::SphereRings::even_in_angle : facet::SphereRings::even_in_y;
+    tessellation.floor_divs = o.floor_divs;
+    if (Status s = facet::make_builtin_scene(o.scene, tessellation, scene); !s.ok()) return s;
+  } else if (o.rings != "y" || o.floor_divs != 1) {
+    return Status::error(StatusCode::invalid_argument, "--rings and --floor-divs apply to built-in scenes only");
   } else if (Status s = facet::io::load_scene_file(o.scene, scene, o.divs); !s.ok()) {
     return s;
   }
@@ -103,6 +111,8 @@ int run(const PeerOptions& o) {
     nlohmann::ordered_json j;
     j["scene"] = o.scene;
     j["divs"] = o.divs;
+    j["rings"] = o.rings;
+    j["floor_divs"] = o.floor_divs;
     j["width"] = scene.width;
     j["height"] = scene.height;
     j["shading"] = facet::to_string(mode);
@@ -137,6 +147,12 @@ int main(int argc, char** argv) {
   app.add_option("--divs", o.divs, "sphere tessellation (3..4096)")
       ->capture_default_str()
       ->check(CLI::Range(3, 4096).description(""));
+  app.add_option("--rings", o.rings, "built-in spheres' rings: y (the book's) or angle (even in latitude)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"y", "angle"}).description(""));
+  app.add_option("--floor-divs", o.floor_divs, "the spheres floor as an N x N grid of quads, 1..1024")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024).description(""));
   app.add_option("--shading", o.shading, "flat, gouraud or phong")
       ->capture_default_str()
       ->check(CLI::IsMember({"flat", "gouraud", "phong"}).description(""));
@@ -149,7 +165,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "write the last frame as PNG (alpha: object id, as facet render --out)")
       ->type_name("FILE.png");
   app.add_flag("--json", o.json,
-               "one JSON object: scene, divs, width, height, shading, renderer, gl_renderer, gl_version, "
+               "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, gl_renderer, gl_version, "
                "threads, frames, warmup_frames, median_ms, min_ms, frame_ms, scene_triangles, out");
   try {
     app.parse(argc, argv);

@@ -33,19 +33,52 @@ void add_book_lights(Scene& s) {
               {LightType::directional, 0.2f, {1, 4, 4}}};
 }
 
-Scene spheres(int divs) {
-  Scene s;
-  s.name = "spheres";
-  const auto red = add_model(s, make_sphere(divs, kRed));
-  const auto green = add_model(s, make_sphere(divs, kGreen));
-  const auto blue = add_model(s, make_sphere(divs, kBlue));
+// The floor's trapezoid, far corners (-49,0,50) (49,0,50), near (0.999,0,1.01)
+// (-0.999,0,1.01), as an n x n grid: grid point (i, j), i across from left to right, j
+// from the far edge to the near one, is bilinear in the corners, and each cell is split
+// like the book's two triangles [0,1,2] [0,2,3]. The corners are planar (y = 0), so every
+// grid point is on the same plane. n = 1 is the book's floor as section 3 lists it
+// (scenes/spheres.json holds the same arrays).
+Model floor_grid(int n) {
+  const Vec3 far_left{-49, 0, 50}, far_right{49, 0, 50}, near_right{0.999f, 0, 1.01f}, near_left{-0.999f, 0, 1.01f};
+  if (n == 1) {
+    Model floor;
+    floor.name = "floor";
+    floor.positions = {far_left, far_right, near_right, near_left};
+    floor.normals = {{0, 1, 0}};
+    floor.triangles = {{{0, 1, 2}, {0, 0, 0}, kYellow}, {{0, 2, 3}, {0, 0, 0}, kYellow}};
+    compute_bounds(floor);
+    return floor;
+  }
+  // Exact at the ends: t = 0 and t = 1 give the corner's own float.
+  auto lerp = [](float a, float b, int k, int n) {
+    return k == 0 ? a : k == n ? b : float(double(a) + (double(b) - double(a)) * k / n);
+  };
   Model floor;
   floor.name = "floor";
-  floor.positions = {{-49, 0, 50}, {49, 0, 50}, {0.999f, 0, 1.01f}, {-0.999f, 0, 1.01f}};
   floor.normals = {{0, 1, 0}};
-  floor.triangles = {{{0, 1, 2}, {0, 0, 0}, kYellow}, {{0, 2, 3}, {0, 0, 0}, kYellow}};
+  for (int j = 0; j <= n; ++j) {
+    const Vec3 left{lerp(far_left.x, near_left.x, j, n), 0, lerp(far_left.z, near_left.z, j, n)};
+    const Vec3 right{lerp(far_right.x, near_right.x, j, n), 0, lerp(far_right.z, near_right.z, j, n)};
+    for (int i = 0; i <= n; ++i) floor.positions.push_back({lerp(left.x, right.x, i, n), 0, lerp(left.z, right.z, i, n)});
+  }
+  for (int j = 0; j < n; ++j)
+    for (int i = 0; i < n; ++i) {
+      const std::uint32_t a = std::uint32_t(j * (n + 1) + i), b = a + 1, c = b + std::uint32_t(n + 1), d = c - 1;
+      floor.triangles.push_back({{a, b, c}, {0, 0, 0}, kYellow});
+      floor.triangles.push_back({{a, c, d}, {0, 0, 0}, kYellow});
+    }
   compute_bounds(floor);
-  const auto floor_id = add_model(s, std::move(floor));
+  return floor;
+}
+
+Scene spheres(const BuiltinSceneOptions& o) {
+  Scene s;
+  s.name = "spheres";
+  const auto red = add_model(s, make_sphere(o.divs, kRed, o.rings));
+  const auto green = add_model(s, make_sphere(o.divs, kGreen, o.rings));
+  const auto blue = add_model(s, make_sphere(o.divs, kBlue, o.rings));
+  const auto floor_id = add_model(s, floor_grid(o.floor_divs));
 
   // Reflectivities are the book's (chapter 4); only the ray tracer uses them.
   s.instances.push_back(sphere_instance(red, {0, -1, 3}, 1, 500, 0.2f));
@@ -63,13 +96,13 @@ Scene spheres(int divs) {
   return s;
 }
 
-Scene shading(int divs) {
+Scene shading(const BuiltinSceneOptions& o) {
   Scene s;
   s.name = "shading";
   s.camera.position = {-3, 1, 2};
   s.camera.orientation = rotation_y(-30);
   const auto cube = add_model(s, make_cube());
-  const auto sphere = add_model(s, make_sphere(divs, kGreen));
+  const auto sphere = add_model(s, make_sphere(o.divs, kGreen, o.rings));
   Instance a;
   a.model = cube;
   a.position = {-1.5f, 0, 7};
@@ -87,7 +120,7 @@ Scene shading(int divs) {
   return s;
 }
 
-Scene close_light(int divs) {
+Scene close_light(const BuiltinSceneOptions& o) {
   Scene s;
   s.name = "close-light";
   Model face = make_cube();
@@ -95,7 +128,7 @@ Scene close_light(int divs) {
   face.triangles = {face.triangles[2], face.triangles[3]};  // [4,0,3] [4,3,7], normal +x
   compute_bounds(face);
   const auto face_id = add_model(s, std::move(face));
-  const auto sphere = add_model(s, make_sphere(divs, kYellow));
+  const auto sphere = add_model(s, make_sphere(o.divs, kYellow, o.rings));
   Instance f;
   f.model = face_id;
   f.position = {-2, 0, 5};
@@ -106,13 +139,13 @@ Scene close_light(int divs) {
   return s;
 }
 
-Scene raytracer(int divs) {
+Scene raytracer(const BuiltinSceneOptions& o) {
   Scene s;
   s.name = "raytracer";
-  const auto red = add_model(s, make_sphere(divs, kRed));
-  const auto green = add_model(s, make_sphere(divs, kGreen));
-  const auto blue = add_model(s, make_sphere(divs, kBlue));
-  const auto yellow = add_model(s, make_sphere(divs, kYellow));
+  const auto red = add_model(s, make_sphere(o.divs, kRed, o.rings));
+  const auto green = add_model(s, make_sphere(o.divs, kGreen, o.rings));
+  const auto blue = add_model(s, make_sphere(o.divs, kBlue, o.rings));
+  const auto yellow = add_model(s, make_sphere(o.divs, kYellow, o.rings));
   s.instances = {sphere_instance(red, {0, -1, 3}, 1, 500, 0.2f),
                  sphere_instance(blue, {2, 0, 4}, 1, 500, 0.3f),
                  sphere_instance(green, {-2, 0, 4}, 1, 10, 0.4f),
@@ -129,13 +162,22 @@ constexpr std::array<std::string_view, 4> kNames = {"spheres", "shading", "close
 std::span<const std::string_view> builtin_scene_names() { return kNames; }
 
 Status make_builtin_scene(std::string_view name, int divs, Scene& out) {
-  if (divs < 3 || divs > 4096)
+  BuiltinSceneOptions options;
+  options.divs = divs;
+  return make_builtin_scene(name, options, out);
+}
+
+Status make_builtin_scene(std::string_view name, const BuiltinSceneOptions& options, Scene& out) {
+  if (options.divs < 3 || options.divs > 4096)
     return Status::error(StatusCode::invalid_argument,
-                         "divs must be in [3, 4096], got " + std::to_string(divs));
-  if (name == "spheres") out = spheres(divs);
-  else if (name == "shading") out = shading(divs);
-  else if (name == "close-light") out = close_light(divs);
-  else if (name == "raytracer") out = raytracer(divs);
+                         "divs must be in [3, 4096], got " + std::to_string(options.divs));
+  if (options.floor_divs < 1 || options.floor_divs > 1024)
+    return Status::error(StatusCode::invalid_argument,
+                         "floor divs must be in [1, 1024], got " + std::to_string(options.floor_divs));
+  if (name == "spheres") out = spheres(options);
+  else if (name == "shading") out = shading(options);
+  else if (name == "close-light") out = close_light(options);
+  else if (name == "raytracer") out = raytracer(options);
   else
     return Status::error(StatusCode::invalid_argument,
                          "unknown scene '" + std::string(name) +

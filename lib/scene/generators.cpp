@@ -6,14 +6,18 @@
 
 namespace facet {
 
-Model make_sphere(int divs, Color8 color) {
+Model make_sphere(int divs, Color8 color, SphereRings rings) {
   Model m;
   m.name = "sphere";
   const double step = 2.0 / divs;
   m.positions.reserve(std::size_t(divs + 1) * divs);
   for (int d = 0; d <= divs; ++d) {
-    const double y = step * (d - divs / 2.0);
-    const double r = std::sqrt(std::max(0.0, 1.0 - y * y));
+    // Even in angle: latitude -pi/2 + pi d/divs, so y = -cos(pi d/divs) runs from -1 to 1
+    // like the book's rings and the triangles keep their winding.
+    const double angle = std::numbers::pi * d / divs;
+    const double y = rings == SphereRings::even_in_y ? step * (d - divs / 2.0) : -std::cos(angle);
+    const double r = rings == SphereRings::even_in_y ? std::sqrt(std::max(0.0, 1.0 - y * y))
+                                                     : (d == 0 || d == divs ? 0.0 : std::sin(angle));
     for (int i = 0; i < divs; ++i) {
       const double a = 2.0 * std::numbers::pi * i / divs;
       m.positions.push_back({float(r * std::cos(a)), float(y), float(r * std::sin(a))});

@@ -53,6 +53,16 @@ void add_scene_options(CLI::App& app, SceneOptions& options) {
           ->type_name("N")
           ->capture_default_str()
           ->check(CLI::Range(3, 4096).description(""));
+  app.add_option("--rings", options.rings,
+                 "built-in spheres' rings: y (the book's, even in y) or angle (even in latitude)")
+      ->type_name("y|angle")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"y", "angle"}).description(""));
+  app.add_option("--floor-divs", options.floor_divs,
+                 "the spheres scene's floor as an N x N grid of quads (1 = the book's two triangles), 1..1024")
+      ->type_name("N")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024).description(""));
   app.add_option("--size", options.size, "canvas size (default: the scene's own, 600x600 for the built-ins)")
       ->type_name("WxH")
       ->check([](const std::string& text) -> std::string {
@@ -63,20 +73,36 @@ void add_scene_options(CLI::App& app, SceneOptions& options) {
       }, "");
 }
 
-Status resolve_scene(const SceneOptions& options, Scene& out) {
-  return build_scene(options.scene, options.divs, options.divs_option->count() > 0, options.size, out);
+std::optional<SphereRings> parse_rings(const std::string& name) {
+  if (name == "y") return SphereRings::even_in_y;
+  if (name == "angle") return SphereRings::even_in_angle;
+  return std::nullopt;
 }
 
-Status build_scene(const std::string& name, int divs, bool override_file_divs, const std::string& size, Scene& out) {
+const char* rings_name(SphereRings rings) { return rings == SphereRings::even_in_y ? "y" : "angle"; }
+
+Status resolve_scene(const SceneOptions& options, Scene& out) {
+  BuiltinSceneOptions tessellation;
+  tessellation.divs = options.divs;
+  tessellation.rings = parse_rings(options.rings).value_or(SphereRings::even_in_y);  // the option's check accepted it
+  tessellation.floor_divs = options.floor_divs;
+  return build_scene(options.scene, tessellation, options.divs_option->count() > 0, options.size, out);
+}
+
+Status build_scene(const std::string& name, const BuiltinSceneOptions& tessellation, bool override_file_divs,
+                   const std::string& size, Scene& out) {
   Scene scene;
   if (is_builtin_scene(name)) {
-    if (Status s = make_builtin_scene(name, divs, scene); !s.ok()) return s;
+    if (Status s = make_builtin_scene(name, tessellation, scene); !s.ok()) return s;
   } else {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(name, ec))
       return Status::error(StatusCode::invalid_argument,
                            "unknown scene '" + name + "': not a built-in scene (" + builtin_list() + ") and no such file");
-    if (Status s = io::load_scene_file(name, scene, override_file_divs ? divs : 0); !s.ok()) return s;
+    if (tessellation.rings != SphereRings::even_in_y || tessellation.floor_divs != 1)
+      return Status::error(StatusCode::invalid_argument,
+                           "scene file '" + name + "': --rings and --floor-divs apply to built-in scenes only");
+    if (Status s = io::load_scene_file(name, scene, override_file_divs ? tessellation.divs : 0); !s.ok()) return s;
   }
   if (!size.empty() && !parse_size(size, scene.width, scene.height))
     return Status::error(StatusCode::invalid_argument, "bad --size '" + size + "'");

@@ -2,10 +2,12 @@
 // shares, and how they become a Scene and a canvas size.
 #pragma once
 
+#include <optional>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
+#include "facet/builtin_scenes.hpp"
 #include "facet/scene.hpp"
 
 namespace facet::cli {
@@ -14,8 +16,14 @@ struct SceneOptions {
   std::string scene = "spheres";  // a built-in name, else a path to a JSON scene file
   int divs = 15;                  // sphere tessellation of the built-ins
   std::string size;               // "WxH"; empty: the scene's own canvas
+  std::string rings = "y";        // the built-ins' sphere rings: y (the book's) or angle
+  int floor_divs = 1;             // the `spheres` floor as an N x N grid
   CLI::Option* divs_option = nullptr;
 };
+
+// "y" -> even_in_y, "angle" -> even_in_angle; nothing for another name.
+std::optional<SphereRings> parse_rings(const std::string& name);
+const char* rings_name(SphereRings rings);
 
 // Adds --scene, --divs and --size to `app`, with their checks (a malformed --size or an
 // out-of-range --divs is a CLI11 validation error, reported before anything runs).
@@ -35,8 +43,10 @@ bool parse_size(const std::string& text, int& width, int& height);
 // canvas beyond kMaxCanvasSide), parse_error / invalid_scene / io_error from the loader.
 Status resolve_scene(const SceneOptions& options, Scene& out);
 
-// The same for a scene named by value: `divs` tessellates a built-in, and a scene file's
-// sphere primitives too when `override_file_divs`; `size` "" keeps the scene's canvas.
-Status build_scene(const std::string& name, int divs, bool override_file_divs, const std::string& size, Scene& out);
+// The same for a scene named by value: `tessellation` builds a built-in; of it, a scene
+// file takes only divs (for its sphere primitives), and only when `override_file_divs`;
+// other rings or floor divs with a file are invalid_argument. `size` "" keeps the canvas.
+Status build_scene(const std::string& name, const BuiltinSceneOptions& tessellation, bool override_file_divs,
+                   const std::string& size, Scene& out);
 
 }  // namespace facet::cli

@@ -1,6 +1,7 @@
-// `facet sweep`: run time against error over shading modes x divs x sizes (docs/performance.md,
+// `facet sweep`: run time against error over shading modes x tessellations x sizes (docs/performance.md,
 // "Run time against error"). Each point: the fast renderer's median ms per frame and its
-// error against the analytic ray tracer and against the reference rasterizer; with
+// error against the analytic ray tracer and against the reference rasterizer (a
+// tessellation is divs, the sphere's rings and the floor's grid); with
 // `--peer llvmpipe`, Mesa's llvmpipe at the same point, run right after facet's so that
 // both are timed at the same moment. Writes CSV, JSON and a gnuplot PNG; prints a summary.
 #include <chrono>
@@ -31,6 +32,8 @@ struct SweepOptions {
   std::vector<std::string> shading = {"flat", "gouraud", "phong"};
   std::vector<int> divs = {4, 8, 15, 30, 60, 120, 240, 480};
   std::vector<std::string> sizes = {"600x600", "1920x1080"};
+  std::vector<std::string> rings = {"y"};
+  std::vector<int> floor_divs = {1};
   bool quick = false;
   int threads = 0;
   std::string isa = "auto";
@@ -120,11 +123,25 @@ int run_sweep(SweepOptions o) {
   const std::string peer_path = o.peer_path.empty() ? default_peer_path() : o.peer_path;
   if (with_peer)
     if (Status s = check_peer(peer_path); !s.ok()) return report(s);
+  // Every tessellation is built once up front, so that a bad one fails before any work;
+  // the probe (the book's tessellation) is what the ray tracer traces: it intersects
+  // true spheres, and the floor is the same plane however it is cut.
+  BuiltinSceneOptions first;
+  first.divs = o.divs.front();
   Scene probe;
-  if (Status s = build_scene(o.scene, o.divs.front(), true, sizes.front().text, probe); !s.ok()) return report(s);
+  if (Status s = build_scene(o.scene, first, true, sizes.front().text, probe); !s.ok()) return report(s);
   const int objects = int(probe.instances.size());
+  for (const std::string& r : o.rings)
+    for (int f : o.floor_divs) {
+      BuiltinSceneOptions t = first;
+      t.rings = *parse_rings(r);  // checked by the option
+      t.floor_divs = f;
+      Scene scene;
+      if (Status s = build_scene(o.scene, t, true, sizes.front().text, scene); !s.ok()) return report(s);
+    }
 
-  const std::size_t total = sizes.size() * o.divs.size() * modes.size() * (with_peer ? 2 : 1);
+  const std::size_t total = sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * modes.size() *
+                            (with_peer ? 2 : 1);
   Progress progress(total, o.quiet);
   std::vector<SweepPoint> points;
   points.reserve(total);
@@ -154,9 +171,15 @@ int run_sweep(SweepOptions o) {
       return report(s);
     const ImageView truth_view = view_of(truth.image, truth.ids);
 
+    for (const std::string& rings : o.rings)
+    for (int floor_divs : o.floor_divs)
     for (int divs : o.divs) {
+      BuiltinSceneOptions tessellation;
+      tessellation.divs = divs;
+      tessellation.rings = *parse_rings(rings);
+      tessellation.floor_divs = floor_divs;
       Scene scene;
-      if (Status s = build_scene(o.scene, divs, true, size.text, scene); !s.ok()) return report(s);
+      if (Status s = build_scene(o.scene, tessellation, true, size.text, scene); !s.ok()) return report(s);
       std::uint64_t triangles = 0;
       for (const Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
       for (Shading mode : modes) {
@@ -177,6 +200,8 @@ int run_sweep(SweepOptions o) {
         fast.scene = o.scene;
         fast.shading = mode;
         fast.divs = divs;
+        fast.rings = rings;
+        fast.floor_divs = floor_divs;
         fast.width = size.width, fast.height = size.height;
         fast.triangles = triangles;
         Framebuffer fb(size.width, size.height);
@@ -192,6 +217,8 @@ int run_sweep(SweepOptions o) {
         request.path = peer_path;
         request.scene = o.scene;
         request.divs = divs;
+        request.rings = rings;
+        request.floor_divs = floor_divs;
         request.shading = mode;
         request.width = size.width, request.height = size.height;
         request.threads = threads;
@@ -216,6 +243,8 @@ int run_sweep(SweepOptions o) {
   settings["shading"] = o.shading;
   settings["divs"] = o.divs;
   settings["sizes"] = o.sizes;
+  settings["rings"] = o.rings;
+  settings["floor_divs"] = o.floor_divs;
   settings["interior"] = o.interior;
   settings["frames"] = o.frames > 0 ? nlohmann::ordered_json(o.frames) : nlohmann::ordered_json();
   settings["min_ms"] = o.min_ms;
@@ -267,6 +296,17 @@ Command add_sweep_command(CLI::App& parent) {
                        ->type_name("LIST")
                        ->delimiter(',')
                        ->capture_default_str();
+  app->add_option("--rings", o.rings, "sphere meshes, comma-separated: y (the book's rings) and/or angle (even in latitude)")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::IsMember({"y", "angle"}).description(""));
+  app->add_option("--floor-divs", o.floor_divs,
+                  "the spheres floor as N x N quads, comma-separated, each 1..1024 (1: the book's two triangles)")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1024).description(""));
   app->add_flag("--quick", o.quick, "a short sweep: divs 4,15,60 at 300x300, 60 ms a point (options given win)");
   app->add_option("--threads", o.threads, "threads of the fast renderer, the ray tracer and llvmpipe; 0 = all cores")
       ->type_name("N")

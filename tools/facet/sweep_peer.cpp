@@ -43,6 +43,7 @@ Status check_peer(const std::string& path) {
 Status run_peer(const PeerRequest& r, SweepPoint& point, std::string& gl_renderer, ImageWithIds& image) {
   const std::string errors = r.png + ".stderr";
   const std::string command = shell_quoted(r.path) + " --scene " + shell_quoted(r.scene) + " --divs " + std::to_string(r.divs) +
+                              " --rings " + r.rings + " --floor-divs " + std::to_string(r.floor_divs) +
                               " --shading " + to_string(r.shading) + " --size " + std::to_string(r.width) + "x" +
                               std::to_string(r.height) + " --threads " + std::to_string(r.threads) + " --frames " +
                               std::to_string(r.frames) + " --out " + shell_quoted(r.png) + " --json 2> " + shell_quoted(errors);

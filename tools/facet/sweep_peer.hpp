@@ -20,6 +20,8 @@ struct PeerRequest {
   std::string path;   // the peer executable
   std::string scene;  // built-in name or scene file, as given to the sweep
   int divs = 15;
+  std::string rings = "y";
+  int floor_divs = 1;
   Shading shading = Shading::phong;
   int width = 0, height = 0;
   int threads = 1;    // LP_NUM_THREADS

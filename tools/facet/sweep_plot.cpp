@@ -30,6 +30,10 @@ std::string gp_quoted(const std::string& text) {
   return out + "'";
 }
 
+// gnuplot point types: circle, square, triangle, diamond; filled and open.
+constexpr int kFilled[] = {7, 5, 9, 13};
+constexpr int kOpen[] = {6, 4, 8, 12};
+
 bool plottable(const SweepPoint& p) {
   const std::optional<double> e = headline_error(p);
   return e && *e > 0 && p.median_ms > 0;  // log axes: an exact image has no place on them
@@ -76,17 +80,25 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
     << "set multiplot layout 1," << panels << " title " << gp_quoted(title) << "\n"
     << "set logscale xy\nset grid xtics ytics mxtics mytics lc rgb '#dddddd'\n"
     << "set xlabel 'median ms per frame'\nset ylabel 'interior RMSE against the ray tracer (8-bit levels)'\n"
-    << "set key below box\nset format y '%g'\nset format x '%g'\n";
+    << "set key bottom left box opaque font ',9'\nset format y '%g'\nset format x '%g'\n";
   int block = 0;
   for (const auto& [w, h] : sizes) {
     std::ostringstream plot;
     std::map<std::string, std::vector<std::size_t>> by_renderer;
+    // Tessellations in the order they first appear; each is a series of its own per mode.
+    std::vector<std::pair<std::string, int>> tessellations;
+    for (const SweepPoint& p : points)
+      if (std::find(tessellations.begin(), tessellations.end(), std::make_pair(p.rings, p.floor_divs)) == tessellations.end())
+        tessellations.emplace_back(p.rings, p.floor_divs);
     for (const char* renderer : {"facet", "llvmpipe"})
+      for (std::size_t t = 0; t < tessellations.size(); ++t)
       for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
+        const auto& [rings, floor_divs] = tessellations[t];
         std::vector<std::size_t> series;
         for (std::size_t i = 0; i < points.size(); ++i) {
           const SweepPoint& p = points[i];
-          if (p.renderer == renderer && p.shading == mode && p.width == w && p.height == h && plottable(p))
+          if (p.renderer == renderer && p.shading == mode && p.rings == rings && p.floor_divs == floor_divs &&
+              p.width == w && p.height == h && plottable(p))
             series.push_back(i);
         }
         if (series.empty()) continue;
@@ -97,9 +109,12 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
         for (std::size_t i : series) s << points[i].median_ms << ' ' << *headline_error(points[i]) << ' ' << points[i].divs << '\n';
         s << "EOD\n";
         const bool facet = std::string(renderer) == "facet";
+        // Marker shape by tessellation (filled for facet, open for llvmpipe), color by mode.
+        const int shape = int(t % 4);
         plot << (plot.tellp() > 0 ? ", \\\n     " : "") << name << " using 1:2 with linespoints lw 1.5 "
-             << (facet ? "pt 7 ps 1.0" : "dt 2 pt 6 ps 1.3") << " lc rgb '" << mode_color(mode) << "' title '"
-             << renderer << ' ' << to_string(mode) << "', \\\n     " << name
+             << (facet ? "pt " + std::to_string(kFilled[shape]) + " ps 1.0" : "dt 2 pt " + std::to_string(kOpen[shape]) + " ps 1.3")
+             << " lc rgb '" << mode_color(mode) << "' title " << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs))
+             << ", \\\n     " << name
              << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '" << mode_color(mode) << "' notitle";
       }
     for (const auto& [renderer, candidates] : by_renderer) {

@@ -33,6 +33,8 @@ struct SweepPoint {
   std::string scene;
   Shading shading = Shading::phong;
   int divs = 0;
+  std::string rings = "y";  // sphere rings: y (the book's) or angle
+  int floor_divs = 1;       // the floor as an N x N grid
   int width = 0, height = 0;
   std::uint64_t triangles = 0;  // in the scene, all instances
   std::vector<double> frame_ms;  // the timed frames, after one warm-up

@@ -65,7 +65,8 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 }  // namespace
 
 const char* const kSweepColumns = R"(CSV (one row per point; the JSON's "points" hold the same figures):
-  renderer (facet or llvmpipe), scene, shading, divs, width, height, triangles (scene),
+  renderer (facet or llvmpipe), scene, shading, divs, rings (y or angle), floor_divs,
+  width, height, triangles (scene),
   frames (timed, after one warm-up), median_ms, min_ms, then for R in rt (against the
   ray tracer) and ref (against the reference rasterizer), for O in all and id1, id2, ...
   (one object, by instance index + 1): R_O_rmse, R_O_psnr_db (inf when exact),
@@ -73,10 +74,11 @@ const char* const kSweepColumns = R"(CSV (one row per point; the JSON's "points"
   compared pixels off by more than 1 / 8 levels), R_O_coverage_mismatch,
   R_O_pixels_compared; empty where that reference was not run.
 JSON: {"machine": {cpu_model, cores, threads, isa, compiler, gl_renderer}, "settings",
-  "points": [{renderer, scene, shading, divs, width, height, triangles, frames, median_ms,
+  "points": [{renderer, scene, shading, divs, rings, floor_divs, width, height, triangles,
+  frames, median_ms,
   min_ms, frame_ms, vs_raytrace, vs_reference: {all: {metrics}, objects: [{id, metrics}]}
   or null}], "summary": [{renderer, width, height, shading, target_rmse,
-  cheapest_reaching, budget_ms, best_within: point index or null}]}.)";
+  rings, floor_divs, cheapest_reaching, budget_ms, best_within: point index or null}]}.)";
 
 Machine describe_machine(int threads, const std::string& isa) {
   Machine m;
@@ -100,6 +102,13 @@ Machine describe_machine(int threads, const std::string& isa) {
   return m;
 }
 
+std::string series_name(Shading mode, const std::string& rings, int floor_divs) {
+  std::string name = to_string(mode);
+  if (rings != "y") name += " rings-" + rings;
+  if (floor_divs != 1) name += " floor-" + std::to_string(floor_divs);
+  return name;
+}
+
 std::optional<double> headline_error(const SweepPoint& p) {
   if (!p.vs_raytrace.measured || p.vs_raytrace.all.pixels_compared == 0) return std::nullopt;
   return p.vs_raytrace.all.rmse;
@@ -107,12 +116,12 @@ std::optional<double> headline_error(const SweepPoint& p) {
 
 std::vector<SeriesSummary> summarize(const std::vector<SweepPoint>& points, double target_rmse, double budget_ms) {
   std::vector<SeriesSummary> out;
-  std::map<std::tuple<std::string, int, int, int>, std::size_t> series;
+  std::map<std::tuple<std::string, int, int, int, std::string, int>, std::size_t> series;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const SweepPoint& p = points[i];
-    const auto key = std::make_tuple(p.renderer, p.width, p.height, int(p.shading));
+    const auto key = std::make_tuple(p.renderer, p.width, p.height, int(p.shading), p.rings, p.floor_divs);
     auto [it, added] = series.try_emplace(key, out.size());
-    if (added) out.push_back({p.renderer, p.width, p.height, p.shading, std::nullopt, std::nullopt});
+    if (added) out.push_back({p.renderer, p.width, p.height, p.shading, p.rings, p.floor_divs, std::nullopt, std::nullopt});
     SeriesSummary& s = out[it->second];
     const std::optional<double> error = headline_error(p);
     if (!error) continue;
@@ -125,14 +134,15 @@ std::vector<SeriesSummary> summarize(const std::vector<SweepPoint>& points, doub
 }
 
 std::string to_csv(const std::vector<SweepPoint>& points, int objects) {
-  std::string text = "renderer,scene,shading,divs,width,height,triangles,frames,median_ms,min_ms";
+  std::string text = "renderer,scene,shading,divs,rings,floor_divs,width,height,triangles,frames,median_ms,min_ms";
   for (const char* r : {"rt", "ref"})
     for (int o = 0; o <= objects; ++o)
       for (const char* metric : kMetricNames)
         text += std::string(",") + r + "_" + (o == 0 ? std::string("all") : "id" + std::to_string(o)) + "_" + metric;
   text += '\n';
   for (const SweepPoint& p : points) {
-    text += p.renderer + "," + p.scene + "," + to_string(p.shading) + "," + std::to_string(p.divs) + "," +
+    text += p.renderer + "," + p.scene + "," + to_string(p.shading) + "," + std::to_string(p.divs) + "," + p.rings +
+            "," + std::to_string(p.floor_divs) + "," +
             std::to_string(p.width) + "," + std::to_string(p.height) + "," + std::to_string(p.triangles) + "," +
             std::to_string(p.frame_ms.size()) + "," + csv_number(p.median_ms) + "," + csv_number(p.min_ms);
     for (const ErrorFigures* e : {&p.vs_raytrace, &p.vs_reference})
@@ -166,6 +176,8 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
     r["scene"] = p.scene;
     r["shading"] = to_string(p.shading);
     r["divs"] = p.divs;
+    r["rings"] = p.rings;
+    r["floor_divs"] = p.floor_divs;
     r["width"] = p.width;
     r["height"] = p.height;
     r["triangles"] = p.triangles;
@@ -182,7 +194,8 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
   auto index = [](const std::optional<std::size_t>& i) { return i ? nlohmann::ordered_json(*i) : nlohmann::ordered_json(); };
   for (const SeriesSummary& s : summary)
     series.push_back({{"renderer", s.renderer}, {"width", s.width}, {"height", s.height},
-                      {"shading", to_string(s.shading)}, {"target_rmse", target_rmse},
+                      {"shading", to_string(s.shading)}, {"rings", s.rings}, {"floor_divs", s.floor_divs},
+                      {"target_rmse", target_rmse},
                       {"cheapest_reaching", index(s.cheapest_reaching)}, {"budget_ms", budget_ms},
                       {"best_within", index(s.best_within)}});
   j["summary"] = series;
@@ -192,7 +205,7 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
 std::string summary_text(const std::vector<SweepPoint>& points, const std::vector<SeriesSummary>& summary,
                          double target_rmse, double budget_ms) {
   std::string text = format("Summary (error: interior RMSE against the ray tracer, 8-bit levels):\n"
-                            "  %-26s %-40s %s\n",
+                            "  %-34s %-40s %s\n",
                             "renderer size mode", format("cheapest reaching RMSE <= %g", target_rmse).c_str(),
                             format("lowest RMSE within %g ms", budget_ms).c_str());
   for (const SeriesSummary& s : summary) {
@@ -201,8 +214,8 @@ std::string summary_text(const std::vector<SweepPoint>& points, const std::vecto
       const SweepPoint& p = points[*i];
       return format("divs %d: %.3f ms, RMSE %.3f", p.divs, p.median_ms, *headline_error(p));
     };
-    const std::string name = s.renderer + " " + size_text(s.width, s.height) + " " + to_string(s.shading);
-    text += format("  %-26s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
+    const std::string name = s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs);
+    text += format("  %-34s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
                    describe(s.best_within).c_str());
   }
   return text;
