@@ -205,7 +205,7 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
 std::string summary_text(const std::vector<SweepPoint>& points, const std::vector<SeriesSummary>& summary,
                          double target_rmse, double budget_ms) {
   std::string text = format("Summary (error: interior RMSE against the ray tracer, 8-bit levels):\n"
-                            "  %-34s %-40s %s\n",
+                            "  %-42s %-40s %s\n",
                             "renderer size mode", format("cheapest reaching RMSE <= %g", target_rmse).c_str(),
                             format("lowest RMSE within %g ms", budget_ms).c_str());
   for (const SeriesSummary& s : summary) {
@@ -215,7 +215,7 @@ std::string summary_text(const std::vector<SweepPoint>& points, const std::vecto
       return format("divs %d: %.3f ms, RMSE %.3f", p.divs, p.median_ms, *headline_error(p));
     };
     const std::string name = s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs);
-    text += format("  %-34s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
+    text += format("  %-42s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
                    describe(s.best_within).c_str());
   }
   return text;
