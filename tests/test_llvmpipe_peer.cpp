@@ -5,6 +5,9 @@
 // when CMake finds OSMesa (otherwise ctest reports it skipped).
 #include <doctest/doctest.h>
 
+#include <cstdio>
+#include <sstream>
+
 #include <nlohmann/json.hpp>
 
 #include "facet/compare.hpp"
@@ -85,4 +88,34 @@ TEST_CASE("facet sweep --peer llvmpipe interleaves llvmpipe's points with facet'
   CHECK(peer_rmse == doctest::Approx(facet_rmse).epsilon(0.02));
   CHECK(j["points"][1]["vs_reference"]["all"]["rmse"].get<double>() < 1.0);
   CHECK(contains(run.out, "llvmpipe 48x48 gouraud"));
+}
+
+TEST_CASE("tools/llvmpipe_table.sh prints the facet-vs-llvmpipe Markdown table, one row per cell") {
+  TempFolder folder("peer");
+  const ProgramRun run = run_program(folder, "bash",
+                                     std::string("'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --facet '") + FACET_CLI +
+                                         "' --peer '" + FACET_PEER +
+                                         "' --passes 2 --frames 2 --sizes '48x48 64x32' --divs 8 --modes 'flat phong'");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(contains(run.out, "| mode | size | divs | facet ms | llvmpipe ms | llvmpipe / facet |"));
+  int rows = 0;
+  std::istringstream lines(run.out);
+  for (std::string line; std::getline(lines, line);) {
+    double f = 0, l = 0, ratio = 0;
+    char mode[16] = {}, size[16] = {};
+    int divs = 0;
+    if (std::sscanf(line.c_str(), "| %15s | %15s | %d | %lf | %lf | %lfx |", mode, size, &divs, &f, &l, &ratio) == 6) {
+      ++rows;
+      CHECK(divs == 8);
+      CHECK(f > 0);
+      CHECK(l > 0);
+      CHECK(ratio == doctest::Approx(l / f).epsilon(0.06));  // printed to 2 and 1 decimals
+    }
+  }
+  CHECK(rows == 4);
+  CHECK(contains(run.err, "pass 2, 8/8 cell runs"));
+  const ProgramRun missing = run_program(folder, "bash", "'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --peer /nonexistent/peer");
+  CHECK(missing.exit_code == 2);
+  CHECK(contains(missing.err, "no program at '/nonexistent/peer'"));
 }
