@@ -36,8 +36,8 @@ TEST_CASE("the peer renders a tiny frame like facet's reference rasterizer, and 
   TempFolder folder("peer");
   for (const char* mode : {"flat", "gouraud", "phong"}) {
     const std::string m = mode;
-    const ProgramRun peer =
-        run_program(folder, FACET_PEER, "--size 64x48 --divs 15 --threads 2 --frames 3 --json --shading " + m + " --out p.png");
+    const ProgramRun peer = run_program(
+        folder, FACET_PEER, "--size 64x48 --divs 15 --threads 2 --frames 3 --json --shading " + m + " --out p.png");
     INFO(mode << "\n" << peer.err);
     REQUIRE(peer.exit_code == 0);
     const nlohmann::json j = nlohmann::json::parse(peer.out);
@@ -51,8 +51,8 @@ TEST_CASE("the peer renders a tiny frame like facet's reference rasterizer, and 
     CHECK(j["median_ms"].get<double>() > 0);
     CHECK(j["scene_triangles"] == 3 * 2 * 15 * 15 + 2);
 
-    const ProgramRun ref =
-        run_program(folder, FACET_CLI, "render --renderer reference --size 64x48 --divs 15 --shading " + m + " --out r.png");
+    const ProgramRun ref = run_program(
+        folder, FACET_CLI, "render --renderer reference --size 64x48 --divs 15 --shading " + m + " --out r.png");
     REQUIRE(ref.exit_code == 0);
     const facet::io::Image a = read_image(folder / "r.png"), b = read_image(folder / "p.png");
     REQUIRE(b.width == 64);
@@ -62,7 +62,8 @@ TEST_CASE("the peer renders a tiny frame like facet's reference rasterizer, and 
     // center on an edge; colors within float rounding of the double-precision reference.
     CHECK(all.pixels_compared > 1500);
     CHECK(all.coverage_mismatch <= 3);
-    for (std::uint32_t id = 1; id <= 4; ++id) CHECK(facet::compare_images(view(a), view(b), 0, id).coverage_mismatch <= 3);
+    for (std::uint32_t id = 1; id <= 4; ++id)
+      CHECK(facet::compare_images(view(a), view(b), 0, id).coverage_mismatch <= 3);
     CHECK(all.rmse < 1.0);
     CHECK(all.share_over_8 < 0.005);
   }
@@ -72,8 +73,10 @@ TEST_CASE("facet sweep --peer llvmpipe interleaves llvmpipe's points with facet'
   TempFolder folder("peer");
   const ProgramRun run = run_program(
       folder, FACET_CLI,
-      std::string("sweep --shading gouraud --divs 8 --sizes 48x48 --threads 2 --frames 3 --quiet --out s --peer llvmpipe "
-                  "--peer-path '") + FACET_PEER + "'");
+      std::string(
+          "sweep --shading gouraud --divs 8 --sizes 48x48 --threads 2 --frames 3 --quiet --out s --peer llvmpipe "
+          "--peer-path '") +
+          FACET_PEER + "'");
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const nlohmann::json j = nlohmann::json::parse(slurp(folder.path / "s.json"));
@@ -92,10 +95,10 @@ TEST_CASE("facet sweep --peer llvmpipe interleaves llvmpipe's points with facet'
 
 TEST_CASE("tools/llvmpipe_table.sh prints the facet-vs-llvmpipe Markdown table, one row per cell") {
   TempFolder folder("peer");
-  const ProgramRun run = run_program(folder, "bash",
-                                     std::string("'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --facet '") + FACET_CLI +
-                                         "' --peer '" + FACET_PEER +
-                                         "' --passes 2 --frames 2 --sizes '48x48 64x32' --divs 8 --modes 'flat phong'");
+  const ProgramRun run =
+      run_program(folder, "bash",
+                  std::string("'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --facet '") + FACET_CLI + "' --peer '" +
+                      FACET_PEER + "' --passes 2 --frames 2 --sizes '48x48 64x32' --divs 8 --modes 'flat phong'");
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   CHECK(contains(run.out, "| mode | size | divs | facet ms | llvmpipe ms | llvmpipe / facet |"));
@@ -115,7 +118,8 @@ TEST_CASE("tools/llvmpipe_table.sh prints the facet-vs-llvmpipe Markdown table, 
   }
   CHECK(rows == 4);
   CHECK(contains(run.err, "pass 2, 8/8 cell runs"));
-  const ProgramRun missing = run_program(folder, "bash", "'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --peer /nonexistent/peer");
+  const ProgramRun missing =
+      run_program(folder, "bash", "'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --peer /nonexistent/peer");
   CHECK(missing.exit_code == 2);
   CHECK(contains(missing.err, "no program at '/nonexistent/peer'"));
 }

@@ -70,11 +70,30 @@ TEST_CASE("a tiny sweep writes CSV, JSON and the plot script; Phong's error fall
   REQUIRE(rows.size() == 2);
   // 12 point columns, then 8 figures x (all + 4 objects of `spheres`) x 2 references.
   CHECK(header.size() == 12 + 8 * 5 * 2);
-  for (const char* column : {"renderer", "scene", "shading", "divs", "rings", "floor_divs", "width", "height", "triangles", "frames",
-                             "median_ms", "min_ms", "rt_all_rmse", "rt_all_psnr_db", "rt_all_p99_abs",
-                             "rt_all_max_abs", "rt_all_share_over_1", "rt_all_share_over_8",
-                             "rt_all_coverage_mismatch", "rt_all_pixels_compared", "rt_id1_rmse", "rt_id4_rmse",
-                             "ref_all_rmse", "ref_id3_pixels_compared"})
+  for (const char* column : {"renderer",
+                             "scene",
+                             "shading",
+                             "divs",
+                             "rings",
+                             "floor_divs",
+                             "width",
+                             "height",
+                             "triangles",
+                             "frames",
+                             "median_ms",
+                             "min_ms",
+                             "rt_all_rmse",
+                             "rt_all_psnr_db",
+                             "rt_all_p99_abs",
+                             "rt_all_max_abs",
+                             "rt_all_share_over_1",
+                             "rt_all_share_over_8",
+                             "rt_all_coverage_mismatch",
+                             "rt_all_pixels_compared",
+                             "rt_id1_rmse",
+                             "rt_id4_rmse",
+                             "ref_all_rmse",
+                             "ref_id3_pixels_compared"})
     CHECK(std::find(header.begin(), header.end(), column) != header.end());
   for (const Row& row : rows) {
     CHECK(row.at("renderer") == "facet");
@@ -123,8 +142,9 @@ TEST_CASE("a tiny sweep writes CSV, JSON and the plot script; Phong's error fall
 
 TEST_CASE("without the plotter the sweep says so and still writes CSV and JSON") {
   TempFolder folder("sweep");
-  const ProgramRun run =
-      run_program(folder, FACET_CLI, "sweep --shading flat --divs 4 --sizes 32x32 --min-ms 1 --quiet --plotter /nonexistent/gnuplot --out s");
+  const ProgramRun run = run_program(
+      folder, FACET_CLI,
+      "sweep --shading flat --divs 4 --sizes 32x32 --min-ms 1 --quiet --plotter /nonexistent/gnuplot --out s");
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   CHECK(contains(run.err, "no plot: '/nonexistent/gnuplot' not found"));
@@ -183,8 +203,8 @@ TEST_CASE("tessellation axes: each sphere mesh and floor grid is its own series;
   CHECK(j["summary"].size() == 4);
   CHECK(contains(slurp(folder.path / "s.gp"), "facet gouraud rings-angle floor-16"));
 
-  const ProgramRun file = run_program(folder, FACET_CLI,
-                                      "sweep --scene '" FACET_SOURCE_DIR "/scenes/spheres.json' --floor-divs 4 --out s2");
+  const ProgramRun file = run_program(
+      folder, FACET_CLI, "sweep --scene '" FACET_SOURCE_DIR "/scenes/spheres.json' --floor-divs 4 --out s2");
   CHECK(file.exit_code == 2);
   CHECK(contains(file.err, "apply to built-in scenes only"));
 }

@@ -58,8 +58,8 @@ Status load_scene(const PeerOptions& o, facet::Scene& scene) {
   if (!o.size.empty()) {
     int w = 0, h = 0;
     char x = 0, rest = 0;
-    if (std::sscanf(o.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1 ||
-        w > 8192 || h > 8192)
+    if (std::sscanf(o.size.c_str(), "%d%c%d%c", &w, &x, &h, &rest) != 3 || x != 'x' || w < 1 || h < 1 || w > 8192 ||
+        h > 8192)
       return Status::error(StatusCode::invalid_argument,
                            "--size '" + o.size + "': expected WxH with W and H in 1..8192");
     scene.width = w, scene.height = h;
@@ -140,8 +140,9 @@ int run(const PeerOptions& o) {
 
 int main(int argc, char** argv) {
   PeerOptions o;
-  CLI::App app{"facet_llvmpipe_peer: a facet scene drawn by Mesa's llvmpipe through OSMesa, with facet's "
-               "projection and illumination equation in GLSL, timed per frame (glClear + draw + glFinish)."};
+  CLI::App app{
+      "facet_llvmpipe_peer: a facet scene drawn by Mesa's llvmpipe through OSMesa, with facet's "
+      "projection and illumination equation in GLSL, timed per frame (glClear + draw + glFinish)."};
   app.name("facet_llvmpipe_peer");
   app.add_option("--scene", o.scene, "a built-in scene name or a JSON scene file")->capture_default_str();
   app.add_option("--divs", o.divs, "sphere tessellation (3..4096)")
@@ -164,9 +165,10 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000).description(""));
   app.add_option("--out", o.out, "write the last frame as PNG (alpha: object id, as facet render --out)")
       ->type_name("FILE.png");
-  app.add_flag("--json", o.json,
-               "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, gl_renderer, gl_version, "
-               "threads, frames, warmup_frames, median_ms, min_ms, frame_ms, scene_triangles, out");
+  app.add_flag(
+      "--json", o.json,
+      "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, gl_renderer, gl_version, "
+      "threads, frames, warmup_frames, median_ms, min_ms, frame_ms, scene_triangles, out");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

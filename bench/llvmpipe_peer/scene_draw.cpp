@@ -97,11 +97,12 @@ void set_matrix(float out[9], const M3& m) {
 
 Status SceneDraw::upload(const Scene& scene, Shading mode, int width, int height) {
   int points = 0, directionals = 0;
-  for (const Light& light : scene.lights) points += light.type == LightType::point, directionals += light.type == LightType::directional;
+  for (const Light& light : scene.lights)
+    points += light.type == LightType::point, directionals += light.type == LightType::directional;
   if (points > 16 || directionals > 16)
-    return Status::error(StatusCode::capacity_exceeded,
-                         "the scene has " + std::to_string(points) + " point and " + std::to_string(directionals) +
-                             " directional lights; the shaders take at most 16 of each");
+    return Status::error(StatusCode::capacity_exceeded, "the scene has " + std::to_string(points) + " point and " +
+                                                            std::to_string(directionals) +
+                                                            " directional lights; the shaders take at most 16 of each");
   unsigned program = 0;
   if (Status s = build_program(mode, points, directionals, program); !s.ok()) return s;
   program_ = program;

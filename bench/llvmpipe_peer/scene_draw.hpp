@@ -13,11 +13,10 @@ namespace facet::peer {
 class SceneDraw {
  public:
   // Builds the program for `mode` and the scene's lights (build_program), uploads the
-  // scene's models and sets the per-frame uniforms (the lights moved to camera space). Flat models are unrolled to three vertices per
-  // triangle, each carrying the triangle's centroid and mean normal; Gouraud and Phong
-  // share one vertex per distinct (position, normal, color) corner. The scene must have
-  // passed facet::validate. Errors: capacity_exceeded for more than 16 point or 16
-  // directional lights (as facet's fast path); build_program's errors.
+  // scene's models and sets the per-frame uniforms (the lights moved to camera space). Flat models are unrolled to
+  // three vertices per triangle, each carrying the triangle's centroid and mean normal; Gouraud and Phong share one
+  // vertex per distinct (position, normal, color) corner. The scene must have passed facet::validate. Errors:
+  // capacity_exceeded for more than 16 point or 16 directional lights (as facet's fast path); build_program's errors.
   Status upload(const Scene& scene, Shading mode, int width, int height);
 
   // One frame: glClear, one draw per instance, glFinish.
@@ -26,7 +25,7 @@ class SceneDraw {
  private:
   struct ModelBuffers {
     unsigned vertex_array = 0;
-    int count = 0;       // vertices (flat) or indices to draw
+    int count = 0;  // vertices (flat) or indices to draw
     bool indexed = false;
   };
   struct InstanceDraw {

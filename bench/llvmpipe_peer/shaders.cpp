@@ -140,8 +140,7 @@ Status compile(GLenum kind, const std::string& prelude, const char* body, GLuint
   if (ok) return Status::success();
   char log[2048] = {};
   glGetShaderInfoLog(shader, sizeof log, nullptr, log);
-  return Status::error(StatusCode::io_error, std::string("GLSL ") +
-                                                 (kind == GL_VERTEX_SHADER ? "vertex" : "fragment") +
+  return Status::error(StatusCode::io_error, std::string("GLSL ") + (kind == GL_VERTEX_SHADER ? "vertex" : "fragment") +
                                                  " shader does not compile: " + log);
 }
 
@@ -154,8 +153,9 @@ Status build_program(Shading mode, int points, int directionals, unsigned& progr
                               std::to_string(points > 0 ? points : 1) + "\n#define DIRECTIONAL_ARRAY " +
                               std::to_string(directionals > 0 ? directionals : 1) + "\n";
   const char* vertex = mode == Shading::flat ? kFlatVertex : mode == Shading::gouraud ? kGouraudVertex : kPhongVertex;
-  const char* fragment =
-      mode == Shading::flat ? kFlatFragment : mode == Shading::gouraud ? kGouraudFragment : kPhongFragment;
+  const char* fragment = mode == Shading::flat      ? kFlatFragment
+                         : mode == Shading::gouraud ? kGouraudFragment
+                                                    : kPhongFragment;
   GLuint vs = 0, fs = 0;
   if (Status s = compile(GL_VERTEX_SHADER, prelude, vertex, vs); !s.ok()) return s;
   if (Status s = compile(GL_FRAGMENT_SHADER, prelude, fragment, fs); !s.ok()) return s;

@@ -60,7 +60,8 @@ Model floor_grid(int n) {
   for (int j = 0; j <= n; ++j) {
     const Vec3 left{lerp(far_left.x, near_left.x, j, n), 0, lerp(far_left.z, near_left.z, j, n)};
     const Vec3 right{lerp(far_right.x, near_right.x, j, n), 0, lerp(far_right.z, near_right.z, j, n)};
-    for (int i = 0; i <= n; ++i) floor.positions.push_back({lerp(left.x, right.x, i, n), 0, lerp(left.z, right.z, i, n)});
+    for (int i = 0; i <= n; ++i)
+      floor.positions.push_back({lerp(left.x, right.x, i, n), 0, lerp(left.z, right.z, i, n)});
   }
   for (int j = 0; j < n; ++j)
     for (int i = 0; i < n; ++i) {

@@ -45,8 +45,8 @@ struct ProgramRun {
 
 // Runs `program args` inside `folder` (relative paths in args land there).
 inline ProgramRun run_program(const TempFolder& folder, const std::string& program, const std::string& args) {
-  const std::string command = "cd '" + folder.path.string() + "' && '" + program + "' " + args +
-                              " > run.stdout 2> run.stderr";
+  const std::string command =
+      "cd '" + folder.path.string() + "' && '" + program + "' " + args + " > run.stdout 2> run.stderr";
   const int status = std::system(command.c_str());
   ProgramRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;

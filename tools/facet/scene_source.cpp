@@ -98,7 +98,8 @@ Status build_scene(const std::string& name, const BuiltinSceneOptions& tessellat
     std::error_code ec;
     if (!std::filesystem::is_regular_file(name, ec))
       return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + name + "': not a built-in scene (" + builtin_list() + ") and no such file");
+                           "unknown scene '" + name + "': not a built-in scene (" + builtin_list() +
+                               ") and no such file");
     if (tessellation.rings != SphereRings::even_in_y || tessellation.floor_divs != 1)
       return Status::error(StatusCode::invalid_argument,
                            "scene file '" + name + "': --rings and --floor-divs apply to built-in scenes only");

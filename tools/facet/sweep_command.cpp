@@ -96,8 +96,9 @@ Status check_output_prefix(const std::string& prefix) {
   std::error_code ec;
   if (p.filename().empty() || !std::filesystem::is_directory(folder, ec))
     return Status::error(StatusCode::invalid_argument,
-                         "--out '" + prefix + "': expected a file prefix in an existing folder (writes PREFIX.csv, "
-                         "PREFIX.json, PREFIX.gp, PREFIX.png)");
+                         "--out '" + prefix +
+                             "': expected a file prefix in an existing folder (writes PREFIX.csv, "
+                             "PREFIX.json, PREFIX.gp, PREFIX.png)");
   return Status::success();
 }
 
@@ -140,8 +141,8 @@ int run_sweep(SweepOptions o) {
       if (Status s = build_scene(o.scene, t, true, sizes.front().text, scene); !s.ok()) return report(s);
     }
 
-  const std::size_t total = sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * modes.size() *
-                            (with_peer ? 2 : 1);
+  const std::size_t total =
+      sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * modes.size() * (with_peer ? 2 : 1);
   Progress progress(total, o.quiet);
   std::vector<SweepPoint> points;
   points.reserve(total);
@@ -155,7 +156,8 @@ int run_sweep(SweepOptions o) {
 
   for (const Size& size : sizes) {
     std::unique_ptr<RenderBackend> backend;
-    if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok()) return report(s);
+    if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok())
+      return report(s);
     isa = backend->isa();
     threads = backend->threads();
     // The ray tracer intersects true spheres, so its image does not depend on divs: once per size.
@@ -172,68 +174,70 @@ int run_sweep(SweepOptions o) {
     const ImageView truth_view = view_of(truth.image, truth.ids);
 
     for (const std::string& rings : o.rings)
-    for (int floor_divs : o.floor_divs)
-    for (int divs : o.divs) {
-      BuiltinSceneOptions tessellation;
-      tessellation.divs = divs;
-      tessellation.rings = *parse_rings(rings);
-      tessellation.floor_divs = floor_divs;
-      Scene scene;
-      if (Status s = build_scene(o.scene, tessellation, true, size.text, scene); !s.ok()) return report(s);
-      std::uint64_t triangles = 0;
-      for (const Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
-      for (Shading mode : modes) {
-        // The reference rasterizer's image serves facet's point and the peer's.
-        std::optional<Framebuffer> reference;
-        if (!o.no_reference && divs <= o.reference_max_divs) {
-          reference.emplace(size.width, size.height);
-          if (Status s = render_reference(scene, mode, reference->color(), {}, reference->id_view()); !s.ok())
-            return report(s);
+      for (int floor_divs : o.floor_divs)
+        for (int divs : o.divs) {
+          BuiltinSceneOptions tessellation;
+          tessellation.divs = divs;
+          tessellation.rings = *parse_rings(rings);
+          tessellation.floor_divs = floor_divs;
+          Scene scene;
+          if (Status s = build_scene(o.scene, tessellation, true, size.text, scene); !s.ok()) return report(s);
+          std::uint64_t triangles = 0;
+          for (const Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
+          for (Shading mode : modes) {
+            // The reference rasterizer's image serves facet's point and the peer's.
+            std::optional<Framebuffer> reference;
+            if (!o.no_reference && divs <= o.reference_max_divs) {
+              reference.emplace(size.width, size.height);
+              if (Status s = render_reference(scene, mode, reference->color(), {}, reference->id_view()); !s.ok())
+                return report(s);
+            }
+            auto measure = [&](SweepPoint& p, const ImageView& image) {
+              p.vs_raytrace = measure_error(truth_view, image, o.interior, objects);
+              if (reference)
+                p.vs_reference = measure_error(view_of(reference->image, reference->ids), image, o.interior, objects);
+            };
+
+            SweepPoint fast;
+            fast.renderer = "facet";
+            fast.scene = o.scene;
+            fast.shading = mode;
+            fast.divs = divs;
+            fast.rings = rings;
+            fast.floor_divs = floor_divs;
+            fast.width = size.width, fast.height = size.height;
+            fast.triangles = triangles;
+            Framebuffer fb(size.width, size.height);
+            if (Status s = time_fast_point(*backend, scene, mode, policy, fb, fast); !s.ok()) return report(s);
+            measure(fast, view_of(fb.image, fb.ids));
+            points.push_back(fast);
+            progress.point_done(points.back());
+
+            if (!with_peer) continue;
+            SweepPoint peer = fast;
+            peer.renderer = "llvmpipe";
+            PeerRequest request;
+            request.path = peer_path;
+            request.scene = o.scene;
+            request.divs = divs;
+            request.rings = rings;
+            request.floor_divs = floor_divs;
+            request.shading = mode;
+            request.width = size.width, request.height = size.height;
+            request.threads = threads;
+            request.frames =
+                o.frames > 0 ? o.frames : std::clamp(int(fast.frame_ms.size()), FramePolicy::kMinFrames, 100);
+            request.png = peer_png;
+            ImageWithIds image;
+            const Status s = run_peer(request, peer, gl_renderer, image);
+            std::error_code ec;
+            std::filesystem::remove(peer_png, ec);
+            if (!s.ok()) return report(s);
+            measure(peer, view_of(image.image, image.ids));
+            points.push_back(peer);
+            progress.point_done(points.back());
+          }
         }
-        auto measure = [&](SweepPoint& p, const ImageView& image) {
-          p.vs_raytrace = measure_error(truth_view, image, o.interior, objects);
-          if (reference) p.vs_reference = measure_error(view_of(reference->image, reference->ids), image, o.interior, objects);
-        };
-
-        SweepPoint fast;
-        fast.renderer = "facet";
-        fast.scene = o.scene;
-        fast.shading = mode;
-        fast.divs = divs;
-        fast.rings = rings;
-        fast.floor_divs = floor_divs;
-        fast.width = size.width, fast.height = size.height;
-        fast.triangles = triangles;
-        Framebuffer fb(size.width, size.height);
-        if (Status s = time_fast_point(*backend, scene, mode, policy, fb, fast); !s.ok()) return report(s);
-        measure(fast, view_of(fb.image, fb.ids));
-        points.push_back(fast);
-        progress.point_done(points.back());
-
-        if (!with_peer) continue;
-        SweepPoint peer = fast;
-        peer.renderer = "llvmpipe";
-        PeerRequest request;
-        request.path = peer_path;
-        request.scene = o.scene;
-        request.divs = divs;
-        request.rings = rings;
-        request.floor_divs = floor_divs;
-        request.shading = mode;
-        request.width = size.width, request.height = size.height;
-        request.threads = threads;
-        request.frames = o.frames > 0 ? o.frames : std::clamp(int(fast.frame_ms.size()), FramePolicy::kMinFrames, 100);
-        request.png = peer_png;
-        ImageWithIds image;
-        const Status s = run_peer(request, peer, gl_renderer, image);
-        std::error_code ec;
-        std::filesystem::remove(peer_png, ec);
-        if (!s.ok()) return report(s);
-        measure(peer, view_of(image.image, image.ids));
-        points.push_back(peer);
-        progress.point_done(points.back());
-      }
-    }
   }
 
   Machine machine = describe_machine(threads, isa);
@@ -254,13 +258,15 @@ int run_sweep(SweepOptions o) {
   settings["seconds"] = progress.elapsed_s();
   const std::vector<SeriesSummary> summary = summarize(points, o.target_rmse, o.budget_ms);
   if (Status s = write_text_file(o.out + ".csv", to_csv(points, objects)); !s.ok()) return report(s);
-  if (Status s = write_text_file(o.out + ".json",
-                                 to_json(machine, settings, points, objects, summary, o.target_rmse, o.budget_ms).dump(2) + "\n");
+  if (Status s = write_text_file(
+          o.out + ".json",
+          to_json(machine, settings, points, objects, summary, o.target_rmse, o.budget_ms).dump(2) + "\n");
       !s.ok())
     return report(s);
   const std::string title = "facet sweep: " + o.scene + ", " + std::to_string(threads) + " threads, " + isa + ", " +
                             machine.cpu_model + (gl_renderer.empty() ? "" : "; " + gl_renderer);
-  if (Status s = write_text_file(o.out + ".gp", gnuplot_script(points, o.out + ".png", title)); !s.ok()) return report(s);
+  if (Status s = write_text_file(o.out + ".gp", gnuplot_script(points, o.out + ".png", title)); !s.ok())
+    return report(s);
   std::string why;
   const bool plotted = run_plotter(o.plotter, o.out + ".gp", why);
   if (!plotted) std::cerr << "facet sweep: no plot: " << why << "; wrote " << o.out << ".csv, .json and .gp\n";
@@ -296,7 +302,8 @@ Command add_sweep_command(CLI::App& parent) {
                        ->type_name("LIST")
                        ->delimiter(',')
                        ->capture_default_str();
-  app->add_option("--rings", o.rings, "sphere meshes, comma-separated: y (the book's rings) and/or angle (even in latitude)")
+  app->add_option("--rings", o.rings,
+                  "sphere meshes, comma-separated: y (the book's rings) and/or angle (even in latitude)")
       ->type_name("LIST")
       ->delimiter(',')
       ->capture_default_str()

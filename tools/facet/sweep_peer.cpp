@@ -42,11 +42,11 @@ Status check_peer(const std::string& path) {
 
 Status run_peer(const PeerRequest& r, SweepPoint& point, std::string& gl_renderer, ImageWithIds& image) {
   const std::string errors = r.png + ".stderr";
-  const std::string command = shell_quoted(r.path) + " --scene " + shell_quoted(r.scene) + " --divs " + std::to_string(r.divs) +
-                              " --rings " + r.rings + " --floor-divs " + std::to_string(r.floor_divs) +
-                              " --shading " + to_string(r.shading) + " --size " + std::to_string(r.width) + "x" +
-                              std::to_string(r.height) + " --threads " + std::to_string(r.threads) + " --frames " +
-                              std::to_string(r.frames) + " --out " + shell_quoted(r.png) + " --json 2> " + shell_quoted(errors);
+  const std::string command =
+      shell_quoted(r.path) + " --scene " + shell_quoted(r.scene) + " --divs " + std::to_string(r.divs) + " --rings " +
+      r.rings + " --floor-divs " + std::to_string(r.floor_divs) + " --shading " + to_string(r.shading) + " --size " +
+      std::to_string(r.width) + "x" + std::to_string(r.height) + " --threads " + std::to_string(r.threads) +
+      " --frames " + std::to_string(r.frames) + " --out " + shell_quoted(r.png) + " --json 2> " + shell_quoted(errors);
   FILE* pipe = ::popen(command.c_str(), "r");
   if (!pipe) return Status::error(StatusCode::io_error, "cannot run the peer '" + r.path + "'");
   std::string out;
@@ -59,7 +59,9 @@ Status run_peer(const PeerRequest& r, SweepPoint& point, std::string& gl_rendere
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   const std::string what = "the peer (" + r.path + ", " + to_string(r.shading) + " divs " + std::to_string(r.divs) +
                            " " + std::to_string(r.width) + "x" + std::to_string(r.height) + ")";
-  if (code != 0) return Status::error(StatusCode::io_error, what + " failed with exit status " + std::to_string(code) + ": " + stderr_text);
+  if (code != 0)
+    return Status::error(StatusCode::io_error,
+                         what + " failed with exit status " + std::to_string(code) + ": " + stderr_text);
   const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
   if (j.is_discarded() || !j.contains("frame_ms") || !j["frame_ms"].is_array() || j["frame_ms"].empty())
     return Status::error(StatusCode::io_error, what + " printed no JSON with frame_ms: '" + out.substr(0, 200) + "'");

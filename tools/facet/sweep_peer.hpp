@@ -24,9 +24,9 @@ struct PeerRequest {
   int floor_divs = 1;
   Shading shading = Shading::phong;
   int width = 0, height = 0;
-  int threads = 1;    // LP_NUM_THREADS
-  int frames = 5;     // timed frames after one warm-up
-  std::string png;    // where the peer writes its image (removed by the caller)
+  int threads = 1;  // LP_NUM_THREADS
+  int frames = 5;   // timed frames after one warm-up
+  std::string png;  // where the peer writes its image (removed by the caller)
 };
 
 // Runs the peer and fills point.frame_ms, median_ms, min_ms and gl_renderer, and `image`

@@ -52,7 +52,8 @@ std::string find_program(const std::string& name) {
 
 }  // namespace
 
-std::vector<std::size_t> pareto_front(const std::vector<SweepPoint>& points, const std::vector<std::size_t>& candidates) {
+std::vector<std::size_t> pareto_front(const std::vector<SweepPoint>& points,
+                                      const std::vector<std::size_t>& candidates) {
   std::vector<std::size_t> order;
   for (std::size_t i : candidates)
     if (headline_error(points[i])) order.push_back(i);
@@ -88,35 +89,39 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
     // Tessellations in the order they first appear; each is a series of its own per mode.
     std::vector<std::pair<std::string, int>> tessellations;
     for (const SweepPoint& p : points)
-      if (std::find(tessellations.begin(), tessellations.end(), std::make_pair(p.rings, p.floor_divs)) == tessellations.end())
+      if (std::find(tessellations.begin(), tessellations.end(), std::make_pair(p.rings, p.floor_divs)) ==
+          tessellations.end())
         tessellations.emplace_back(p.rings, p.floor_divs);
     for (const char* renderer : {"facet", "llvmpipe"})
       for (std::size_t t = 0; t < tessellations.size(); ++t)
-      for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
-        const auto& [rings, floor_divs] = tessellations[t];
-        std::vector<std::size_t> series;
-        for (std::size_t i = 0; i < points.size(); ++i) {
-          const SweepPoint& p = points[i];
-          if (p.renderer == renderer && p.shading == mode && p.rings == rings && p.floor_divs == floor_divs &&
-              p.width == w && p.height == h && plottable(p))
-            series.push_back(i);
+        for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
+          const auto& [rings, floor_divs] = tessellations[t];
+          std::vector<std::size_t> series;
+          for (std::size_t i = 0; i < points.size(); ++i) {
+            const SweepPoint& p = points[i];
+            if (p.renderer == renderer && p.shading == mode && p.rings == rings && p.floor_divs == floor_divs &&
+                p.width == w && p.height == h && plottable(p))
+              series.push_back(i);
+          }
+          if (series.empty()) continue;
+          by_renderer[renderer].insert(by_renderer[renderer].end(), series.begin(), series.end());
+          std::sort(series.begin(), series.end(),
+                    [&](std::size_t a, std::size_t b) { return points[a].divs < points[b].divs; });
+          const std::string name = "$d" + std::to_string(block++);
+          s << name << " << EOD\n";
+          for (std::size_t i : series)
+            s << points[i].median_ms << ' ' << *headline_error(points[i]) << ' ' << points[i].divs << '\n';
+          s << "EOD\n";
+          const bool facet = std::string(renderer) == "facet";
+          // Marker shape by tessellation (filled for facet, open for llvmpipe), color by mode.
+          const int shape = int(t % 4);
+          plot << (plot.tellp() > 0 ? ", \\\n     " : "") << name << " using 1:2 with linespoints lw 1.5 "
+               << (facet ? "pt " + std::to_string(kFilled[shape]) + " ps 1.0"
+                         : "dt 2 pt " + std::to_string(kOpen[shape]) + " ps 1.3")
+               << " lc rgb '" << mode_color(mode) << "' title "
+               << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs)) << ", \\\n     " << name
+               << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '" << mode_color(mode) << "' notitle";
         }
-        if (series.empty()) continue;
-        by_renderer[renderer].insert(by_renderer[renderer].end(), series.begin(), series.end());
-        std::sort(series.begin(), series.end(), [&](std::size_t a, std::size_t b) { return points[a].divs < points[b].divs; });
-        const std::string name = "$d" + std::to_string(block++);
-        s << name << " << EOD\n";
-        for (std::size_t i : series) s << points[i].median_ms << ' ' << *headline_error(points[i]) << ' ' << points[i].divs << '\n';
-        s << "EOD\n";
-        const bool facet = std::string(renderer) == "facet";
-        // Marker shape by tessellation (filled for facet, open for llvmpipe), color by mode.
-        const int shape = int(t % 4);
-        plot << (plot.tellp() > 0 ? ", \\\n     " : "") << name << " using 1:2 with linespoints lw 1.5 "
-             << (facet ? "pt " + std::to_string(kFilled[shape]) + " ps 1.0" : "dt 2 pt " + std::to_string(kOpen[shape]) + " ps 1.3")
-             << " lc rgb '" << mode_color(mode) << "' title " << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs))
-             << ", \\\n     " << name
-             << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '" << mode_color(mode) << "' notitle";
-      }
     for (const auto& [renderer, candidates] : by_renderer) {
       const std::vector<std::size_t> front = pareto_front(points, candidates);
       if (front.size() < 2) continue;
@@ -124,12 +129,14 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
       s << name << " << EOD\n";
       for (std::size_t i : front) s << points[i].median_ms << ' ' << *headline_error(points[i]) << '\n';
       s << "EOD\n";
-      plot << ", \\\n     " << name << " using 1:2 with lines lw 3 lc rgb '" << (renderer == "facet" ? "#000000" : "#888888")
-           << "' dt " << (renderer == "facet" ? 1 : 3) << " title '" << renderer << " Pareto front'";
+      plot << ", \\\n     " << name << " using 1:2 with lines lw 3 lc rgb '"
+           << (renderer == "facet" ? "#000000" : "#888888") << "' dt " << (renderer == "facet" ? 1 : 3) << " title '"
+           << renderer << " Pareto front'";
     }
     s << "set title '" << w << 'x' << h << "'\n";
     if (plot.tellp() > 0) s << "plot " << plot.str() << "\n";
-    else s << "set label 1 'no point with a ray-traced error' at graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\n";
+    else
+      s << "set label 1 'no point with a ray-traced error' at graph 0.5,0.5 center\nplot NaN notitle\nunset label 1\n";
   }
   s << "unset multiplot\n";
   return s.str();

@@ -14,7 +14,8 @@ namespace facet::cli {
 // Indices of the Pareto front of `candidates` (points with a headline error): every point
 // no other point beats on both time and error, by increasing time. A point is on it when
 // its error is strictly below that of every faster point.
-std::vector<std::size_t> pareto_front(const std::vector<SweepPoint>& points, const std::vector<std::size_t>& candidates);
+std::vector<std::size_t> pareto_front(const std::vector<SweepPoint>& points,
+                                      const std::vector<std::size_t>& candidates);
 
 // The whole script: data inline, output to `png`.
 std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::string& png, const std::string& title);

@@ -15,7 +15,8 @@ ErrorFigures measure_error(const ImageView& reference, const ImageView& image, i
   ErrorFigures e;
   e.measured = true;
   e.all = compare_images(reference, image, interior);
-  for (int id = 1; id <= objects; ++id) e.objects.push_back(compare_images(reference, image, interior, std::uint32_t(id)));
+  for (int id = 1; id <= objects; ++id)
+    e.objects.push_back(compare_images(reference, image, interior, std::uint32_t(id)));
   return e;
 }
 

@@ -22,9 +22,9 @@ ImageView view_of(const io::Image& image, const std::vector<std::uint32_t>& ids)
 // compare_images of B against A over the interior, for all objects and for each of the
 // ids 1..objects.
 struct ErrorFigures {
-  bool measured = false;               // false: this reference was not run for the point
+  bool measured = false;  // false: this reference was not run for the point
   ImageMetrics all;
-  std::vector<ImageMetrics> objects;   // [id - 1]
+  std::vector<ImageMetrics> objects;  // [id - 1]
 };
 ErrorFigures measure_error(const ImageView& reference, const ImageView& image, int interior, int objects);
 
@@ -36,7 +36,7 @@ struct SweepPoint {
   std::string rings = "y";  // sphere rings: y (the book's) or angle
   int floor_divs = 1;       // the floor as an N x N grid
   int width = 0, height = 0;
-  std::uint64_t triangles = 0;  // in the scene, all instances
+  std::uint64_t triangles = 0;   // in the scene, all instances
   std::vector<double> frame_ms;  // the timed frames, after one warm-up
   double median_ms = 0, min_ms = 0;
   ErrorFigures vs_raytrace, vs_reference;

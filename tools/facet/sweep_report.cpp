@@ -24,7 +24,7 @@ constexpr const char* kMetricNames[] = {"rmse",         "psnr_db",      "p99_abs
                                         "share_over_1", "share_over_8", "coverage_mismatch", "pixels_compared"};
 
 std::vector<double> metric_values(const ImageMetrics& m) {
-  return {m.rmse,         m.psnr_db,      double(m.p99_abs_error),      double(m.max_abs_error),
+  return {m.rmse,         m.psnr_db,      double(m.p99_abs_error),     double(m.max_abs_error),
           m.share_over_1, m.share_over_8, double(m.coverage_mismatch), double(m.pixels_compared)};
 }
 
@@ -39,7 +39,8 @@ nlohmann::ordered_json json_metrics(const ImageMetrics& m) {
   const std::vector<double> values = metric_values(m);
   for (std::size_t i = 0; i < values.size(); ++i) {
     const std::string name = kMetricNames[i];
-    if (name == "psnr_db") j[name] = std::isfinite(values[i]) ? nlohmann::ordered_json(values[i]) : nlohmann::ordered_json();
+    if (name == "psnr_db")
+      j[name] = std::isfinite(values[i]) ? nlohmann::ordered_json(values[i]) : nlohmann::ordered_json();
     else if (i >= 2 && name != "share_over_1" && name != "share_over_8") j[name] = std::uint64_t(values[i]);
     else j[name] = values[i];
   }
@@ -121,7 +122,8 @@ std::vector<SeriesSummary> summarize(const std::vector<SweepPoint>& points, doub
     const SweepPoint& p = points[i];
     const auto key = std::make_tuple(p.renderer, p.width, p.height, int(p.shading), p.rings, p.floor_divs);
     auto [it, added] = series.try_emplace(key, out.size());
-    if (added) out.push_back({p.renderer, p.width, p.height, p.shading, p.rings, p.floor_divs, std::nullopt, std::nullopt});
+    if (added)
+      out.push_back({p.renderer, p.width, p.height, p.shading, p.rings, p.floor_divs, std::nullopt, std::nullopt});
     SeriesSummary& s = out[it->second];
     const std::optional<double> error = headline_error(p);
     if (!error) continue;
@@ -142,9 +144,9 @@ std::string to_csv(const std::vector<SweepPoint>& points, int objects) {
   text += '\n';
   for (const SweepPoint& p : points) {
     text += p.renderer + "," + p.scene + "," + to_string(p.shading) + "," + std::to_string(p.divs) + "," + p.rings +
-            "," + std::to_string(p.floor_divs) + "," +
-            std::to_string(p.width) + "," + std::to_string(p.height) + "," + std::to_string(p.triangles) + "," +
-            std::to_string(p.frame_ms.size()) + "," + csv_number(p.median_ms) + "," + csv_number(p.min_ms);
+            "," + std::to_string(p.floor_divs) + "," + std::to_string(p.width) + "," + std::to_string(p.height) + "," +
+            std::to_string(p.triangles) + "," + std::to_string(p.frame_ms.size()) + "," + csv_number(p.median_ms) +
+            "," + csv_number(p.min_ms);
     for (const ErrorFigures* e : {&p.vs_raytrace, &p.vs_reference})
       for (int o = 0; o <= objects; ++o) {
         const bool have = e->measured && (o == 0 || std::size_t(o) <= e->objects.size());
@@ -164,9 +166,13 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
                                const std::vector<SweepPoint>& points, int objects,
                                const std::vector<SeriesSummary>& summary, double target_rmse, double budget_ms) {
   nlohmann::ordered_json j;
-  j["machine"] = {{"cpu_model", machine.cpu_model}, {"cores", machine.cores},   {"threads", machine.threads},
-                  {"isa", machine.isa},             {"compiler", machine.compiler},
-                  {"gl_renderer", machine.gl_renderer.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(machine.gl_renderer)}};
+  j["machine"] = {{"cpu_model", machine.cpu_model},
+                  {"cores", machine.cores},
+                  {"threads", machine.threads},
+                  {"isa", machine.isa},
+                  {"compiler", machine.compiler},
+                  {"gl_renderer", machine.gl_renderer.empty() ? nlohmann::ordered_json()
+                                                              : nlohmann::ordered_json(machine.gl_renderer)}};
   j["settings"] = settings;
   j["objects"] = objects;
   nlohmann::ordered_json rows = nlohmann::ordered_json::array();
@@ -191,12 +197,19 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
   }
   j["points"] = rows;
   nlohmann::ordered_json series = nlohmann::ordered_json::array();
-  auto index = [](const std::optional<std::size_t>& i) { return i ? nlohmann::ordered_json(*i) : nlohmann::ordered_json(); };
+  auto index = [](const std::optional<std::size_t>& i) {
+    return i ? nlohmann::ordered_json(*i) : nlohmann::ordered_json();
+  };
   for (const SeriesSummary& s : summary)
-    series.push_back({{"renderer", s.renderer}, {"width", s.width}, {"height", s.height},
-                      {"shading", to_string(s.shading)}, {"rings", s.rings}, {"floor_divs", s.floor_divs},
+    series.push_back({{"renderer", s.renderer},
+                      {"width", s.width},
+                      {"height", s.height},
+                      {"shading", to_string(s.shading)},
+                      {"rings", s.rings},
+                      {"floor_divs", s.floor_divs},
                       {"target_rmse", target_rmse},
-                      {"cheapest_reaching", index(s.cheapest_reaching)}, {"budget_ms", budget_ms},
+                      {"cheapest_reaching", index(s.cheapest_reaching)},
+                      {"budget_ms", budget_ms},
                       {"best_within", index(s.best_within)}});
   j["summary"] = series;
   return j;
@@ -204,17 +217,19 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
 
 std::string summary_text(const std::vector<SweepPoint>& points, const std::vector<SeriesSummary>& summary,
                          double target_rmse, double budget_ms) {
-  std::string text = format("Summary (error: interior RMSE against the ray tracer, 8-bit levels):\n"
-                            "  %-42s %-40s %s\n",
-                            "renderer size mode", format("cheapest reaching RMSE <= %g", target_rmse).c_str(),
-                            format("lowest RMSE within %g ms", budget_ms).c_str());
+  std::string text = format(
+      "Summary (error: interior RMSE against the ray tracer, 8-bit levels):\n"
+      "  %-42s %-40s %s\n",
+      "renderer size mode", format("cheapest reaching RMSE <= %g", target_rmse).c_str(),
+      format("lowest RMSE within %g ms", budget_ms).c_str());
   for (const SeriesSummary& s : summary) {
     auto describe = [&](const std::optional<std::size_t>& i) {
       if (!i) return std::string("none");
       const SweepPoint& p = points[*i];
       return format("divs %d: %.3f ms, RMSE %.3f", p.divs, p.median_ms, *headline_error(p));
     };
-    const std::string name = s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs);
+    const std::string name =
+        s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs);
     text += format("  %-42s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
                    describe(s.best_within).c_str());
   }

@@ -15,11 +15,11 @@
 namespace facet::cli {
 
 struct Machine {
-  std::string cpu_model;  // /proc/cpuinfo "model name"
-  int cores = 0;          // hardware threads the OS reports
-  int threads = 0;        // threads the renderers were given
-  std::string isa;        // the fast renderer's kernels
-  std::string compiler;   // the compiler that built facet
+  std::string cpu_model;    // /proc/cpuinfo "model name"
+  int cores = 0;            // hardware threads the OS reports
+  int threads = 0;          // threads the renderers were given
+  std::string isa;          // the fast renderer's kernels
+  std::string compiler;     // the compiler that built facet
   std::string gl_renderer;  // the peer's GL_RENDERER, when it ran
 };
 Machine describe_machine(int threads, const std::string& isa);
