@@ -361,10 +361,11 @@ Command add_sweep_command(CLI::App& parent) {
       ->capture_default_str()
       ->check(CLI::Range(0.0, 1e9).description(""));
   app->add_flag("--quiet", o.quiet, "no progress on stderr");
-  app->footer(std::string("Error is measured over the interior (compare --interior) against the ray tracer, which is\n"
-                          "run once per size (it traces true spheres, so divs do not change it), and against the\n"
-                          "reference rasterizer for each point. The plot and the summary use the ray tracer's RMSE.\n"
-                          "Without gnuplot the sweep says so and still writes CSV, JSON and the script.\n") +
+  app->footer(std::string("Error is measured over the interior (compare --interior) against the ray tracer, run\n"
+                          "once per size (it traces true spheres and the floor's plane, which no tessellation\n"
+                          "changes), and against the reference rasterizer for each point. The plot and the\n"
+                          "summary use the ray tracer's RMSE over all objects. Without gnuplot the sweep says\n"
+                          "so and still writes CSV, JSON and the script.\n") +
               kSweepColumns + "\nExit status: 0 ok; 2 usage, scene parse or validation error; 1 other failures.");
   return {app, [options] { return run_sweep(*options); }};
 }

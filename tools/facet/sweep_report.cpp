@@ -67,19 +67,19 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 
 const char* const kSweepColumns = R"(CSV (one row per point; the JSON's "points" hold the same figures):
   renderer (facet or llvmpipe), scene, shading, divs, rings (y or angle), floor_divs,
-  width, height, triangles (scene),
-  frames (timed, after one warm-up), median_ms, min_ms, then for R in rt (against the
-  ray tracer) and ref (against the reference rasterizer), for O in all and id1, id2, ...
-  (one object, by instance index + 1): R_O_rmse, R_O_psnr_db (inf when exact),
-  R_O_p99_abs, R_O_max_abs (8-bit levels), R_O_share_over_1, R_O_share_over_8 (share of
-  compared pixels off by more than 1 / 8 levels), R_O_coverage_mismatch,
-  R_O_pixels_compared; empty where that reference was not run.
-JSON: {"machine": {cpu_model, cores, threads, isa, compiler, gl_renderer}, "settings",
-  "points": [{renderer, scene, shading, divs, rings, floor_divs, width, height, triangles,
-  frames, median_ms,
-  min_ms, frame_ms, vs_raytrace, vs_reference: {all: {metrics}, objects: [{id, metrics}]}
-  or null}], "summary": [{renderer, width, height, shading, target_rmse,
-  rings, floor_divs, cheapest_reaching, budget_ms, best_within: point index or null}]}.)";
+  width, height, triangles (scene), frames (timed, after one warm-up), median_ms,
+  min_ms, then for R in rt (against the ray tracer) and ref (against the reference
+  rasterizer), for O in all and id1, id2, ... (one object, by instance index + 1):
+  R_O_rmse, R_O_psnr_db (inf when exact), R_O_p99_abs, R_O_max_abs (8-bit levels),
+  R_O_share_over_1, R_O_share_over_8 (share of compared pixels off by more than 1 / 8
+  levels), R_O_coverage_mismatch, R_O_pixels_compared; empty where R was not run.
+JSON: {"machine": {cpu_model, cores, threads, isa, compiler, gl_renderer},
+  "settings": {the sweep's options, seconds}, "objects": N,
+  "points": [{renderer, scene, shading, divs, rings, floor_divs, width, height,
+  triangles, frames, median_ms, min_ms, frame_ms, vs_raytrace, vs_reference:
+  {all: {metrics}, objects: [{id, metrics}]} or null}],
+  "summary": [{renderer, width, height, shading, rings, floor_divs, target_rmse,
+  cheapest_reaching, budget_ms, best_within: point index or null}]}.)";
 
 Machine describe_machine(int threads, const std::string& isa) {
   Machine m;
