@@ -102,146 +102,171 @@ Status check_output_prefix(const std::string& prefix) {
   return Status::success();
 }
 
-int run_sweep(SweepOptions o) {
-  if (o.quick) {  // well under a minute on two cores: small frames, few divs
-    if (!o.divs_option->count()) o.divs = {4, 15, 60};
-    if (!o.sizes_option->count()) o.sizes = {"300x300"};
-    if (!o.min_ms_option->count()) o.min_ms = 60;
-  }
-  // Everything that can be checked is checked before the first render.
+// What the options resolve to, checked before the first render.
+struct SweepPlan {
   std::vector<Shading> modes;
-  for (const std::string& name : o.shading) modes.push_back(*parse_shading(name));  // checked by the option
   std::vector<Size> sizes;
+  bool with_peer = false;
+  std::string peer_path;
+  Scene probe;  // the book's tessellation at the first divs: what the ray tracer traces
+  int objects = 0;
+  std::size_t total = 0;  // points
+};
+
+// What the points were measured with, for the machine record and the plot's title.
+struct SweepRun {
+  std::vector<SweepPoint> points;
+  std::string isa, gl_renderer;
+  int threads = 0;
+};
+
+// The tessellation of one cell, and the scene it builds.
+struct Cell {
+  std::string rings;
+  int floor_divs = 1;
+  int divs = 0;
+};
+
+void apply_quick(SweepOptions& o) {  // well under a minute on two cores: small frames, few divs
+  if (!o.quick) return;
+  if (!o.divs_option->count()) o.divs = {4, 15, 60};
+  if (!o.sizes_option->count()) o.sizes = {"300x300"};
+  if (!o.min_ms_option->count()) o.min_ms = 60;
+}
+
+BuiltinSceneOptions tessellation_of(const Cell& cell) {
+  BuiltinSceneOptions t;
+  t.divs = cell.divs;
+  t.rings = *parse_rings(cell.rings);  // checked by the option
+  t.floor_divs = cell.floor_divs;
+  return t;
+}
+
+Status plan_sweep(const SweepOptions& o, SweepPlan& plan) {
+  for (const std::string& name : o.shading) plan.modes.push_back(*parse_shading(name));  // checked by the option
   for (const std::string& text : o.sizes) {
     Size s{0, 0, text};
     if (!parse_size(text, s.width, s.height))
-      return report(Status::error(StatusCode::invalid_argument,
-                                  "--sizes: bad size '" + text + "': expected WxH with W and H in 1..8192"));
-    sizes.push_back(s);
+      return Status::error(StatusCode::invalid_argument,
+                           "--sizes: bad size '" + text + "': expected WxH with W and H in 1..8192");
+    plan.sizes.push_back(s);
   }
-  if (Status s = check_output_prefix(o.out); !s.ok()) return report(s);
-  const bool with_peer = !o.peer.empty();
-  const std::string peer_path = o.peer_path.empty() ? default_peer_path() : o.peer_path;
-  if (with_peer)
-    if (Status s = check_peer(peer_path); !s.ok()) return report(s);
-  // Every tessellation is built once up front, so that a bad one fails before any work;
-  // the probe (the book's tessellation) is what the ray tracer traces: it intersects
-  // true spheres, and the floor is the same plane however it is cut.
-  BuiltinSceneOptions first;
-  first.divs = o.divs.front();
-  Scene probe;
-  if (Status s = build_scene(o.scene, first, true, sizes.front().text, probe); !s.ok()) return report(s);
-  const int objects = int(probe.instances.size());
-  for (const std::string& r : o.rings)
-    for (int f : o.floor_divs) {
-      BuiltinSceneOptions t = first;
-      t.rings = *parse_rings(r);  // checked by the option
-      t.floor_divs = f;
+  if (Status s = check_output_prefix(o.out); !s.ok()) return s;
+  plan.with_peer = !o.peer.empty();
+  plan.peer_path = o.peer_path.empty() ? default_peer_path() : o.peer_path;
+  if (plan.with_peer)
+    if (Status s = check_peer(plan.peer_path); !s.ok()) return s;
+  // Every tessellation is built once up front, so that a bad one fails before any work.
+  // The ray tracer intersects true spheres, and the floor is the same plane however it
+  // is cut, so the probe (the book's tessellation) is what it traces.
+  if (Status s = build_scene(o.scene, tessellation_of({"y", 1, o.divs.front()}), true, o.sizes.front(), plan.probe);
+      !s.ok())
+    return s;
+  plan.objects = int(plan.probe.instances.size());
+  for (const std::string& rings : o.rings)
+    for (int floor_divs : o.floor_divs) {
       Scene scene;
-      if (Status s = build_scene(o.scene, t, true, sizes.front().text, scene); !s.ok()) return report(s);
+      if (Status s =
+              build_scene(o.scene, tessellation_of({rings, floor_divs, o.divs.front()}), true, o.sizes.front(), scene);
+          !s.ok())
+        return s;
     }
+  plan.total = plan.sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * plan.modes.size() *
+               (plan.with_peer ? 2 : 1);
+  return Status::success();
+}
 
-  const std::size_t total =
-      sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * modes.size() * (with_peer ? 2 : 1);
-  Progress progress(total, o.quiet);
-  std::vector<SweepPoint> points;
-  points.reserve(total);
-  std::string isa, gl_renderer;
-  int threads = 0;
-  const std::string peer_png =
-      (std::filesystem::temp_directory_path() / ("facet-sweep-" + std::to_string(::getpid()) + "-peer.png")).string();
+// One cell at one mode: facet's point, then (with the peer) llvmpipe's right after it, both
+// measured against the ray tracer's `truth` and the reference rasterizer's image.
+Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& size, const Cell& cell,
+                    const Scene& scene, Shading mode, RenderBackend& backend, const ImageView& truth,
+                    Progress& progress, SweepRun& run) {
+  std::optional<Framebuffer> reference;  // serves facet's point and the peer's
+  if (!o.no_reference && cell.divs <= o.reference_max_divs) {
+    reference.emplace(size.width, size.height);
+    if (Status s = render_reference(scene, mode, reference->color(), {}, reference->id_view()); !s.ok()) return s;
+  }
+  auto measure = [&](SweepPoint& p, const ImageView& image) {
+    p.vs_raytrace = measure_error(truth, image, o.interior, plan.objects);
+    if (reference)
+      p.vs_reference = measure_error(view_of(reference->image, reference->ids), image, o.interior, plan.objects);
+  };
+
+  SweepPoint fast;
+  fast.renderer = "facet";
+  fast.scene = o.scene;
+  fast.shading = mode;
+  fast.divs = cell.divs;
+  fast.rings = cell.rings;
+  fast.floor_divs = cell.floor_divs;
+  fast.width = size.width, fast.height = size.height;
+  for (const Instance& instance : scene.instances) fast.triangles += scene.models[instance.model].triangles.size();
   FramePolicy policy;
   policy.frames = o.frames;
   policy.min_total_ms = o.min_ms;
+  Framebuffer fb(size.width, size.height);
+  if (Status s = time_fast_point(backend, scene, mode, policy, fb, fast); !s.ok()) return s;
+  measure(fast, view_of(fb.image, fb.ids));
+  run.points.push_back(fast);
+  progress.point_done(run.points.back());
+  if (!plan.with_peer) return Status::success();
 
-  for (const Size& size : sizes) {
-    std::unique_ptr<RenderBackend> backend;
-    if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok())
-      return report(s);
-    isa = backend->isa();
-    threads = backend->threads();
-    // The ray tracer intersects true spheres, so its image does not depend on divs: once per size.
-    Framebuffer truth(size.width, size.height);
-    RaytraceOptions trace;
-    trace.threads = o.threads;
-    if (Status s = raytrace(probe.width == size.width && probe.height == size.height ? probe : [&] {
-          Scene sized = probe;
-          sized.width = size.width, sized.height = size.height;
-          return sized;
-        }(), trace, truth.color(), {}, truth.id_view());
-        !s.ok())
-      return report(s);
-    const ImageView truth_view = view_of(truth.image, truth.ids);
+  SweepPoint peer = fast;
+  peer.renderer = "llvmpipe";
+  PeerRequest request;
+  request.path = plan.peer_path;
+  request.scene = o.scene;
+  request.divs = cell.divs;
+  request.rings = cell.rings;
+  request.floor_divs = cell.floor_divs;
+  request.shading = mode;
+  request.width = size.width, request.height = size.height;
+  request.threads = run.threads;
+  request.frames = o.frames > 0 ? o.frames : std::clamp(int(fast.frame_ms.size()), FramePolicy::kMinFrames, 100);
+  request.png =
+      (std::filesystem::temp_directory_path() / ("facet-sweep-" + std::to_string(::getpid()) + "-peer.png")).string();
+  ImageWithIds image;
+  const Status s = run_peer(request, peer, run.gl_renderer, image);
+  std::error_code ec;
+  std::filesystem::remove(request.png, ec);
+  if (!s.ok()) return s;
+  measure(peer, view_of(image.image, image.ids));
+  run.points.push_back(peer);
+  progress.point_done(run.points.back());
+  return Status::success();
+}
 
-    for (const std::string& rings : o.rings)
-      for (int floor_divs : o.floor_divs)
-        for (int divs : o.divs) {
-          BuiltinSceneOptions tessellation;
-          tessellation.divs = divs;
-          tessellation.rings = *parse_rings(rings);
-          tessellation.floor_divs = floor_divs;
-          Scene scene;
-          if (Status s = build_scene(o.scene, tessellation, true, size.text, scene); !s.ok()) return report(s);
-          std::uint64_t triangles = 0;
-          for (const Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
-          for (Shading mode : modes) {
-            // The reference rasterizer's image serves facet's point and the peer's.
-            std::optional<Framebuffer> reference;
-            if (!o.no_reference && divs <= o.reference_max_divs) {
-              reference.emplace(size.width, size.height);
-              if (Status s = render_reference(scene, mode, reference->color(), {}, reference->id_view()); !s.ok())
-                return report(s);
-            }
-            auto measure = [&](SweepPoint& p, const ImageView& image) {
-              p.vs_raytrace = measure_error(truth_view, image, o.interior, objects);
-              if (reference)
-                p.vs_reference = measure_error(view_of(reference->image, reference->ids), image, o.interior, objects);
-            };
+// Every cell at one size: one renderer sized for it, the ray tracer's image once.
+Status measure_size(const SweepOptions& o, const SweepPlan& plan, const Size& size, Progress& progress, SweepRun& run) {
+  std::unique_ptr<RenderBackend> backend;
+  if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok()) return s;
+  run.isa = backend->isa();
+  run.threads = backend->threads();
+  Scene traced = plan.probe;
+  traced.width = size.width, traced.height = size.height;
+  Framebuffer truth(size.width, size.height);
+  RaytraceOptions trace;
+  trace.threads = o.threads;
+  if (Status s = raytrace(traced, trace, truth.color(), {}, truth.id_view()); !s.ok()) return s;
+  const ImageView truth_view = view_of(truth.image, truth.ids);
+  for (const std::string& rings : o.rings)
+    for (int floor_divs : o.floor_divs)
+      for (int divs : o.divs) {
+        const Cell cell{rings, floor_divs, divs};
+        Scene scene;
+        if (Status s = build_scene(o.scene, tessellation_of(cell), true, size.text, scene); !s.ok()) return s;
+        for (Shading mode : plan.modes)
+          if (Status s = measure_cell(o, plan, size, cell, scene, mode, *backend, truth_view, progress, run); !s.ok())
+            return s;
+      }
+  return Status::success();
+}
 
-            SweepPoint fast;
-            fast.renderer = "facet";
-            fast.scene = o.scene;
-            fast.shading = mode;
-            fast.divs = divs;
-            fast.rings = rings;
-            fast.floor_divs = floor_divs;
-            fast.width = size.width, fast.height = size.height;
-            fast.triangles = triangles;
-            Framebuffer fb(size.width, size.height);
-            if (Status s = time_fast_point(*backend, scene, mode, policy, fb, fast); !s.ok()) return report(s);
-            measure(fast, view_of(fb.image, fb.ids));
-            points.push_back(fast);
-            progress.point_done(points.back());
-
-            if (!with_peer) continue;
-            SweepPoint peer = fast;
-            peer.renderer = "llvmpipe";
-            PeerRequest request;
-            request.path = peer_path;
-            request.scene = o.scene;
-            request.divs = divs;
-            request.rings = rings;
-            request.floor_divs = floor_divs;
-            request.shading = mode;
-            request.width = size.width, request.height = size.height;
-            request.threads = threads;
-            request.frames =
-                o.frames > 0 ? o.frames : std::clamp(int(fast.frame_ms.size()), FramePolicy::kMinFrames, 100);
-            request.png = peer_png;
-            ImageWithIds image;
-            const Status s = run_peer(request, peer, gl_renderer, image);
-            std::error_code ec;
-            std::filesystem::remove(peer_png, ec);
-            if (!s.ok()) return report(s);
-            measure(peer, view_of(image.image, image.ids));
-            points.push_back(peer);
-            progress.point_done(points.back());
-          }
-        }
-  }
-
-  Machine machine = describe_machine(threads, isa);
-  machine.gl_renderer = gl_renderer;
+// CSV, JSON, the gnuplot script and (when the plotter runs) the PNG; `plotted` says which.
+Status write_outputs(const SweepOptions& o, const SweepPlan& plan, const SweepRun& run,
+                     const std::vector<SeriesSummary>& summary, double seconds, bool& plotted) {
+  Machine machine = describe_machine(run.threads, run.isa);
+  machine.gl_renderer = run.gl_renderer;
   nlohmann::ordered_json settings;
   settings["scene"] = o.scene;
   settings["shading"] = o.shading;
@@ -254,27 +279,38 @@ int run_sweep(SweepOptions o) {
   settings["min_ms"] = o.min_ms;
   settings["reference"] = !o.no_reference;
   settings["reference_max_divs"] = o.reference_max_divs;
-  settings["peer"] = with_peer ? nlohmann::ordered_json(o.peer) : nlohmann::ordered_json();
-  settings["seconds"] = progress.elapsed_s();
-  const std::vector<SeriesSummary> summary = summarize(points, o.target_rmse, o.budget_ms);
-  if (Status s = write_text_file(o.out + ".csv", to_csv(points, objects)); !s.ok()) return report(s);
-  if (Status s = write_text_file(
-          o.out + ".json",
-          to_json(machine, settings, points, objects, summary, o.target_rmse, o.budget_ms).dump(2) + "\n");
-      !s.ok())
-    return report(s);
-  const std::string title = "facet sweep: " + o.scene + ", " + std::to_string(threads) + " threads, " + isa + ", " +
-                            machine.cpu_model + (gl_renderer.empty() ? "" : "; " + gl_renderer);
-  if (Status s = write_text_file(o.out + ".gp", gnuplot_script(points, o.out + ".png", title)); !s.ok())
-    return report(s);
+  settings["peer"] = plan.with_peer ? nlohmann::ordered_json(o.peer) : nlohmann::ordered_json();
+  settings["seconds"] = seconds;
+  if (Status s = write_text_file(o.out + ".csv", to_csv(run.points, plan.objects)); !s.ok()) return s;
+  const nlohmann::ordered_json json =
+      to_json(machine, settings, run.points, plan.objects, summary, o.target_rmse, o.budget_ms);
+  if (Status s = write_text_file(o.out + ".json", json.dump(2) + "\n"); !s.ok()) return s;
+  const std::string title = "facet sweep: " + o.scene + ", " + std::to_string(run.threads) + " threads, " + run.isa +
+                            ", " + machine.cpu_model + (run.gl_renderer.empty() ? "" : "; " + run.gl_renderer);
+  if (Status s = write_text_file(o.out + ".gp", gnuplot_script(run.points, o.out + ".png", title)); !s.ok()) return s;
   std::string why;
-  const bool plotted = run_plotter(o.plotter, o.out + ".gp", why);
+  plotted = run_plotter(o.plotter, o.out + ".gp", why);
   if (!plotted) std::cerr << "facet sweep: no plot: " << why << "; wrote " << o.out << ".csv, .json and .gp\n";
+  return Status::success();
+}
 
-  std::cout << summary_text(points, summary, o.target_rmse, o.budget_ms);
+int run_sweep(SweepOptions o) {
+  apply_quick(o);
+  SweepPlan plan;
+  if (Status s = plan_sweep(o, plan); !s.ok()) return report(s);
+  Progress progress(plan.total, o.quiet);
+  SweepRun run;
+  run.points.reserve(plan.total);
+  for (const Size& size : plan.sizes)
+    if (Status s = measure_size(o, plan, size, progress, run); !s.ok()) return report(s);
+  const double seconds = progress.elapsed_s();
+  const std::vector<SeriesSummary> summary = summarize(run.points, o.target_rmse, o.budget_ms);
+  bool plotted = false;
+  if (Status s = write_outputs(o, plan, run, summary, seconds, plotted); !s.ok()) return report(s);
+  std::cout << summary_text(run.points, summary, o.target_rmse, o.budget_ms);
   std::cout << "Wrote " << o.out << ".csv, " << o.out << ".json, " << o.out << ".gp"
-            << (plotted ? ", " + o.out + ".png" : std::string()) << " (" << points.size() << " points, "
-            << duration_text(progress.elapsed_s()) << ")\n";
+            << (plotted ? ", " + o.out + ".png" : std::string()) << " (" << run.points.size() << " points, "
+            << duration_text(seconds) << ")\n";
   return kExitOk;
 }
 
