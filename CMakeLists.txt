@@ -87,11 +87,30 @@ set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
 target_include_directories(facet_cli PRIVATE lib)
 target_link_libraries(facet_cli PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json)
 
+# --- the llvmpipe peer: Mesa's llvmpipe on the same scenes (docs/performance.md) ---------
+# Optional: built when OSMesa is found (Debian package libosmesa6-dev), for `facet sweep
+# --peer llvmpipe` and the benchmark scripts; its test is skipped without it.
+pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+if(OSMESA_FOUND)
+  file(GLOB FACET_PEER_SOURCES CONFIGURE_DEPENDS bench/llvmpipe_peer/*.cpp)
+  add_executable(facet_llvmpipe_peer ${FACET_PEER_SOURCES})
+  target_link_libraries(facet_llvmpipe_peer PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json
+                        PkgConfig::OSMESA)
+  message(STATUS "facet: OSMesa ${OSMESA_VERSION} found, building facet_llvmpipe_peer")
+else()
+  message(STATUS "facet: OSMesa not found (Debian package libosmesa6-dev): facet_llvmpipe_peer not built")
+endif()
+
 # --- tests: each tests/test_*.cpp is one doctest program, run by ctest ---------------
 enable_testing()
 add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
 target_link_libraries(facet_test_main PUBLIC doctest::doctest)
 file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
+if(NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
+  list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
+  add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
+  set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
+endif()
 file(GLOB FACET_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
 list(FILTER FACET_TEST_SUPPORT EXCLUDE REGEX "doctest_main\\.cpp$")
 foreach(test_src ${FACET_TESTS})
@@ -126,6 +145,11 @@ add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_test(NAME test_isa_symbols
            COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+endif()
+
+if(OSMESA_FOUND)
+  target_compile_definitions(test_llvmpipe_peer PRIVATE FACET_PEER="$<TARGET_FILE:facet_llvmpipe_peer>")
+  add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
 endif()
 
 # --- benchmarks ----------------------------------------------------------------------
