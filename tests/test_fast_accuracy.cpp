@@ -264,7 +264,8 @@ TEST_CASE("every ISA this CPU supports meets the accuracy bar at 600x600 divs 15
         ++cell_index;
       }
     // The renderer promises bit-identical output across threads and budgets, not across
-    // ISAs (float lanes may contract differently), so this is reported, not asserted.
+    // ISAs (FMA where the ISA has it, two roundings where not; different 1/sqrt
+    // estimates), so this is reported, not asserted.
     if (isa != Isa::scalar)
       agreement += name(isa) + " vs scalar: " + std::to_string(differing_cells) + " of " +
                    std::to_string(cell_index) + " cells differ, " + std::to_string(differing_pixels) +
