@@ -2,6 +2,7 @@
 // flags and isa_supported(), and the kernel table built from it.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <string>
 #include <string_view>
 
@@ -14,17 +15,18 @@ using namespace facet::pipeline;
 
 TEST_CASE("every feature in the ISA table is one the run-time check knows") {
   for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512}) {
-    std::string_view features = isa_features(isa);
+    const std::string_view features = isa_features(isa);
     INFO(to_string(isa), ": ", std::string(features));
     REQUIRE(!features.empty());
     bool all_present = true;
-    while (!features.empty()) {
-      const std::size_t space = features.find(' ');
-      const std::string_view f = features.substr(0, space);
+    int count = 0;
+    for_each_feature(features, [&](std::string_view f) {
       CHECK_MESSAGE(cpu_feature_known(f), std::string(f));
       all_present = all_present && cpu_has_feature(f);
-      features = space == std::string_view::npos ? std::string_view{} : features.substr(space + 1);
-    }
+      ++count;
+      return true;
+    });
+    CHECK(count == int(std::count(features.begin(), features.end(), ' ')) + 1);
     // isa_supported asks for exactly the row's features: all of them, nothing else.
     CHECK(isa_supported(isa) == all_present);
   }
@@ -36,14 +38,11 @@ TEST_CASE("every feature in the ISA table is one the run-time check knows") {
 
 TEST_CASE("the AVX-512 row asks for everything the AVX2 row does") {
   // kernels_avx512.cpp calls the AVX2 row's batch lighting.
-  std::string_view avx2 = isa_features(Isa::avx2);
   const std::string avx512 = " " + std::string(isa_features(Isa::avx512)) + " ";
-  while (!avx2.empty()) {
-    const std::size_t space = avx2.find(' ');
-    CHECK_MESSAGE(avx512.find(" " + std::string(avx2.substr(0, space)) + " ") != std::string::npos,
-                  std::string(avx2.substr(0, space)));
-    avx2 = space == std::string_view::npos ? std::string_view{} : avx2.substr(space + 1);
-  }
+  for_each_feature(isa_features(Isa::avx2), [&](std::string_view f) {
+    CHECK_MESSAGE(avx512.find(" " + std::string(f) + " ") != std::string::npos, std::string(f));
+    return true;
+  });
 }
 
 TEST_CASE("kernel table: one row per ISA, automatic is the best supported") {

@@ -57,14 +57,8 @@ bool cpu_feature_known(std::string_view f) {
 
 bool isa_supported(Isa isa) {
   if (isa == Isa::automatic || isa == Isa::scalar) return true;
-  std::string_view features = pipeline::isa_features(isa);
-  if (features.empty()) return false;
-  while (!features.empty()) {
-    const std::size_t space = features.find(' ');
-    if (!pipeline::cpu_has_feature(features.substr(0, space))) return false;
-    features = space == std::string_view::npos ? std::string_view{} : features.substr(space + 1);
-  }
-  return true;
+  const std::string_view features = pipeline::isa_features(isa);
+  return !features.empty() && pipeline::for_each_feature(features, pipeline::cpu_has_feature);
 }
 
 }  // namespace facet

@@ -28,7 +28,7 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
                              shading, lights, scene.background)),
-      tile_count_(tiles_for(color.width) * tiles_for(color.height)) {}
+      tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)) {}
 
 void FrameRun::draw_instance(std::size_t index) {
   const auto t0 = Clock::now();
@@ -160,7 +160,7 @@ void FrameRun::run_tiles(bool final_pass) {
     if (!m_.bins.tile_empty(i)) ++stats.tiles_rasterized;
   }
   ++passes_;
-  m_.bins.reset(tiles_.tiles_x, tile_count_ / tiles_.tiles_x);
+  m_.bins.reset(tiles_.tiles_x, tiles_for(tiles_.height));
   stats.tile_ms += ms_since(t0);
 }
 
