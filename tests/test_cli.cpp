@@ -16,8 +16,10 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <tbb/info.h>
 
 #include "facet/io.hpp"
+#include "support/build_flavor.hpp"
 
 namespace fs = std::filesystem;
 
@@ -56,10 +58,11 @@ struct Run {
   std::string out, err;
 };
 
-// Runs `facet <args>` in `dir` (relative paths in args land there).
-Run run_facet(const TempDir& dir, const std::string& args) {
-  const std::string command = "cd '" + dir.path.string() + "' && '" FACET_CLI "' " + args +
-                              " > cli.stdout 2> cli.stderr";
+// Runs `facet <args>` in `dir` (relative paths in args land there), after `setup` (shell
+// commands such as a ulimit) when given.
+Run run_facet(const TempDir& dir, const std::string& args, const std::string& setup = "") {
+  const std::string command = "cd '" + dir.path.string() + "' && " + (setup.empty() ? "" : setup + " && ") + "'" FACET_CLI "' " +
+                              args + " > cli.stdout 2> cli.stderr";
   const int status = std::system(command.c_str());
   Run run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -220,6 +223,9 @@ TEST_CASE("bad arguments and bad scenes: exit 2, 'facet: ...' on stderr, no outp
       {"render --divs 2", "--divs"},
       {"render --frames 0", "--frames"},
       {"render --bin-budget 0", "--bin-budget"},
+      {"render --bin-budget 65537", "--bin-budget"},
+      {"render --threads 257", "--threads"},
+      {"raytrace --threads 257", "--threads"},
       {"render --no-such-option", "--no-such-option"},
       {"render --scene malformed.json", "malformed.json:"},
       {"raytrace --scene malformed.json", "malformed.json:"},
@@ -402,4 +408,48 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(bad.exit_code == 2);
   CHECK(contains(bad.err, "facet: "));
   CHECK(contains(bad.err, "--isa"));
+}
+
+TEST_CASE("render --threads reports the threads that really run, at most the cores") {
+  TempDir dir;
+  const int cores = tbb::info::default_concurrency();
+  for (int asked : {1, 64, 256}) {
+    const Run run = run_facet(dir, "render --size 32x32 --threads " + std::to_string(asked) + " --json");
+    INFO(asked, ": ", run.err);
+    REQUIRE(run.exit_code == 0);
+    CHECK(nlohmann::json::parse(run.out)["threads"] == std::min(asked, cores));
+    CHECK_FALSE(contains(run.err, "TBB Warning"));
+  }
+}
+
+// Sanitizers reserve terabytes of address space up front and abort on a failed
+// allocation, so a memory limit only tells something in a plain build.
+TEST_CASE("out of memory under a memory limit: 'facet: ...' and exit 1, never an abort") {
+  if (facet::test::kSanitized) {
+    MESSAGE("skipped in a sanitizer build (address space limits do not apply)");
+    return;
+  }
+  TempDir dir;
+  const std::string limit = "ulimit -v 1500000";  // KiB: 1.5 GB of address space
+  const Run fits = run_facet(dir, "render --size 64x64 --out fits.png", limit);
+  INFO(fits.err);
+  REQUIRE_MESSAGE(fits.exit_code == 0, "a small render must fit the limit, or the limit proves nothing");
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"render --bin-budget 65536", "facet: cannot create the fast renderer: out of memory allocating the renderer"},
+      {"render --bin-budget 4096 --renderer fast", "out of memory allocating the renderer"},
+      {"render --divs 4096", "facet: out of memory building scene 'spheres' at divs 4096"},
+      {"raytrace --divs 4096", "facet: out of memory building scene 'spheres' at divs 4096"},
+  };
+  for (const Case& c : cases) {
+    const Run run = run_facet(dir, std::string(c.args) + " --out out.png", limit);
+    INFO(c.args, ": ", run.err);
+    CHECK(run.exit_code == 1);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, c.message));
+    CHECK_FALSE(fs::exists(dir.path / "out.png"));
+  }
 }

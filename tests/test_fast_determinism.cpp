@@ -7,9 +7,13 @@
 //   - reserve() between frames changes the capacity.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <tbb/global_control.h>
+#include <tbb/info.h>
 
 #include "facet/renderer.hpp"
 #include "support/build_flavor.hpp"
@@ -23,6 +27,12 @@ using facet::test::FrameBuffers;
 using facet::test::name;
 
 namespace {
+
+// A renderer runs no more threads than oneTBB lets the process run, by default its cores
+// (Renderer::threads()): the limit is raised here so that 3 and 8 threads really run on a
+// smaller machine too (oversubscribed), as they would on a bigger one.
+const tbb::global_control kAllowEightThreads{tbb::global_control::max_allowed_parallelism,
+                                             std::size_t(std::max(8, tbb::info::default_concurrency()))};
 
 constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
 
@@ -60,7 +70,10 @@ FrameBuffers render_frame(Renderer& r, const Scene& scene, Shading mode, int wid
 TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") {
   const int threads_list[] = {1, 2, 3, 8};
   std::vector<std::unique_ptr<Renderer>> renderers;
-  for (int t : threads_list) renderers.push_back(make_renderer(settings_for(600, 600, t)));
+  for (int t : threads_list) {
+    renderers.push_back(make_renderer(settings_for(600, 600, t)));
+    CHECK(renderers.back()->threads() == t);
+  }
 
   for (std::string_view scene_name : facet::test::kFastPathScenes) {
     const Scene& scene = facet::test::builtin_scene(scene_name, 15);

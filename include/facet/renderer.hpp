@@ -25,7 +25,7 @@ namespace facet {
 struct RendererSettings {
   int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)
   int max_height = 1080;
-  int threads = 0;        // 0 = all cores; 1 = no worker threads at all
+  int threads = 0;        // 0 = all cores; 1 = no worker threads at all; at most kMaxThreads
   // Memory for triangle setup data (per triangle: 88 B flat, 108 B Gouraud, 140 B Phong) and
   // bins (an eighth of it) together.
   // A frame needing more is flushed: same pixels, more tile-stage passes.
@@ -35,6 +35,11 @@ struct RendererSettings {
 
 // The largest supported framebuffer side (limited by the fixed-point range).
 constexpr int kMaxFramebufferSize = 8192;
+// The most threads a renderer takes (RendererSettings::threads).
+constexpr int kMaxThreads = 256;
+// The largest bin budget: 64 GiB, whose store of flat records stays under the store's
+// 2^30-record index range.
+constexpr std::size_t kMaxBinBudgetBytes = std::size_t(64) << 30;
 
 struct FrameStats {
   std::uint64_t instances_culled = 0;    // whole instances outside the view frustum
@@ -54,17 +59,20 @@ struct FrameStats {
 class Renderer {
  public:
   // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
-  // one triangle per tile), unsupported (a forced ISA this CPU lacks).
+  // one triangle per tile or above kMaxBinBudgetBytes), unsupported (a forced ISA this CPU
+  // lacks), out_of_memory (an allocation or a worker thread failed; nothing is kept).
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
   ~Renderer();
 
-  // Re-sizes the buffers between frames (allocates). Same errors as create().
+  // Re-sizes the buffers between frames (allocates). Same errors as create(); on error the
+  // renderer is left as it was. While it runs, the old and the new buffers coexist.
   Status reserve(const RendererSettings& settings);
 
   // Renders `scene` into `color` (and 1/z into `depth`, instance index + 1 into `ids`,
   // when given; same size as color). Errors: capacity_exceeded when the view is larger
   // than max_width x max_height or the scene has more than 16 point or 16 directional
-  // lights; invalid_argument for a malformed view. Nothing is written on error. The scene
+  // lights; invalid_argument for a malformed view. Nothing is written on error, except
+  // out_of_memory, which only the first frame can meet (oneTBB's warm-up). The scene
   // must have passed validate(). Cost: O(triangles + covered pixels) / threads; no heap
   // allocation after the renderer's first frame.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
@@ -72,6 +80,9 @@ class Renderer {
 
   const RendererSettings& settings() const;
   Isa isa() const;                    // the kernels in use
+  // Threads the pool runs: settings().threads (0: the cores this process may use), at most
+  // what oneTBB allows the process (tbb::global_control::max_allowed_parallelism).
+  int threads() const;
   std::size_t memory_bytes() const;   // everything the renderer holds
 
   struct Impl;

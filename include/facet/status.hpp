@@ -14,6 +14,7 @@ enum class StatusCode {
   unsupported,          // e.g. a forced ISA this CPU lacks
   io_error,             // facet_io only: a file could not be read or written
   parse_error,          // facet_io only: file:line:column: what was expected
+  out_of_memory,        // an allocation failed (std::bad_alloc caught at the API boundary)
 };
 
 // Outcome of an operation. `ok()` statuses carry no message and never allocate.

@@ -3,16 +3,26 @@
 #include <algorithm>
 #include <thread>
 
+#if !FACET_TSAN
+#include <tbb/global_control.h>
+#include <tbb/info.h>
+#endif
+
 namespace facet::pipeline {
 
+#if !FACET_TSAN
+
 namespace {
+// oneTBB runs at most max_allowed_parallelism threads in the process, the caller's
+// included (by default the cores the process's affinity mask allows): an arena with more
+// slots gets no more workers, and oneTBB says so on stderr. The pool asks for what will
+// run, so that threads() is the number of threads that really work.
 int resolve_threads(int threads) {
-  if (threads > 0) return threads;
-  return std::max(1, int(std::thread::hardware_concurrency()));
+  const int limit = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
+  const int wanted = threads > 0 ? threads : tbb::info::default_concurrency();
+  return std::max(1, std::min(wanted, limit));
 }
 }  // namespace
-
-#if !FACET_TSAN
 
 WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
   if (threads_ > 1) {
@@ -24,6 +34,14 @@ WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
 WorkerPool::~WorkerPool() = default;
 
 #else
+
+namespace {
+// std::threads are created as asked: every one of them runs.
+int resolve_threads(int threads) {
+  if (threads > 0) return threads;
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
+}  // namespace
 
 WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
   // The caller takes part in every loop, so threads - 1 workers.

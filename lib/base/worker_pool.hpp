@@ -34,13 +34,13 @@ namespace facet::pipeline {
 
 class WorkerPool {
  public:
-  // threads <= 0: all cores.
+  // threads <= 0: all cores. With oneTBB, at most the threads oneTBB lets the process run.
   explicit WorkerPool(int threads);
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
-  int threads() const { return threads_; }
+  int threads() const { return threads_; }  // threads that run loops, the caller included
 
   // Calls body(i) for every i in [0, count), in any order and on any pool thread, and
   // returns when all calls are done. Iterations must not depend on each other.

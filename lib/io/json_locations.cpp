@@ -7,6 +7,7 @@
 
 #include <iterator>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace facet::io {
@@ -196,6 +197,11 @@ class SceneJsonHandler {
   }
 
   bool open(json::value_t type, std::size_t at) {
+    if (root_ && stack_.size() >= kMaxJsonDepth) {
+      error_->offset = at;
+      error_->message = "arrays and objects nested deeper than " + std::to_string(kMaxJsonDepth) + " levels";
+      return false;
+    }
     Frame frame;
     frame.is_array = type == json::value_t::array;
     enter_value_pointer();
@@ -284,6 +290,18 @@ std::string describe_pointer(std::string_view pointer) {
     indices = std::move(wrapped);
   }
   return indices.empty() ? "the document" : "element " + indices;
+}
+
+void dismantle_json(json& value) noexcept {
+  if (value.is_array()) {
+    json::array_t& elements = value.get_ref<json::array_t&>();
+    for (json& e : elements) dismantle_json(e);
+    elements.clear();
+  } else if (value.is_object()) {
+    json::object_t& members = value.get_ref<json::object_t&>();
+    for (auto& member : members) dismantle_json(member.second);
+    members.clear();
+  }
 }
 
 bool parse_json(std::string_view text, json& root, JsonSyntaxError& error) {

@@ -34,10 +34,19 @@ struct JsonSyntaxError {
   std::string message;     // e.g. "syntax error: unexpected '}'; expected string literal"
 };
 
+// Deepest nesting of arrays and objects parse_json accepts (a scene file needs 5).
+constexpr std::size_t kMaxJsonDepth = 64;
+
 // Parses `text` as strict JSON (no comments, no trailing commas) into `root`; a duplicate
-// key and a number that overflows a double are errors too. Returns false and fills
-// `error` on failure; `root` is then unspecified.
+// key, a number that overflows a double and nesting deeper than kMaxJsonDepth are errors
+// too. Returns false and fills `error` on failure; `root` is then unspecified.
 bool parse_json(std::string_view text, nlohmann::json& root, JsonSyntaxError& error);
+
+// Empties every array and object in `value`, innermost first. nlohmann's destructor moves
+// the children of a non-empty container onto a heap-allocated stack, and an allocation
+// failing there, in a destructor, terminates the program; empty containers are destroyed
+// without allocating. Recursion is as deep as the nesting, which parse_json bounds.
+void dismantle_json(nlohmann::json& value) noexcept;
 
 // Byte offset in `text` (which parse_json accepted) where the value at `pointer` starts,
 // or with `at_key` the opening quote of its key; when there is no such value (a missing

@@ -171,7 +171,7 @@ Status load_obj(const std::string& path, ObjNormals normals, Color8 color, Model
     out = std::move(m);
     return Status::success();
   } catch (const std::bad_alloc&) {
-    return Status::error(StatusCode::io_error, path + ": out of memory while loading the OBJ file");
+    return Status::error(StatusCode::out_of_memory, path + ": out of memory while loading the OBJ file");
   }
 }
 

@@ -264,6 +264,12 @@ Status load_scene_file(const std::string& path, Scene& out, int divs_override) {
     std::string text;
     if (Status st = read_file_bytes(path, text); !st.ok()) return st;
     nlohmann::json doc;
+    // Declared after doc, so destroyed first: doc's own destruction then allocates nothing,
+    // which matters when it runs because an allocation failed.
+    struct Dismantle {
+      nlohmann::json& doc;
+      ~Dismantle() { dismantle_json(doc); }
+    } dismantle{doc};
     JsonSyntaxError syntax;
     if (!parse_json(text, doc, syntax)) {
       const TextPosition pos = position_of(text, syntax.offset);
@@ -284,7 +290,7 @@ Status load_scene_file(const std::string& path, Scene& out, int divs_override) {
   } catch (const LocatedError& e) {
     return Status::error(e.code, e.message);
   } catch (const std::bad_alloc&) {
-    return Status::error(StatusCode::io_error, path + ": out of memory while loading the scene");
+    return Status::error(StatusCode::out_of_memory, path + ": out of memory while loading the scene");
   } catch (const std::exception& e) {
     return Status::error(StatusCode::parse_error, path + ": " + e.what());
   }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <new>
 #include <string>
 
 #include "raytrace/trace.hpp"
@@ -95,13 +96,17 @@ Status raytrace(const Scene& scene, const RaytraceOptions& options, const ColorV
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate_options(options); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
-  const RayScene ray_scene = raytrace_detail::build_ray_scene(scene);
-  const ImageTracer tracer(ray_scene, options, color.width, color.height);
-  // Rows in parallel on a oneTBB arena of `threads` (the renderer's pool, which also runs
-  // cleanly under ThreadSanitizer); rows are independent, so the image is the same for
-  // any thread count.
-  pipeline::WorkerPool pool(options.threads);
-  pool.for_each(color.height, [&](int py) { tracer.row(py, color, depth, ids); });
+  try {
+    const RayScene ray_scene = raytrace_detail::build_ray_scene(scene);
+    const ImageTracer tracer(ray_scene, options, color.width, color.height);
+    // Rows in parallel on a oneTBB arena of `threads` (the renderer's pool, which also runs
+    // cleanly under ThreadSanitizer); rows are independent, so the image is the same for
+    // any thread count.
+    pipeline::WorkerPool pool(options.threads);
+    pool.for_each(color.height, [&](int py) { tracer.row(py, color, depth, ids); });
+  } catch (const std::bad_alloc&) {  // the scene's triangles in world space
+    return Status::error(StatusCode::out_of_memory, "raytrace: out of memory");
+  }
   return Status::success();
 }
 

@@ -11,6 +11,7 @@
 #include "facet/reference.hpp"
 
 #include <string>
+#include <new>
 #include <vector>
 
 #include "reference/camera_vertex.hpp"
@@ -74,10 +75,8 @@ struct Target {
   std::vector<double> inv_z;
 };
 
-}  // namespace
-
-Status render_reference(const Scene& scene, Shading shading, const ColorView& color,
-                        const DepthView& depth, const IdView& ids, ReferenceStats* stats_out) {
+Status render_reference_unguarded(const Scene& scene, Shading shading, const ColorView& color,
+                                  const DepthView& depth, const IdView& ids, ReferenceStats* stats_out) {
   if (Status s = validate(scene); !s.ok()) return s;
   if (Status s = check_views(color, depth, ids); !s.ok()) return s;
 
@@ -151,6 +150,17 @@ Status render_reference(const Scene& scene, Shading shading, const ColorView& co
       for (int x = 0; x < width; ++x) depth.row(y)[x] = float(target.inv_z[std::size_t(y) * width + x]);
   if (stats_out) *stats_out = stats;
   return Status::success();
+}
+
+}  // namespace
+
+Status render_reference(const Scene& scene, Shading shading, const ColorView& color,
+                        const DepthView& depth, const IdView& ids, ReferenceStats* stats_out) {
+  try {
+    return render_reference_unguarded(scene, shading, color, depth, ids, stats_out);
+  } catch (const std::bad_alloc&) {  // its 1/z buffer and one model's corners in camera space
+    return Status::error(StatusCode::out_of_memory, "render_reference: out of memory");
+  }
 }
 
 }  // namespace facet

@@ -2,7 +2,9 @@
 #include <algorithm>
 #include <cstddef>
 #include <memory>
+#include <new>
 #include <string>
+#include <system_error>
 
 #include "geometry/camera_space.hpp"
 #include "renderer/frame_run.hpp"
@@ -14,7 +16,24 @@ using namespace pipeline;
 
 namespace {
 
-constexpr int kMaxThreads = 256;
+std::string describe(const RendererSettings& s) {
+  return "bin budget " + std::to_string(s.bin_budget_bytes >> 20) + " MiB, " + std::to_string(s.max_width) + "x" +
+         std::to_string(s.max_height) + ", threads " + std::to_string(s.threads);
+}
+
+// Runs `build`, which allocates the renderer's memory: an allocation (or a worker thread)
+// that fails becomes out_of_memory instead of an exception across the API.
+template <class Build>
+Status guard_allocation(const RendererSettings& s, const Build& build) {
+  try {
+    return build();
+  } catch (const std::bad_alloc&) {
+    return Status::error(StatusCode::out_of_memory, "out of memory allocating the renderer (" + describe(s) + ")");
+  } catch (const std::system_error& e) {
+    return Status::error(StatusCode::out_of_memory,
+                         "cannot start the renderer's threads (" + describe(s) + "): " + e.what());
+  }
+}
 
 }  // namespace
 
@@ -26,6 +45,10 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   if (s.threads < 0 || s.threads > kMaxThreads)
     return Status::error(StatusCode::invalid_argument,
                          "threads must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(s.threads));
+  if (s.bin_budget_bytes > kMaxBinBudgetBytes)
+    return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
+                                                           std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
+                                                           std::to_string(s.bin_budget_bytes));
   Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
   if (!isa_supported(chosen))
     return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
@@ -114,27 +137,41 @@ Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 Renderer::~Renderer() = default;
 
 Status Renderer::create(const RendererSettings& settings, std::unique_ptr<Renderer>& out) {
-  auto impl = std::make_unique<Impl>();
-  Status st = impl->configure(settings);
-  if (!st.ok()) return st;
-  out.reset(new Renderer(std::move(impl)));
-  return Status::success();
+  return guard_allocation(settings, [&] {
+    auto impl = std::make_unique<Impl>();
+    Status st = impl->configure(settings);
+    if (!st.ok()) return st;
+    out.reset(new Renderer(std::move(impl)));
+    return Status::success();
+  });
 }
 
 Status Renderer::reserve(const RendererSettings& settings) {
-  // Validate on a copy first so a failed reserve leaves the renderer as it was.
-  RendererSettings probe = settings;
-  if (probe.max_width < 1 || probe.max_height < 1 || probe.max_width > kMaxFramebufferSize ||
-      probe.max_height > kMaxFramebufferSize || probe.threads < 0 || probe.threads > kMaxThreads ||
-      (probe.isa != Isa::automatic && !isa_supported(probe.isa))) {
-    Impl scratch;
-    return scratch.configure(settings);
+  // The new state is built beside the current one and swapped in on success, so that a
+  // failure, a bad argument or an allocation, leaves the renderer as it was (for the price
+  // of both states' memory at once while it runs). The worker pool is handed over when
+  // the thread count stays, and handed back on failure.
+  Impl& current = *impl_;
+  std::unique_ptr<Impl> fresh;
+  const Status st = guard_allocation(settings, [&] {
+    fresh = std::make_unique<Impl>();
+    if (current.pool && settings.threads == current.settings.threads) {
+      fresh->pool = std::move(current.pool);
+      fresh->settings.threads = settings.threads;
+    }
+    return fresh->configure(settings);
+  });
+  if (!st.ok()) {
+    if (fresh && !current.pool) current.pool = std::move(fresh->pool);
+    return st;
   }
-  return impl_->configure(settings);
+  impl_ = std::move(fresh);
+  return Status::success();
 }
 
 const RendererSettings& Renderer::settings() const { return impl_->settings; }
 Isa Renderer::isa() const { return impl_->isa; }
+int Renderer::threads() const { return impl_->pool->threads(); }
 std::size_t Renderer::memory_bytes() const { return impl_->memory_bytes(); }
 
 void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
@@ -166,11 +203,17 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
                          "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) + " point and " +
                              std::to_string(simd::LightSet::kMax) + " directional lights");
 
-  m.begin_frame(shading, color.width, color.height);
-  FrameRun frame(m, scene, shading, lights, color, ids);
-  for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
-  frame.finish(depth);
-  if (stats) *stats = frame.stats;
+  // Every buffer is already allocated; only the first frame can allocate (oneTBB warms up
+  // its task pools), so only it can meet an allocation failure, after pixels were written.
+  try {
+    m.begin_frame(shading, color.width, color.height);
+    FrameRun frame(m, scene, shading, lights, color, ids);
+    for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
+    frame.finish(depth);
+    if (stats) *stats = frame.stats;
+  } catch (const std::bad_alloc&) {
+    return Status::error(StatusCode::out_of_memory, "out of memory during the renderer's first frame");
+  }
   return Status::success();
 }
 

@@ -1,5 +1,6 @@
 // The book's reference scenes, exactly as docs/design.md section 3 gives them.
 #include <array>
+#include <new>
 #include <string>
 
 #include "facet/builtin_scenes.hpp"
@@ -132,14 +133,19 @@ Status make_builtin_scene(std::string_view name, int divs, Scene& out) {
   if (divs < 3 || divs > 4096)
     return Status::error(StatusCode::invalid_argument,
                          "divs must be in [3, 4096], got " + std::to_string(divs));
-  if (name == "spheres") out = spheres(divs);
-  else if (name == "shading") out = shading(divs);
-  else if (name == "close-light") out = close_light(divs);
-  else if (name == "raytracer") out = raytracer(divs);
-  else
-    return Status::error(StatusCode::invalid_argument,
-                         "unknown scene '" + std::string(name) +
-                             "' (built-in scenes: spheres, shading, close-light, raytracer)");
+  try {
+    if (name == "spheres") out = spheres(divs);
+    else if (name == "shading") out = shading(divs);
+    else if (name == "close-light") out = close_light(divs);
+    else if (name == "raytracer") out = raytracer(divs);
+    else
+      return Status::error(StatusCode::invalid_argument,
+                           "unknown scene '" + std::string(name) +
+                               "' (built-in scenes: spheres, shading, close-light, raytracer)");
+  } catch (const std::bad_alloc&) {  // a sphere of divs d holds 2 d^2 triangles: 33.5 million at 4096
+    return Status::error(StatusCode::out_of_memory, "out of memory building scene '" + std::string(name) +
+                                                        "' at divs " + std::to_string(divs));
+  }
   return Status::success();
 }
 

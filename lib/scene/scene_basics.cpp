@@ -51,6 +51,7 @@ const char* to_string(StatusCode code) {
     case StatusCode::unsupported: return "unsupported";
     case StatusCode::io_error: return "I/O error";
     case StatusCode::parse_error: return "parse error";
+    case StatusCode::out_of_memory: return "out of memory";
   }
   return "unknown";
 }

@@ -3,6 +3,7 @@
 //   facet raytrace - the analytic ray-traced ground truth of a scene
 //   facet compare  - error metrics between two images (docs/design.md section 5)
 #include <iostream>
+#include <new>
 #include <vector>
 
 #include "cli.hpp"
@@ -43,7 +44,16 @@ int main(int argc, char** argv) {
     std::cerr << "facet: " << e.what() << "\n(run 'facet --help' or 'facet <command> --help')\n";
     return kExitUsage;
   }
-  for (const Command& command : commands)
-    if (command.app->parsed()) return command.run();
+  for (const Command& command : commands) {
+    if (!command.app->parsed()) continue;
+    // The library reports its own allocation failures as statuses; this catches the
+    // program's own (framebuffers, images, JSON output).
+    try {
+      return command.run();
+    } catch (const std::bad_alloc&) {
+      std::cerr << "facet: out of memory in '" << command.app->get_name() << "'\n";
+      return kExitFailure;
+    }
+  }
   return kExitUsage;  // unreachable: require_subcommand(1, 1) guarantees one was parsed
 }

@@ -7,6 +7,7 @@
 
 #include "cli.hpp"
 #include "facet/raytrace.hpp"
+#include "facet/renderer.hpp"
 #include "image_files.hpp"
 #include "scene_source.hpp"
 
@@ -66,7 +67,7 @@ Command add_raytrace_command(CLI::App& parent) {
   app->add_option("--threads", options->threads, "threads, 0 = all cores")
       ->type_name("N")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1024).description(""));
+      ->check(CLI::Range(0, kMaxThreads).description(""));
   app->add_option("--out", options->out, "write the image (alpha: object id, see --opaque)")
       ->type_name("FILE.png");
   app->add_flag("--opaque", options->opaque, "write alpha 255 everywhere instead of object ids");

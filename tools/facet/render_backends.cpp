@@ -1,7 +1,5 @@
 #include "render_backends.hpp"
 
-#include <oneapi/tbb/info.h>
-
 #include "facet/reference.hpp"
 
 namespace facet::cli {
@@ -16,10 +14,7 @@ class FastBackend final : public RenderBackend {
   }
   const char* name() const override { return "fast"; }
   std::string isa() const override { return to_string(renderer_->isa()); }
-  int threads() const override {
-    const int asked = renderer_->settings().threads;
-    return asked > 0 ? asked : tbb::info::default_concurrency();
-  }
+  int threads() const override { return renderer_->threads(); }
   std::size_t memory_bytes() const override { return renderer_->memory_bytes(); }
 
  private:
@@ -72,7 +67,9 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
     s.message = "cannot create the fast renderer: " + s.message +
-                (s.code == StatusCode::unsupported ? " (try --renderer reference)" : "");
+                (s.code == StatusCode::unsupported     ? " (try --renderer reference)"
+                 : s.code == StatusCode::out_of_memory ? " (try a smaller --bin-budget or --size)"
+                                                       : "");
     return s;
   }
   out = std::make_unique<FastBackend>(std::move(renderer));

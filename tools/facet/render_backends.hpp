@@ -22,7 +22,7 @@ class RenderBackend {
                         const IdView& ids, FrameStats& stats) = 0;
   virtual const char* name() const = 0;   // "fast" or "reference"
   virtual std::string isa() const = 0;    // kernels in use ("scalar" for the reference)
-  virtual int threads() const = 0;        // worker threads actually used
+  virtual int threads() const = 0;        // threads that really run (the pool's, not the request)
   virtual std::size_t memory_bytes() const = 0;
 };
 

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "facet/renderer.hpp"
 #include "image_files.hpp"
 #include "render_backends.hpp"
 #include "render_report.hpp"
@@ -139,7 +140,7 @@ Command add_render_command(CLI::App& parent) {
                   "threads of the fast renderer, 0 = all cores (the reference uses 1)")
       ->type_name("N")
       ->capture_default_str()
-      ->check(CLI::Range(0, 1024).description(""));
+      ->check(CLI::Range(0, kMaxThreads).description(""));
   app->add_option("--isa", options->isa,
                   "kernels of the fast renderer: auto (the best this CPU has), scalar (one lane), "
                   "sse4.2, avx2 or avx512")
@@ -151,7 +152,7 @@ Command add_render_command(CLI::App& parent) {
                   "a frame needing more is flushed in parts")
       ->type_name("MIB")
       ->capture_default_str()
-      ->check(CLI::Range(1, 65536).description(""));
+      ->check(CLI::Range(1, int(kMaxBinBudgetBytes >> 20)).description(""));
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");
