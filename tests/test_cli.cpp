@@ -410,6 +410,40 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(contains(bad.err, "--isa"));
 }
 
+TEST_CASE("--scene that is not a regular file or is empty says so") {
+  TempDir dir;
+  write_text(dir.path / "empty.json", "");
+  fs::create_directories(dir.path / "folder");
+  struct Case {
+    const char* args;
+    const char* message;
+  };
+  const Case cases[] = {
+      {"render --scene /dev/null", "facet: unknown scene '/dev/null': not a built-in scene (spheres, shading, "
+                                   "close-light, raytracer) and a character device, not a regular file"},
+      {"render --scene folder", "and a directory, not a file"},
+      {"render --scene missing.json", "and no such file"},
+      {"render --scene empty.json", "facet: empty.json:1:1: the file is empty (a scene file is a JSON object"},
+      {"raytrace --scene empty.json", "facet: empty.json:1:1: the file is empty"},
+  };
+  for (const Case& c : cases) {
+    const Run run = run_facet(dir, c.args);
+    INFO(c.args, ": ", run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, c.message));
+  }
+}
+
+TEST_CASE("the README and docs/design.md give the PNG alpha the files hold") {
+  // tools/facet/image_files.cpp writes 255 - (id - 1) % 255 (id = instance index + 1);
+  // the first test case above checks the pixels.
+  for (const char* doc : {"/README.md", "/docs/design.md"}) {
+    INFO(doc);
+    CHECK(contains(slurp(std::string(FACET_SOURCE_DIR) + doc), "255 - ((id - 1) mod 255)"));
+  }
+}
+
 TEST_CASE("render --threads reports the threads that really run, at most the cores") {
   TempDir dir;
   const int cores = tbb::info::default_concurrency();

@@ -543,3 +543,108 @@ TEST_CASE("read_png rejects a file that is not a PNG") {
   CHECK(st.message.rfind("cannot read '" + path + "': not a valid PNG", 0) == 0);
   CHECK(io::read_png(dir.file("none.png"), img).code == StatusCode::io_error);
 }
+
+TEST_CASE("a long name from the input is cut in messages and says so") {
+  TempDir dir;
+  const std::string long_name(1000000, 'n');
+  Scene scene;
+  scene.name = "untouched";
+  SUBCASE("validation message") {
+    const std::string path = dir.write("long.json", R"({"canvas": {"width": 8, "height": 8}, "lights": [],
+      "models": [{"name": ")" + long_name + R"(", "vertices": [[0, 0, 0]], "normals": [[0, 0, 0]], "triangles": []}],
+      "instances": []})");
+    const Status st = io::load_scene_file(path, scene);
+    CHECK(st.code == StatusCode::invalid_scene);
+    CHECK(st.message.size() < 300);
+    CHECK(st.message.find("model 0 '" + std::string(64, 'n') + "... (1000000 bytes)': normal 0 is zero") !=
+          std::string::npos);
+    INFO(st.message.substr(0, 300));
+    CHECK(st.message.rfind(path + ":2:", 0) == 0);  // still located at the normal
+  }
+  SUBCASE("unknown model, and the list of known ones") {
+    std::string models;
+    for (int i = 0; i < 20; ++i)
+      models += std::string(i ? "," : "") + R"({"name": ")" + long_name.substr(0, 100) + std::to_string(i) +
+                R"(", "sphere": {"color": [1, 2, 3]}})";
+    const std::string path = dir.write("unknown.json", R"({"canvas": {"width": 8, "height": 8}, "lights": [],
+      "models": [)" + models + R"(], "instances": [{"model": ")" + long_name + R"(", "position": [0, 0, 0]}]})");
+    const Status st = io::load_scene_file(path, scene);
+    CHECK(st.code == StatusCode::parse_error);
+    CHECK(st.message.size() < 1500);
+    CHECK(st.message.find("and 12 more") != std::string::npos);
+  }
+  CHECK(scene.name == "untouched");
+}
+
+TEST_CASE("loaders read regular files only, up to kMaxInputFileBytes, and no path with a NUL") {
+  TempDir dir;
+  Scene scene;
+  Model model;
+  scene.name = model.name = "untouched";
+  const auto obj_error = [&](const std::string& path) { return io::load_obj(path, io::ObjNormals::flat, {}, model); };
+  SUBCASE("/dev/zero and a directory") {
+    for (const Status& st : {obj_error("/dev/zero"), io::load_scene_file("/dev/zero", scene)}) {
+      CHECK(st.code == StatusCode::io_error);
+      CHECK(st.message == "cannot read '/dev/zero': not a regular file (a character device)");
+    }
+    CHECK(obj_error(dir.path.string()).message ==
+          "cannot read '" + dir.path.string() + "': not a regular file (a directory)");
+  }
+  SUBCASE("a file larger than the limit (sparse: no disk used)") {
+    const std::string path = dir.file("huge.obj");
+    { std::ofstream(path) << "v 0 0 0\n"; }
+    fs::resize_file(path, io::kMaxInputFileBytes + 1);
+    const Status st = obj_error(path);
+    CHECK(st.code == StatusCode::io_error);
+    CHECK(st.message == "cannot read '" + path + "': " + std::to_string(io::kMaxInputFileBytes + 1) +
+                            " bytes is more than facet_io reads (268435456, kMaxInputFileBytes)");
+  }
+  SUBCASE("a NUL in a path, from the API and from a scene file") {
+    dir.write("m.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    const std::string with_nul = dir.file("m.obj") + std::string(1, '\0') + "x";
+    const Status api = obj_error(with_nul);
+    CHECK(api.code == StatusCode::io_error);
+    CHECK(api.message == "cannot read '" + dir.file("m.obj") + "\\0x': the path holds a NUL character");
+    const std::string path = dir.write("nul.json", R"({"canvas": {"width": 8, "height": 8}, "lights": [],
+      "models": [{"name": "m", "obj": "m.obj\u0000x", "color": [1, 2, 3]}], "instances": []})");
+    const Status st = io::load_scene_file(path, scene);
+    CHECK(st.code == StatusCode::io_error);
+    CHECK(st.message.rfind(path + ":2:", 0) == 0);  // located at the "obj" value
+    CHECK(st.message.find("the path holds a NUL character") != std::string::npos);
+  }
+  SUBCASE("empty and blank scene files") {
+    CHECK(io::load_scene_file(dir.write("empty.json", ""), scene).message ==
+          dir.file("empty.json") + ":1:1: the file is empty (a scene file is a JSON object: docs/scene-format.md)");
+    const Status blank = io::load_scene_file(dir.write("blank.json", " \n\t\n"), scene);
+    CHECK(blank.code == StatusCode::parse_error);
+    CHECK(blank.message.find("the file is only white space") != std::string::npos);
+  }
+  SUBCASE("write_png refuses a path with a NUL") {
+    io::Image image{1, 1, {1, 2, 3, 4}};
+    const Status st = io::write_png(dir.file("a.png") + std::string(1, '\0') + "b.png", image);
+    CHECK(st.code == StatusCode::io_error);
+    CHECK(st.message.find("the path holds a NUL character") != std::string::npos);
+    CHECK_FALSE(fs::exists(dir.file("a.png")));
+  }
+  CHECK(scene.name == "untouched");
+  CHECK(model.name == "untouched");
+}
+
+TEST_CASE("a canvas larger than 8192 is an error at its place in the file") {
+  TempDir dir;
+  const std::string path = dir.write("big.json", R"({"canvas": {"width": 600,
+    "height": 9000}, "lights": [], "models": [], "instances": []})");
+  Scene scene;
+  const Status st = io::load_scene_file(path, scene);
+  CHECK(st.code == StatusCode::parse_error);
+  CHECK(st.message == path + ":2:15: expected an integer from 1 to 8192 for 'height'");
+}
+
+TEST_CASE("JSON nested deeper than 64 levels is a located parse error") {
+  TempDir dir;
+  const std::string path = dir.write("deep.json", std::string(100000, '[') + std::string(100000, ']'));
+  Scene scene;
+  const Status st = io::load_scene_file(path, scene);
+  CHECK(st.code == StatusCode::parse_error);
+  CHECK(st.message == path + ":1:65: arrays and objects nested deeper than 64 levels");
+}

@@ -63,6 +63,28 @@ TEST_CASE("validation names the offending model, triangle, instance or light") {
     s.lights[1].vector = {0, 0, 0};
     CHECK(validate(s).message == "light 1: directional light has a zero direction");
   }
+  SUBCASE("a 50 MB model name is cut at 64 bytes and says so") {
+    s.models[0].name = std::string(50'000'000, 'x');
+    s.models[0].normals[2] = {0, 0, 0};
+    const Status st = validate(s);
+    CHECK(st.message == "model 0 '" + std::string(64, 'x') + "... (50000000 bytes)': normal 2 is zero");
+  }
+  SUBCASE("corners at 3e38: the position that lies too far out, not 'call compute_bounds'") {
+    Model& cube = s.models[0];
+    cube.positions[0] = {3e38f, 3e38f, 3e38f};
+    cube.positions[6] = {-3e38f, -3e38f, -3e38f};
+    compute_bounds(cube);
+    const Status st = validate(s);
+    CHECK(st.code == StatusCode::invalid_scene);
+    CHECK(st.message == "model 0 'cube': position 0 (3e+38, 3e+38, 3e+38) lies too far out: the bounding sphere of "
+                        "the positions (radius 5.196e+38, center from the box's corner sum) overflows float, which "
+                        "holds up to 3.403e+38");
+  }
+  SUBCASE("stale bounds: call compute_bounds") {
+    s.models[1].bounds_radius = -1;
+    CHECK(validate(s).message == "model 1 'sphere': bounding sphere (center (0, 0, 0), radius -1) is invalid: call "
+                                 "compute_bounds after changing positions");
+  }
 }
 
 TEST_CASE("rotation_y matches the book's MakeOYRotationMatrix") {

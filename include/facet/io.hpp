@@ -1,6 +1,7 @@
 // facet_io: scene files, OBJ models and PNG images. Not part of the core library.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -9,11 +10,18 @@
 
 namespace facet::io {
 
+// The largest file facet_io reads (scenes, OBJ, PNG): 256 MiB, an OBJ of about 4 million
+// triangles. Larger files, and anything but a regular file (a directory, a device such
+// as /dev/zero, a pipe), are an io_error that says so.
+constexpr std::size_t kMaxInputFileBytes = std::size_t(256) << 20;
+
 // Loads a JSON scene (format: docs/scene-format.md). Relative OBJ paths resolve against
 // the scene file's folder. `divs_override` > 0 replaces every sphere primitive's divs.
 // A parse or validation error names the file, line and column and what was expected:
 //   "scenes/bad.json:12:7: expected a number for 'intensity'"
-// (status parse_error, invalid_scene or io_error). `out` is untouched on error.
+// (status parse_error, invalid_scene or io_error; out_of_memory). An empty file is a
+// parse_error that says so. Names and strings from the file are cut in messages after 64
+// bytes. `out` is untouched on error.
 Status load_scene_file(const std::string& path, Scene& out, int divs_override = 0);
 
 enum class ObjNormals { from_file, flat, smooth };
@@ -24,8 +32,9 @@ enum class ObjNormals { from_file, flat, smooth };
 // than 3 corners are triangulated as fans. Normals: from the file (faces without them
 // get flat normals), or computed flat or smooth (area-weighted per position; smoothing
 // groups are ignored). Every triangle gets `color`; materials are ignored. The model is
-// named after the file's stem. Errors: io_error "cannot read '<path>': <reason>",
-// parse_error "<path>:<line>: ..." (e.g. an index out of range). `out` untouched on error.
+// named after the file's stem. Errors: io_error "cannot read '<path>': <reason>" (also a
+// NUL in the path, not a regular file, more than kMaxInputFileBytes), parse_error
+// "<path>:<line>: ..." (e.g. an index out of range), out_of_memory. `out` untouched on error.
 Status load_obj(const std::string& path, ObjNormals normals, Color8 color, Model& out);
 
 // RGBA8 image in memory, rows top to bottom, tightly packed.

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <sstream>
 
+#include "base/message_text.hpp"
 #include "facet/io.hpp"
 #include "io/file_bytes.hpp"
 
@@ -64,7 +65,7 @@ std::vector<std::size_t> face_lines(const std::string& text) {
 
 // tinyobjloader reports "... line 12.)": lead with "path:12: " like a compiler.
 std::string tinyobj_error(const std::string& path, const std::string& err) {
-  const std::string first = err.substr(0, err.find('\n'));
+  const std::string first = abbreviated(err.substr(0, err.find('\n')));  // it may quote the line
   const std::size_t at = first.rfind("line ");
   std::size_t end = at == std::string::npos ? at : at + 5;
   while (end != std::string::npos && end < first.size() && first[end] >= '0' && first[end] <= '9') ++end;

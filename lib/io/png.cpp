@@ -50,6 +50,8 @@ bool write_whole_file(const std::string& file_path, const std::vector<unsigned c
 }  // namespace
 
 Status write_png(const std::string& path, const Image& image) {
+  if (path.find('\0') != std::string::npos)  // the OS would write to the path cut at it
+    return write_error(path_for_message(path), "the path holds a NUL character");
   if (image.width <= 0 || image.height <= 0 ||
       image.width > std::numeric_limits<int>::max() / 4 / image.height ||
       image.rgba.size() != std::size_t(image.width) * std::size_t(image.height) * 4)

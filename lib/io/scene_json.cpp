@@ -4,6 +4,7 @@
 #include <cctype>
 #include <unordered_map>
 
+#include "base/message_text.hpp"
 #include "facet/io.hpp"
 #include "io/file_bytes.hpp"
 #include "io/json_fields.hpp"
@@ -13,7 +14,8 @@ namespace {
 
 constexpr int kDefaultDivs = 15;
 constexpr int kMinDivs = 3, kMaxDivs = 4096;  // as make_builtin_scene
-constexpr int kMaxCanvas = 32768;
+constexpr int kMaxCanvas = 8192;  // kMaxFramebufferSize: no renderer takes a larger view
+constexpr std::size_t kMaxListedModels = 8;  // names an unknown-model message lists
 
 class SceneReader {
  public:
@@ -49,7 +51,7 @@ class SceneReader {
       const std::size_t mi = std::stoul(index);
       if (kind != "model" || mi >= explicit_model_.size() || !explicit_model_[mi]) return pointer;
       // "model 0 'cube': normal 2 is zero" -> "/models/0/normals/2"
-      const std::string head = "model " + index + " '" + model_names_[mi] + "': ";
+      const std::string head = "model " + index + " '" + abbreviated(model_names_[mi]) + "': ";
       for (const auto& [word, key] : {std::pair<std::string, std::string>{"position ", "/vertices/"},
                                       {"normal ", "/normals/"}}) {
         if (message.compare(0, head.size() + word.size(), head + word) != 0) continue;
@@ -111,7 +113,7 @@ class SceneReader {
       if (l.vector.x == 0 && l.vector.y == 0 && l.vector.z == 0)
         j_.fail(dir, "'direction' of " + owner + " is zero");
     } else {
-      j_.fail(type, "unknown light type '" + name + "' in " + owner +
+      j_.fail(type, "unknown light type '" + abbreviated(name) + "' in " + owner +
                         " (expected ambient, point or directional)");
     }
     const JsonNode intensity = j_.require(node, "intensity", owner);
@@ -125,10 +127,10 @@ class SceneReader {
     const JsonNode name_node = j_.require(node, "name", "model " + std::to_string(i));
     const std::string name = j_.string(name_node);
     if (const auto [it, fresh] = model_index_.emplace(name, std::uint32_t(i)); !fresh)
-      j_.fail(name_node, "duplicate model name '" + name + "' (models " + std::to_string(it->second) +
+      j_.fail(name_node, "duplicate model name '" + abbreviated(name) + "' (models " + std::to_string(it->second) +
                              " and " + std::to_string(i) + ")");
     model_names_.push_back(name);
-    const std::string owner = "model '" + name + "'";
+    const std::string owner = "model '" + abbreviated(name) + "'";
     const int kinds = int(node.value->contains("vertices")) + int(node.value->contains("obj")) +
                       int(node.value->contains("sphere"));
     if (kinds != 1)
@@ -192,7 +194,9 @@ class SceneReader {
       if (s == "file") mode = ObjNormals::from_file;
       else if (s == "flat") mode = ObjNormals::flat;
       else if (s == "smooth") mode = ObjNormals::smooth;
-      else j_.fail(*n, "expected \"file\", \"flat\" or \"smooth\" for 'normals' of " + owner + ", got \"" + s + "\"");
+      else
+        j_.fail(*n, "expected \"file\", \"flat\" or \"smooth\" for 'normals' of " + owner + ", got \"" +
+                        abbreviated(s) + "\"");
     }
     const Color8 color = j_.color(j_.require(node, "color", owner));
     Model m;
@@ -220,8 +224,11 @@ class SceneReader {
     const auto it = model_index_.find(name);
     if (it == model_index_.end()) {
       std::string known;
-      for (const std::string& n : model_names_) known += (known.empty() ? "" : ", ") + n;
-      j_.fail(model, "unknown model '" + name + "' in " + owner + " (models: " +
+      for (std::size_t k = 0; k < model_names_.size() && k < kMaxListedModels; ++k)
+        known += (known.empty() ? "" : ", ") + abbreviated(model_names_[k]);
+      if (model_names_.size() > kMaxListedModels)
+        known += " and " + std::to_string(model_names_.size() - kMaxListedModels) + " more";
+      j_.fail(model, "unknown model '" + abbreviated(name) + "' in " + owner + " (models: " +
                          (known.empty() ? "none" : known) + ")");
     }
     in.model = it->second;
@@ -263,6 +270,10 @@ Status load_scene_file(const std::string& path, Scene& out, int divs_override) {
   try {
     std::string text;
     if (Status st = read_file_bytes(path, text); !st.ok()) return st;
+    if (text.find_first_not_of(" \t\r\n") == std::string::npos)
+      return Status::error(StatusCode::parse_error,
+                           path_for_message(path) + ":1:1: the file is " + (text.empty() ? "empty" : "only white space") +
+                               " (a scene file is a JSON object: docs/scene-format.md)");
     nlohmann::json doc;
     // Declared after doc, so destroyed first: doc's own destruction then allocates nothing,
     // which matters when it runs because an allocation failed.

@@ -3,6 +3,7 @@
 #include <new>
 #include <string>
 
+#include "base/message_text.hpp"
 #include "facet/builtin_scenes.hpp"
 
 namespace facet {
@@ -140,7 +141,7 @@ Status make_builtin_scene(std::string_view name, int divs, Scene& out) {
     else if (name == "raytracer") out = raytracer(divs);
     else
       return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + std::string(name) +
+                           "unknown scene '" + abbreviated(name) +
                                "' (built-in scenes: spheres, shading, close-light, raytracer)");
   } catch (const std::bad_alloc&) {  // a sphere of divs d holds 2 d^2 triangles: 33.5 million at 4096
     return Status::error(StatusCode::out_of_memory, "out of memory building scene '" + std::string(name) +

@@ -1,7 +1,11 @@
 // Scene validation: every renderer may assume a scene that passed it.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <string>
 
+#include "base/message_text.hpp"
 #include "facet/scene.hpp"
 
 namespace facet {
@@ -11,7 +15,46 @@ bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && 
 bool finite(const Mat3& m) { return finite(m.row[0]) && finite(m.row[1]) && finite(m.row[2]); }
 
 std::string model_label(std::size_t i, const Model& m) {
-  return "model " + std::to_string(i) + " '" + m.name + "'";
+  return "model " + std::to_string(i) + " '" + abbreviated(m.name) + "'";
+}
+
+std::string number(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.4g", v);
+  return text;
+}
+
+std::string point(const Vec3& p) {
+  char text[96];
+  std::snprintf(text, sizeof text, "(%.4g, %.4g, %.4g)", double(p.x), double(p.y), double(p.z));
+  return text;
+}
+
+// Why a model's bounding sphere is not finite. compute_bounds() takes the center of the
+// positions' box and the farthest position from it, in float; recomputed here in double,
+// a sphere that float cannot hold means positions too far out, else the bounds are stale.
+std::string bounds_problem(const Model& m) {
+  double lo[3], hi[3];
+  for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
+  for (const Vec3& p : m.positions) {
+    const double c[3] = {p.x, p.y, p.z};
+    for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
+  }
+  double r2 = 0;
+  std::size_t farthest = 0;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    const Vec3& p = m.positions[i];
+    const double dx = p.x - 0.5 * (lo[0] + hi[0]), dy = p.y - 0.5 * (lo[1] + hi[1]), dz = p.z - 0.5 * (lo[2] + hi[2]);
+    if (dx * dx + dy * dy + dz * dz > r2) r2 = dx * dx + dy * dy + dz * dz, farthest = i;
+  }
+  const double fmax = std::numeric_limits<float>::max();
+  const double center_max = std::max({std::abs(lo[0] + hi[0]), std::abs(lo[1] + hi[1]), std::abs(lo[2] + hi[2])}) / 2;
+  if (!m.positions.empty() && (std::sqrt(r2) >= fmax || 2 * center_max >= fmax))
+    return "position " + std::to_string(farthest) + " " + point(m.positions[farthest]) +
+           " lies too far out: the bounding sphere of the positions (radius " + number(std::sqrt(r2)) +
+           ", center from the box's corner sum) overflows float, which holds up to " + number(fmax);
+  return "bounding sphere (center " + point(m.bounds_center) + ", radius " + number(m.bounds_radius) +
+         ") is invalid: call compute_bounds after changing positions";
 }
 
 Status fail(std::string msg) { return Status::error(StatusCode::invalid_scene, std::move(msg)); }
@@ -41,7 +84,7 @@ Status validate_model(std::size_t mi, const Model& m) {
     }
   }
   if (!finite(m.bounds_center) || !std::isfinite(m.bounds_radius) || m.bounds_radius < 0)
-    return fail(model_label(mi, m) + ": bounding sphere is invalid (call compute_bounds)");
+    return fail(model_label(mi, m) + ": " + bounds_problem(m));
   return Status::success();
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "base/message_text.hpp"
 #include "facet/builtin_scenes.hpp"
 #include "facet/io.hpp"
 
@@ -69,10 +70,18 @@ Status resolve_scene(const SceneOptions& options, Scene& out) {
     if (Status s = make_builtin_scene(options.scene, options.divs, scene); !s.ok()) return s;
   } else {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(options.scene, ec))
-      return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + options.scene + "': not a built-in scene (" +
-                               builtin_list() + ") and no such file");
+    const std::filesystem::file_status file = std::filesystem::status(options.scene, ec);
+    if (!std::filesystem::is_regular_file(file)) {
+      const char* what = !std::filesystem::exists(file)            ? "no such file"
+                         : std::filesystem::is_directory(file)     ? "a directory, not a file"
+                         : std::filesystem::is_character_file(file) ? "a character device, not a regular file"
+                         : std::filesystem::is_block_file(file)    ? "a block device, not a regular file"
+                         : std::filesystem::is_fifo(file)          ? "a pipe, not a regular file"
+                                                                   : "not a regular file";
+      return Status::error(StatusCode::invalid_argument, "unknown scene '" + abbreviated(options.scene) +
+                                                             "': not a built-in scene (" + builtin_list() + ") and " +
+                                                             what);
+    }
     const int divs_override = options.divs_option->count() ? options.divs : 0;
     if (Status s = io::load_scene_file(options.scene, scene, divs_override); !s.ok()) return s;
   }
