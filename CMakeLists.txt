@@ -11,11 +11,21 @@ endif()
 
 set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
 option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(FACET_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 if(FACET_SANITIZE)
   add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g1)  # -g1: line tables for reports
   add_link_options(-fsanitize=${FACET_SANITIZE})
+endif()
+if(FACET_BUILD_FUZZERS)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "FACET_BUILD_FUZZERS needs clang, which ships libFuzzer: configure with "
+                        "-DCMAKE_CXX_COMPILER=clang++-14 (Debian packages clang-14, libclang-rt-14-dev), as tools/fuzz.sh does")
+  endif()
+  # Coverage feedback from every object, the libraries included; the targets link libFuzzer.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=fuzzer-no-link)
 endif()
 
 # --- dependencies: Debian 12 packages, installed by tools/install-deps.sh -------------
@@ -105,6 +115,20 @@ foreach(test_src ${FACET_TESTS})
   endif()
 endforeach()
 
+# The fuzz targets' seed corpora and the inputs of crashes once found, replayed without
+# libFuzzer in every build (tests/fuzz/replay_main.cpp); tools/fuzz.sh fuzzes with it.
+file(GLOB FACET_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+foreach(fuzz_src ${FACET_FUZZ_SOURCES})
+  get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
+  string(REGEX REPLACE "^fuzz_" "" fuzz_target ${fuzz_name})
+  add_executable(replay_${fuzz_target} ${fuzz_src} tests/fuzz/replay_main.cpp)
+  target_include_directories(replay_${fuzz_target} PRIVATE lib tests)
+  target_link_libraries(replay_${fuzz_target} PRIVATE facet facet_io)
+  add_test(NAME test_fuzz_${fuzz_target}
+           COMMAND replay_${fuzz_target} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${fuzz_target}
+                   ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/${fuzz_target})
+endforeach()
+
 # Structure checks: includes point down the layer order (docs/design.md section 8), and
 # each ISA's kernel object keeps its inline code in its own namespace. The symbol check
 # needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers
@@ -113,6 +137,17 @@ add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.
 if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
   add_test(NAME test_isa_symbols
            COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+endif()
+
+# --- fuzz targets: tests/fuzz/fuzz_*.cpp, libFuzzer programs run by tools/fuzz.sh --------
+if(FACET_BUILD_FUZZERS)
+  foreach(fuzz_src ${FACET_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
+    add_executable(${fuzz_name} ${fuzz_src})
+    target_include_directories(${fuzz_name} PRIVATE lib tests)
+    target_link_libraries(${fuzz_name} PRIVATE facet facet_io)
+    target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
+  endforeach()
 endif()
 
 # --- benchmarks ----------------------------------------------------------------------

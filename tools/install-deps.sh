@@ -8,6 +8,7 @@ packages=(
   libxsimd-dev xtl-dev libtbb-dev libglm-dev
   doctest-dev libbenchmark-dev
   nlohmann-json3-dev libtinyobjloader-dev libstb-dev libcli11-dev
+  clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh); the build itself is GCC
 )
 
 missing=()

@@ -3,6 +3,10 @@
 
 #include <string_view>
 
+#if defined(__clang__)
+#include <cpuid.h>
+#endif
+
 #include "base/cpu_features.hpp"
 
 namespace facet {
@@ -32,16 +36,37 @@ std::string_view isa_features(Isa isa) {
 
 // __builtin_cpu_supports takes a string literal, so every name the table may use is
 // spelled out once here; a name missing here makes its ISA unsupported (and fails
-// test_isa_features).
-#define FACET_CPU_FEATURES(X)                                                                          \
-  X("sse4.2") X("popcnt") X("avx2") X("fma") X("bmi") X("bmi2") X("lzcnt") X("f16c") X("avx512f") \
-  X("avx512bw") X("avx512dq") X("avx512vl") X("avx512cd")
+// test_isa_features). clang 14's builtin knows neither "lzcnt" nor "f16c" (a compile
+// error), so with clang those two are read from CPUID (Intel SDM vol. 2A, CPUID: leaf
+// 0x80000001 ECX bit 5 is LZCNT, leaf 1 ECX bit 29 is F16C); the ISA rows that need them
+// also need avx2, which the builtin checks with the OS's AVX state.
+#define FACET_CPU_FEATURES_COMMON(X)                                                      \
+  X("sse4.2") X("popcnt") X("avx2") X("fma") X("bmi") X("bmi2") X("avx512f") X("avx512bw") \
+  X("avx512dq") X("avx512vl") X("avx512cd")
+#if defined(__clang__)
+#define FACET_CPU_FEATURES(X) FACET_CPU_FEATURES_COMMON(X)
+#define FACET_CPUID_FEATURES(X) X("lzcnt", 0x80000001u, 5) X("f16c", 1u, 29)
+#else
+#define FACET_CPU_FEATURES(X) FACET_CPU_FEATURES_COMMON(X) X("lzcnt") X("f16c")
+#define FACET_CPUID_FEATURES(X)
+#endif
+
+#if defined(__clang__)
+bool cpuid_ecx_bit(unsigned leaf, int bit) {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  return __get_cpuid(leaf, &eax, &ebx, &ecx, &edx) && ((ecx >> bit) & 1u);
+}
+#endif
 
 bool cpu_has_feature(std::string_view f) {
 #define FACET_CHECK(name) \
   if (f == name) return __builtin_cpu_supports(name);
   FACET_CPU_FEATURES(FACET_CHECK)
 #undef FACET_CHECK
+#define FACET_CHECK_CPUID(name, leaf, bit) \
+  if (f == name) return cpuid_ecx_bit(leaf, bit);
+  FACET_CPUID_FEATURES(FACET_CHECK_CPUID)
+#undef FACET_CHECK_CPUID
   return false;
 }
 
@@ -50,6 +75,10 @@ bool cpu_feature_known(std::string_view f) {
   if (f == name) return true;
   FACET_CPU_FEATURES(FACET_KNOWN)
 #undef FACET_KNOWN
+#define FACET_KNOWN_CPUID(name, leaf, bit) \
+  if (f == name) return true;
+  FACET_CPUID_FEATURES(FACET_KNOWN_CPUID)
+#undef FACET_KNOWN_CPUID
   return false;
 }
 

@@ -2,7 +2,9 @@
 // row's flags of lib/base/isa_features.def.
 // GCC 12's own avx512fintrin.h trips -Wuninitialized on its _mm512_undefined_* idiom.
 #pragma GCC diagnostic ignored "-Wuninitialized"
+#if !defined(__clang__)  // a GCC-only group (clang warns that it does not know it)
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 #define FACET_ISA isa_avx512
 #if !defined(__AVX512F__) || !defined(__AVX512BW__) || !defined(__AVX512DQ__) || !defined(__AVX512VL__) || \
     !defined(__AVX512CD__) || !defined(__FMA__)

@@ -13,6 +13,9 @@ inline namespace FACET_ISA {
 
 struct Lane1Bool {
   bool v;
+  Lane1Bool() = default;
+  // As xsimd's batch_bool(bool); clang 14 lacks C++20's parenthesized aggregate init.
+  Lane1Bool(bool x) : v(x) {}
 };
 inline Lane1Bool operator&(Lane1Bool a, Lane1Bool b) { return {a.v && b.v}; }
 
