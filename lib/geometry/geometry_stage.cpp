@@ -15,7 +15,9 @@ namespace {
 std::uint32_t pack_rgba(const Color8& c, float intensity) {
   auto channel = [&](std::uint8_t v) {
     const float x = std::floor(float(v) * intensity + 0.5f);
-    return std::uint32_t(x >= 255.0f ? 255.0f : (x < 0 ? 0.0f : x));
+    // NaN (inf * 0 in the illumination sum of intensities near 3e38) fails both tests and
+    // is 0: converting NaN to an integer is undefined.
+    return std::uint32_t(x >= 255.0f ? 255.0f : (x >= 0 ? x : 0.0f));
   };
   return channel(c.r) | channel(c.g) << 8 | channel(c.b) << 16 | 0xff000000u;
 }

@@ -45,6 +45,10 @@ int clip_polygon(const double (*in)[2], int n, double (*out)[2], int axis, doubl
 
 int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes, const TriangleMaterial& mat,
                   int width, int height, TriangleSink& sink) {
+  // A corner whose float camera-space transform overflowed (inf - inf) is NaN here, and
+  // snapping NaN gives INT64_MIN, which overflows the edge functions: such a triangle has
+  // no place on screen. Finite corners cannot sum to infinity (|x/z * H| < 3e42).
+  if (!std::isfinite(sx[0] + sx[1] + sx[2] + sy[0] + sy[1] + sy[2])) return 0;
   const double lo_x = std::min({sx[0], sx[1], sx[2]}), hi_x = std::max({sx[0], sx[1], sx[2]});
   const double lo_y = std::min({sy[0], sy[1], sy[2]}), hi_y = std::max({sy[0], sy[1], sy[2]});
   if (hi_x < 0 || hi_y < 0 || lo_x > width || lo_y > height) return 0;  // off screen

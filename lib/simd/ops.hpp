@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <limits>
 
 #include "simd/lane1.hpp"
 
@@ -157,7 +158,12 @@ struct Lane1Ops {
   static F floor(F a) { return std::floor(a.v); }
   static F round(F a) { return std::nearbyint(a.v); }
   static F to_float(I a) { return float(a.v); }
-  static I to_int(F a) { return std::int32_t(a.v); }
+  // As cvttps2dq, the SIMD layouts' conversion: truncates, and NaN or a value outside int32
+  // gives INT32_MIN (Intel SDM vol. 1, 4.8.3.7, "integer indefinite") where a cast is
+  // undefined (fast_exp2 meets 2^1e14 for a specular exponent of 1e14).
+  static I to_int(F a) {
+    return a.v >= -2147483648.0f && a.v < 2147483648.0f ? std::int32_t(a.v) : std::numeric_limits<std::int32_t>::min();
+  }
   static I as_int(F a) {
     std::int32_t r;
     std::memcpy(&r, &a.v, 4);
