@@ -9,6 +9,7 @@ packages=(
   doctest-dev libbenchmark-dev
   nlohmann-json3-dev libtinyobjloader-dev libstb-dev libcli11-dev
   gnuplot-nox libosmesa6-dev
+  clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh); the build itself is GCC
 )
 
 missing=()

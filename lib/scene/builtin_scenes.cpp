@@ -1,7 +1,9 @@
 // The book's reference scenes, exactly as docs/design.md section 3 gives them.
 #include <array>
+#include <new>
 #include <string>
 
+#include "base/message_text.hpp"
 #include "facet/builtin_scenes.hpp"
 
 namespace facet {
@@ -175,14 +177,19 @@ Status make_builtin_scene(std::string_view name, const BuiltinSceneOptions& opti
   if (options.floor_divs < 1 || options.floor_divs > 1024)
     return Status::error(StatusCode::invalid_argument,
                          "floor divs must be in [1, 1024], got " + std::to_string(options.floor_divs));
-  if (name == "spheres") out = spheres(options);
-  else if (name == "shading") out = shading(options);
-  else if (name == "close-light") out = close_light(options);
-  else if (name == "raytracer") out = raytracer(options);
-  else
-    return Status::error(StatusCode::invalid_argument,
-                         "unknown scene '" + std::string(name) +
-                             "' (built-in scenes: spheres, shading, close-light, raytracer)");
+  try {
+    if (name == "spheres") out = spheres(options);
+    else if (name == "shading") out = shading(options);
+    else if (name == "close-light") out = close_light(options);
+    else if (name == "raytracer") out = raytracer(options);
+    else
+      return Status::error(StatusCode::invalid_argument,
+                           "unknown scene '" + abbreviated(name) +
+                               "' (built-in scenes: spheres, shading, close-light, raytracer)");
+  } catch (const std::bad_alloc&) {  // a sphere of divs d holds 2 d^2 triangles: 33.5 million at 4096
+    return Status::error(StatusCode::out_of_memory, "out of memory building scene '" + abbreviated(name) +
+                                                        "' at divs " + std::to_string(options.divs));
+  }
   return Status::success();
 }
 

@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <system_error>
 
+#include "base/message_text.hpp"
 #include "facet/builtin_scenes.hpp"
 #include "facet/io.hpp"
 
@@ -96,13 +97,21 @@ Status build_scene(const std::string& name, const BuiltinSceneOptions& tessellat
     if (Status s = make_builtin_scene(name, tessellation, scene); !s.ok()) return s;
   } else {
     std::error_code ec;
-    if (!std::filesystem::is_regular_file(name, ec))
-      return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + name + "': not a built-in scene (" + builtin_list() +
-                               ") and no such file");
+    const std::filesystem::file_status file = std::filesystem::status(name, ec);
+    if (!std::filesystem::is_regular_file(file)) {
+      const char* what = !std::filesystem::exists(file)            ? "no such file"
+                         : std::filesystem::is_directory(file)     ? "a directory, not a file"
+                         : std::filesystem::is_character_file(file) ? "a character device, not a regular file"
+                         : std::filesystem::is_block_file(file)    ? "a block device, not a regular file"
+                         : std::filesystem::is_fifo(file)          ? "a pipe, not a regular file"
+                                                                   : "not a regular file";
+      return Status::error(StatusCode::invalid_argument, "unknown scene '" + abbreviated(name) +
+                                                             "': not a built-in scene (" + builtin_list() + ") and " +
+                                                             what);
+    }
     if (tessellation.rings != SphereRings::even_in_y || tessellation.floor_divs != 1)
-      return Status::error(StatusCode::invalid_argument,
-                           "scene file '" + name + "': --rings and --floor-divs apply to built-in scenes only");
+      return Status::error(StatusCode::invalid_argument, "scene file '" + abbreviated(name) +
+                                                             "': --rings and --floor-divs apply to built-in scenes only");
     if (Status s = io::load_scene_file(name, scene, override_file_divs ? tessellation.divs : 0); !s.ok()) return s;
   }
   if (!size.empty() && !parse_size(size, scene.width, scene.height))
