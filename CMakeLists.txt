@@ -127,6 +127,11 @@ foreach(test_src ${FACET_TESTS})
   if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
     set_tests_properties(${test_name} PROPERTIES LABELS threads)
   endif()
+  # Random scenes against the reference (docs/design.md section 5): bounded in the default
+  # run; `ctest -L stress` with FACET_DIFF_SEEDS=N for more.
+  if(test_name STREQUAL "test_differential")
+    set_tests_properties(${test_name} PROPERTIES LABELS stress)
+  endif()
 endforeach()
 
 # The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
