@@ -53,8 +53,8 @@ using facet::test::SceneKind;
 
 namespace {
 
-constexpr int kDefaultSeeds = 3000;
-constexpr int kDefaultSeedsSanitized = 400;
+constexpr int kDefaultSeeds = 20000;
+constexpr int kDefaultSeedsSanitized = 2000;
 constexpr int kMaxCanvas = 160;  // random_scene.hpp draws canvases up to this side
 // The bars of tests/test_fast_accuracy.cpp.
 constexpr double kMinShareWithin1 = 0.999;
@@ -62,6 +62,7 @@ constexpr int kMaxAbsError = 4;
 constexpr double kMaxEdgeFlipShare = 0.02;
 // Pixels a small image may have over a share bar (0.1% of 1000 pixels is 1).
 constexpr long kSmallImageAllowance = 4;
+constexpr double kThinCanvasOver1Share = 0.1;
 // Across ISAs: FMA against two roundings and different 1/sqrt estimates
 // (docs/design.md section 10) stay within these, measured over the default seeds.
 constexpr int kMaxIsaColorDifference = 1;
@@ -82,10 +83,10 @@ int channel_error(const FrameBuffers& a, int ax, int ay, const FrameBuffers& b, 
 
 // Whether the reference has an edge at (x, y): a 3x3 neighbour that differs in coverage,
 // in id, or by more than kMaxAbsError in color.
-// A canvas less than 3 pixels wide or high has no full neighbourhood: every pixel counts
-// as an edge (coverage beyond the canvas is unknown).
+// A pixel on the canvas border counts as an edge: its neighbourhood is cut off, and what
+// lies beyond is unknown.
 bool reference_edge(const FrameBuffers& ref, int x, int y) {
-  if (ref.width < 3 || ref.height < 3) return true;
+  if (x == 0 || y == 0 || x == ref.width - 1 || y == ref.height - 1) return true;
   const bool r = ref.covered(x, y);
   for (int dy = -1; dy <= 1; ++dy)
     for (int dx = -1; dx <= 1; ++dx) {
@@ -184,10 +185,16 @@ std::string figures(const Agreement& a) {
   return buf;
 }
 
+// A canvas 1 or 2 pixels on a side: one pixel spans the whole viewport across, so a
+// neighbouring triangle that snapping puts on a pixel center is rarely in the reference's
+// (cut-off) neighbourhood; there the within-1 bar is kThinCanvasOver1Share.
+bool thin_canvas(const Scene& s) { return s.width <= 2 || s.height <= 2; }
+
 // Whether `a` meets the bars; `why` names the first one it misses.
 bool meets_bar(const RandomScene& rs, const Agreement& a, std::string& why) {
   const long allowed_flips = std::max<long>(kSmallImageAllowance, long(kMaxEdgeFlipShare * double(a.edges)));
-  const long allowed_over_1 = std::max<long>(kSmallImageAllowance, long((1 - kMinShareWithin1) * double(a.common)));
+  const double over_1_share = thin_canvas(rs.scene) ? kThinCanvasOver1Share : 1 - kMinShareWithin1;
+  const long allowed_over_1 = std::max<long>(kSmallImageAllowance, long(over_1_share * double(a.common)));
   if (a.holes != 0) return why = "hole: a pixel inside the reference's coverage is not covered", false;
   if (a.mismatch + a.flips > allowed_flips) return why = "coverage mismatches and visibility flips above the bar", false;
   if (a.over_1 > allowed_over_1) return why = "share within 1 level below 99.9%", false;

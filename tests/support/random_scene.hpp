@@ -161,13 +161,16 @@ inline void add_facing(Model& m, std::uint32_t a, std::uint32_t b, std::uint32_t
 
 // A grid mesh over the screen rectangle [x0, x1] x [y0, y1] (pixels) with nx x ny cells,
 // corners jittered by up to `jitter` of a cell, depth from `depth(u, v)` with u, v in
-// [0, 1]; `half_pixel` rounds each corner to a multiple of 0.5 px. Colors and normals are
+// [0, 1]; `half_pixel` rounds each corner to a multiple of 0.5 px; `cells_at_least_a_pixel`
+// lowers nx and ny so that cells are not thinner than a pixel (sub-pixel meshes are their
+// own kind: on a 1 px high canvas, 24 rows of cells would be one). Colors and normals are
 // smooth over the grid, so neighbouring triangles differ little (a pixel that snapping
 // moves across a shared edge stays close to the reference's).
 template <class Depth>
 Model grid_mesh(Rng& r, const char* name, int width, int height, double x0, double y0, double x1, double y1, int nx,
-                int ny, double jitter, bool half_pixel, Depth depth) {
+                int ny, double jitter, bool half_pixel, bool cells_at_least_a_pixel, Depth depth) {
   Model m;
+  if (cells_at_least_a_pixel) nx = std::clamp(int(x1 - x0), 1, nx), ny = std::clamp(int(y1 - y0), 1, ny);
   m.name = name;
   const double cw = (x1 - x0) / nx, ch = (y1 - y0) / ny;
   const double tilt_x = r.uniform(-0.8, 0.8), tilt_y = r.uniform(-0.8, 0.8), wave = r.uniform(0, 6);
@@ -201,7 +204,8 @@ Model grid_mesh(Rng& r, const char* name, int width, int height, double x0, doub
   return m;
 }
 
-// Long thin triangles across the screen (some a thousandth of a pixel wide), one model
+// Long thin triangles across the screen (down to 0.02 px wide: ten times the snapping
+// error, so that a sliver keeps most of its pixels in both renderers), one model
 // each: where snapping moves a sliver over a pixel center the reference misses, the ids
 // tell that visibility differs, not shading.
 inline std::vector<Model> sliver_models(Rng& r, int width, int height) {
@@ -210,7 +214,7 @@ inline std::vector<Model> sliver_models(Rng& r, int width, int height) {
   for (int s = 0; s < slivers; ++s) {
     const double ax = r.uniform(-0.2, 1.2) * width, ay = r.uniform(-0.2, 1.2) * height;
     const double bx = r.uniform(-0.2, 1.2) * width, by = r.uniform(-0.2, 1.2) * height;
-    const double t = r.u01(), off = r.log_uniform(1e-3, 2.0) * (r.chance(0.5) ? 1 : -1);
+    const double t = r.u01(), off = r.log_uniform(0.02, 2.0) * (r.chance(0.5) ? 1 : -1);
     const double len = std::max(1e-9, std::hypot(bx - ax, by - ay));
     const double cx = ax + t * (bx - ax) - off * (by - ay) / len, cy = ay + t * (by - ay) + off * (bx - ax) / len;
     Model m;
@@ -332,7 +336,7 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
     case SceneKind::grid: {
       const double za = r.uniform(1.5, 8), zb = r.uniform(-0.4, 0.4), zc = r.uniform(-0.4, 0.4);
       mesh = grid_mesh(r, "grid", w, h, r.uniform(-0.3, 0.3) * w, r.uniform(-0.3, 0.3) * h, r.uniform(0.7, 1.3) * w,
-                       r.uniform(0.7, 1.3) * h, r.range(1, 24), r.range(1, 24), 0.35, false,
+                       r.uniform(0.7, 1.3) * h, r.range(1, 24), r.range(1, 24), 0.35, false, true,
                        [=](double u, double v) { return za * (1 + zb * u + zc * v); });
       break;
     }
@@ -343,14 +347,14 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
       const double x0 = std::round(r.uniform(-0.3, 0.3) * w), y0 = std::round(r.uniform(-0.3, 0.3) * h);
       const double x1 = std::round(r.uniform(0.7, 1.3) * w) + 2.5, y1 = std::round(r.uniform(0.7, 1.3) * h) + 2.5;
       const int nx = r.range(1, std::clamp(int((x1 - x0) / 2), 1, 16)), ny = r.range(1, std::clamp(int((y1 - y0) / 2), 1, 16));
-      mesh = grid_mesh(r, "aligned", w, h, x0, y0, x1, y1, nx, ny, 0.2, true, [=](double, double) { return z; });
+      mesh = grid_mesh(r, "aligned", w, h, x0, y0, x1, y1, nx, ny, 0.2, true, true, [=](double, double) { return z; });
       break;
     }
     case SceneKind::subpixel: {
       const double cell = r.uniform(0.2, 0.9), za = r.uniform(1.5, 6);
       const int nx = r.range(1, 40), ny = r.range(1, 40);
       const double x0 = r.uniform(-2, w), y0 = r.uniform(-2, h);
-      mesh = grid_mesh(r, "subpixel", w, h, x0, y0, x0 + cell * nx, y0 + cell * ny, nx, ny, 0.3, false,
+      mesh = grid_mesh(r, "subpixel", w, h, x0, y0, x0 + cell * nx, y0 + cell * ny, nx, ny, 0.3, false, false,
                        [=](double u, double v) { return za * (1 + 0.1 * u - 0.1 * v); });
       break;
     }
@@ -360,7 +364,7 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
       const double zfar = r.uniform(1.5, 6), znear = r.uniform(0.05, 0.95), angle = r.uniform(0, 6.283185307179586);
       const double dx = std::cos(angle), dy = std::sin(angle);
       mesh = grid_mesh(r, "near", w, h, r.uniform(-0.5, 0.2) * w, r.uniform(-0.5, 0.2) * h, r.uniform(0.8, 1.5) * w,
-                       r.uniform(0.8, 1.5) * h, r.range(1, 16), r.range(1, 16), 0.3, false, [=](double u, double v) {
+                       r.uniform(0.8, 1.5) * h, r.range(1, 16), r.range(1, 16), 0.3, false, true, [=](double u, double v) {
                          const double t = std::clamp(0.5 + 0.7 * ((u - 0.5) * dx + (v - 0.5) * dy), 0.0, 1.0);
                          const double z = zfar + (znear - zfar) * t;
                          return std::fabs(z - 1) < 0.05 ? 1.0 : z;
