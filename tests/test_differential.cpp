@@ -1,21 +1,24 @@
 // Differential testing (docs/design.md section 5): seeded random scenes
 // (tests/support/random_scene.hpp: jittered and pixel-aligned grid meshes, sub-pixel
 // meshes, slivers and fans, corners behind and on the near plane, spheres, cubes and
-// random triangles under random cameras, exact depth ties, canvases from 1x1 to 160x160)
+// random triangles under random cameras, exact depth ties, canvases from 1x1 to 159x159)
 // rendered by the reference rasterizer and by the fast path at every ISA this CPU has.
 //
 // The bars are those of tests/test_fast_accuracy.cpp and tests/test_near_plane.cpp, in the
-// form a small random scene needs:
-//   - coverage: no hole (a pixel the reference covers, with its whole 3x3 neighbourhood,
-//     that the fast path leaves empty), and at most max(2, 2% of the reference's silhouette
-//     pixels) mismatches in all, since snapping (1/256 px) moves an edge by up to 1/512 px
-//     against the unsnapped reference. A stray pixel (covered by the fast path where the
-//     reference's 3x3 neighbourhood is empty) counts as a mismatch, not a failure: a sliver
-//     or sub-pixel triangle can pass that close to an isolated pixel center;
-//   - color: at least 99.9% of the pixels covered in both within 1 level (or all but 2, in
-//     a small image), and none more than 4 levels off against the reference's 3x3
-//     neighbourhood;
-//   - `aligned` scenes, whose corners are exact in float and on half pixels (so many pixel
+// form a small random image needs. Snapping (1/256 px) moves an edge by up to 1/512 px
+// against the unsnapped reference, so a pixel center that close to an edge may fall on
+// its other side; what that can do is bounded, everything else is not allowed:
+//   - no hole: a pixel the reference covers, with its whole 3x3 neighbourhood, that the
+//     fast path leaves empty (the canvas border counts as an edge);
+//   - coverage mismatches plus visibility flips (a pixel more than kMaxAbsError off the
+//     reference's 3x3 neighbourhood where the ids differ or the reference has an edge) at
+//     most kMaxEdgeFlipShare of the reference's edge pixels, or kSmallImageAllowance. A
+//     stray pixel (covered by the fast path where the reference's neighbourhood is empty)
+//     counts here: a sliver or sub-pixel triangle can pass that close to a lone center;
+//   - at least 99.9% of the pixels covered in both within 1 level of the reference's 3x3
+//     neighbourhood (kThinCanvasOver1Share on canvases 1 or 2 pixels on a side), and no
+//     pixel but a visibility flip more than kMaxAbsError off it;
+//   - `aligned` scenes, whose corners are exact in float and on half pixels (many pixel
 //     centers lie exactly on edges and nothing is rounded): coverage and ids identical;
 //   - exact depth ties (a second instance repeating the first's geometry): the second
 //     instance wins no pixel, in either renderer.
@@ -64,7 +67,8 @@ constexpr double kMaxEdgeFlipShare = 0.02;
 constexpr long kSmallImageAllowance = 4;
 constexpr double kThinCanvasOver1Share = 0.1;
 // Across ISAs: FMA against two roundings and different 1/sqrt estimates
-// (docs/design.md section 10) stay within these, measured over the default seeds.
+// (docs/design.md section 10). Measured over 30,000 seeds: colors 1 level, 1/z 1.2e-4
+// relative (largest on slivers, whose steep 1/z planes are stepped in float).
 constexpr int kMaxIsaColorDifference = 1;
 constexpr double kMaxIsaDepthRelative = 1e-3;
 
@@ -196,7 +200,8 @@ bool meets_bar(const RandomScene& rs, const Agreement& a, std::string& why) {
   const double over_1_share = thin_canvas(rs.scene) ? kThinCanvasOver1Share : 1 - kMinShareWithin1;
   const long allowed_over_1 = std::max<long>(kSmallImageAllowance, long(over_1_share * double(a.common)));
   if (a.holes != 0) return why = "hole: a pixel inside the reference's coverage is not covered", false;
-  if (a.mismatch + a.flips > allowed_flips) return why = "coverage mismatches and visibility flips above the bar", false;
+  if (a.mismatch + a.flips > allowed_flips)
+    return why = "coverage mismatches and visibility flips above the bar", false;
   if (a.over_1 > allowed_over_1) return why = "share within 1 level below 99.9%", false;
   if (a.max_shading_error > kMaxAbsError) return why = "shading more than 4 levels off (3x3)", false;
   if (rs.kind == SceneKind::aligned && (a.mismatch != 0 || a.id_mismatch != 0))
@@ -263,14 +268,16 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
     std::string report;
     bool ok = true;
     if (rs.depth_tie && twin_pixels(ref) != 0)
-      ok = false, report += "reference: the second of two tied instances wins " + std::to_string(twin_pixels(ref)) + " px\n";
+      ok = false,
+      report += "reference: the second of two tied instances wins " + std::to_string(twin_pixels(ref)) + " px\n";
     for (std::size_t k = 0; k < isas.size(); ++k) {
       FrameBuffers out(scene.width, scene.height);
       const Status fs = renderers[k]->render(scene, rs.shading, out.color_view(), out.depth_view(), out.id_view());
       REQUIRE_MESSAGE(fs.ok(), "seed ", seed, ": Renderer::render: ", describe(fs));
       const Agreement a = compare(ref, out);
       std::string why;
-      if (!meets_bar(rs, a, why)) ok = false, report += to_string(isas[k]) + std::string(": ") + why + ": " + figures(a) + "\n";
+      if (!meets_bar(rs, a, why))
+        ok = false, report += to_string(isas[k]) + std::string(": ") + why + ": " + figures(a) + "\n";
       if (rs.depth_tie && twin_pixels(out) != 0)
         ok = false, report += to_string(isas[k]) + std::string(": the second of two tied instances wins ") +
                               std::to_string(twin_pixels(out)) + " px\n";
@@ -293,7 +300,8 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
       t.isa.ids = std::max(t.isa.ids, d.ids);
       t.isa.color = std::max(t.isa.color, d.color);
       t.isa.depth_relative = std::max(t.isa.depth_relative, d.depth_relative);
-      if (d.coverage != 0 || d.ids != 0 || d.color > kMaxIsaColorDifference || d.depth_relative > kMaxIsaDepthRelative) {
+      if (d.coverage != 0 || d.ids != 0 || d.color > kMaxIsaColorDifference ||
+          d.depth_relative > kMaxIsaDepthRelative) {
         ok = false;
         char buf[200];
         std::snprintf(buf, sizeof buf, "%s vs %s: coverage differs at %ld px, ids at %ld, color by %d, 1/z by %.3g\n",
@@ -313,15 +321,18 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
   char buf[900];
   std::snprintf(buf, sizeof buf,
                 "%ld scenes (seeds %llu..%llu;%s), %ld canvas pixels, %zu ISAs, %ld covered pixels compared "
-                "(summed over ISAs) in %.1f s;\ncoverage mismatches %ld and visibility flips %ld in all, worst %.2f%% of the edge pixels "
+                "(summed over ISAs) in %.1f s;\ncoverage mismatches %ld and visibility flips %ld in all, worst %.2f%% "
+                "of the edge pixels "
                 "(seed %llu); pixels over 1 level (3x3) %ld; worst error %d strict, %d against the 3x3 neighbourhood, "
-                "%d leaving out flips (seed %llu);\nacross ISAs vs scalar: coverage %ld px, ids %ld px, color %d levels, 1/z %.3g "
+                "%d leaving out flips (seed %llu);\nacross ISAs vs scalar: coverage %ld px, ids %ld px, color %d "
+                "levels, 1/z %.3g "
                 "relative (largest over all scenes); %ld failing seeds",
                 t.scenes, static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + count - 1),
-                kinds.c_str(), t.pixels, isas.size(), t.compared, seconds, t.mismatch, t.flips, 100 * t.worst_mismatch_share,
-                static_cast<unsigned long long>(t.worst_mismatch_seed), t.over_1, t.worst_error,
-                t.worst_error_neighbourhood, t.worst_shading_error, static_cast<unsigned long long>(t.worst_error_seed), t.isa.coverage,
-                t.isa.ids, t.isa.color, t.isa.depth_relative, t.failures);
+                kinds.c_str(), t.pixels, isas.size(), t.compared, seconds, t.mismatch, t.flips,
+                100 * t.worst_mismatch_share, static_cast<unsigned long long>(t.worst_mismatch_seed), t.over_1,
+                t.worst_error, t.worst_error_neighbourhood, t.worst_shading_error,
+                static_cast<unsigned long long>(t.worst_error_seed), t.isa.coverage, t.isa.ids, t.isa.color,
+                t.isa.depth_relative, t.failures);
   MESSAGE(std::string(buf));
   CHECK(t.failures == 0);
 }

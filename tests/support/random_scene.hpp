@@ -6,7 +6,7 @@
 // section 12.
 //
 // Kinds of scene:
-//   grid     a jittered grid mesh in camera space (shared edges), depths 1.5 to 12
+//   grid     a jittered grid mesh in camera space (shared edges), depths 0.3 to 15
 //   aligned  a grid whose corners sit on half-pixel positions at depth 2 or 4, on a canvas
 //            whose height is a power of two, so that projection and snapping are exact and
 //            pixel centers lie exactly on edges: both rasterizers must agree on every pixel
@@ -19,8 +19,8 @@
 // coordinates change, camera-space ones only by rounding), except `aligned`, which must
 // stay exact, and `near`: its triangles lying exactly on z = 1 come back from the move a
 // rounding error behind or in front of the plane, so one renderer keeps what the other
-// clips (seen: 1228 px of seed 1170 before this rule). Any kind may add a second instance of the same geometry in other colors
-// (an exact depth tie everywhere: the first instance must keep every pixel).
+// clips (seen: 1228 px of seed 1170 before this rule). Any kind may add a second instance of the same geometry in other
+// colors (an exact depth tie everywhere: the first instance must keep every pixel).
 #pragma once
 
 #include <algorithm>
@@ -62,26 +62,30 @@ struct RandomScene {
   std::string summary() const {
     std::string s;
     char buf[256];
-    std::snprintf(buf, sizeof buf, "kind %s, %dx%d, %s%s, %zu instances, %zu lights\n", to_string(kind),
-                  scene.width, scene.height, facet::to_string(shading), depth_tie ? ", depth tie" : "",
-                  scene.instances.size(), scene.lights.size());
+    std::snprintf(buf, sizeof buf, "kind %s, %dx%d, %s%s, %zu instances, %zu lights\n", to_string(kind), scene.width,
+                  scene.height, facet::to_string(shading), depth_tie ? ", depth tie" : "", scene.instances.size(),
+                  scene.lights.size());
     s += buf;
     const Camera& c = scene.camera;
-    std::snprintf(buf, sizeof buf, "  camera at (%.9g, %.9g, %.9g), orientation rows (%.6g %.6g %.6g) (%.6g %.6g %.6g)\n",
-                  c.position.x, c.position.y, c.position.z, c.orientation.row[0].x, c.orientation.row[0].y,
-                  c.orientation.row[0].z, c.orientation.row[1].x, c.orientation.row[1].y, c.orientation.row[1].z);
+    std::snprintf(buf, sizeof buf,
+                  "  camera at (%.9g, %.9g, %.9g), orientation rows (%.6g %.6g %.6g) (%.6g %.6g %.6g)\n", c.position.x,
+                  c.position.y, c.position.z, c.orientation.row[0].x, c.orientation.row[0].y, c.orientation.row[0].z,
+                  c.orientation.row[1].x, c.orientation.row[1].y, c.orientation.row[1].z);
     s += buf;
     for (std::size_t i = 0; i < scene.instances.size(); ++i) {
       const Instance& in = scene.instances[i];
       const Model& m = scene.models[in.model];
-      std::snprintf(buf, sizeof buf, "  instance %zu: model '%s' (%zu triangles), at (%.9g, %.9g, %.9g), scale %.6g, specular %g\n",
-                    i, m.name.c_str(), m.triangles.size(), in.position.x, in.position.y, in.position.z, in.scale,
+      std::snprintf(buf, sizeof buf,
+                    "  instance %zu: model '%s' (%zu triangles), at (%.9g, %.9g, %.9g), scale %.6g, specular %g\n", i,
+                    m.name.c_str(), m.triangles.size(), in.position.x, in.position.y, in.position.z, in.scale,
                     in.specular);
       s += buf;
     }
     for (const Light& l : scene.lights) {
       std::snprintf(buf, sizeof buf, "  light %s %.4g (%.6g, %.6g, %.6g)\n",
-                    l.type == LightType::ambient ? "ambient" : l.type == LightType::point ? "point" : "directional",
+                    l.type == LightType::ambient ? "ambient"
+                    : l.type == LightType::point ? "point"
+                                                 : "directional",
                     l.intensity, l.vector.x, l.vector.y, l.vector.z);
       s += buf;
     }
@@ -219,9 +223,9 @@ inline std::vector<Model> sliver_models(Rng& r, int width, int height) {
     const double cx = ax + t * (bx - ax) - off * (by - ay) / len, cy = ay + t * (by - ay) + off * (bx - ax) / len;
     Model m;
     m.name = "sliver";
-    for (const Vec3& p : {at_screen(ax, ay, r.uniform(1.5, 8), width, height),
-                          at_screen(bx, by, r.uniform(1.5, 8), width, height),
-                          at_screen(cx, cy, r.uniform(1.5, 8), width, height)})
+    for (const Vec3& p :
+         {at_screen(ax, ay, r.uniform(1.5, 8), width, height), at_screen(bx, by, r.uniform(1.5, 8), width, height),
+          at_screen(cx, cy, r.uniform(1.5, 8), width, height)})
       m.positions.push_back(p), m.normals.push_back(make_vec(p.x, p.y, -1));
     add_facing(m, 0, 1, 2, clamp_color(r.uniform(30, 255), r.uniform(30, 255), r.uniform(30, 255)));
     out.push_back(std::move(m));
@@ -285,11 +289,12 @@ inline void add_lights(Rng& r, Scene& s, Vec3 around) {
   s.lights.push_back({LightType::ambient, float(r.uniform(0, 0.35)), {}});
   const int points = r.range(0, 3), dirs = r.range(0, 2);
   for (int i = 0; i < points; ++i)
-    s.lights.push_back({LightType::point, float(r.uniform(0.05, 0.8)),
-                        make_vec(around.x + r.uniform(-6, 6), around.y + r.uniform(-6, 6), around.z + r.uniform(-8, 4))});
-  for (int i = 0; i < dirs; ++i)
     s.lights.push_back(
-        {LightType::directional, float(r.uniform(0.05, 0.5)), make_vec(r.uniform(-1, 1), r.uniform(-1, 1), r.uniform(-1, 1))});
+        {LightType::point, float(r.uniform(0.05, 0.8)),
+         make_vec(around.x + r.uniform(-6, 6), around.y + r.uniform(-6, 6), around.z + r.uniform(-8, 4))});
+  for (int i = 0; i < dirs; ++i)
+    s.lights.push_back({LightType::directional, float(r.uniform(0.05, 0.5)),
+                        make_vec(r.uniform(-1, 1), r.uniform(-1, 1), r.uniform(-1, 1))});
 }
 
 inline float random_specular(Rng& r) {
@@ -320,8 +325,8 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
   Rng r(seed * 0x9E3779B97F4A7C15ull + 1);
   RandomScene out;
   out.seed = seed;
-  const SceneKind kinds[] = {SceneKind::grid,    SceneKind::aligned, SceneKind::subpixel,
-                             SceneKind::near,    SceneKind::slivers, SceneKind::objects, SceneKind::objects};
+  const SceneKind kinds[] = {SceneKind::grid,    SceneKind::aligned, SceneKind::subpixel, SceneKind::near,
+                             SceneKind::slivers, SceneKind::objects, SceneKind::objects};
   out.kind = r.pick(kinds);
   const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong};
   out.shading = r.pick(modes);
@@ -346,7 +351,8 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
       const double z = r.chance(0.5) ? 2.0 : 4.0;
       const double x0 = std::round(r.uniform(-0.3, 0.3) * w), y0 = std::round(r.uniform(-0.3, 0.3) * h);
       const double x1 = std::round(r.uniform(0.7, 1.3) * w) + 2.5, y1 = std::round(r.uniform(0.7, 1.3) * h) + 2.5;
-      const int nx = r.range(1, std::clamp(int((x1 - x0) / 2), 1, 16)), ny = r.range(1, std::clamp(int((y1 - y0) / 2), 1, 16));
+      const int nx = r.range(1, std::clamp(int((x1 - x0) / 2), 1, 16)),
+                ny = r.range(1, std::clamp(int((y1 - y0) / 2), 1, 16));
       mesh = grid_mesh(r, "aligned", w, h, x0, y0, x1, y1, nx, ny, 0.2, true, true, [=](double, double) { return z; });
       break;
     }
@@ -363,12 +369,13 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
       // land within 0.05 of it are put exactly on z = 1.
       const double zfar = r.uniform(1.5, 6), znear = r.uniform(0.05, 0.95), angle = r.uniform(0, 6.283185307179586);
       const double dx = std::cos(angle), dy = std::sin(angle);
-      mesh = grid_mesh(r, "near", w, h, r.uniform(-0.5, 0.2) * w, r.uniform(-0.5, 0.2) * h, r.uniform(0.8, 1.5) * w,
-                       r.uniform(0.8, 1.5) * h, r.range(1, 16), r.range(1, 16), 0.3, false, true, [=](double u, double v) {
-                         const double t = std::clamp(0.5 + 0.7 * ((u - 0.5) * dx + (v - 0.5) * dy), 0.0, 1.0);
-                         const double z = zfar + (znear - zfar) * t;
-                         return std::fabs(z - 1) < 0.05 ? 1.0 : z;
-                       });
+      mesh =
+          grid_mesh(r, "near", w, h, r.uniform(-0.5, 0.2) * w, r.uniform(-0.5, 0.2) * h, r.uniform(0.8, 1.5) * w,
+                    r.uniform(0.8, 1.5) * h, r.range(1, 16), r.range(1, 16), 0.3, false, true, [=](double u, double v) {
+                      const double t = std::clamp(0.5 + 0.7 * ((u - 0.5) * dx + (v - 0.5) * dy), 0.0, 1.0);
+                      const double z = zfar + (znear - zfar) * t;
+                      return std::fabs(z - 1) < 0.05 ? 1.0 : z;
+                    });
       break;
     }
     case SceneKind::slivers: mesh = fan_mesh(r, w, h); break;
@@ -399,9 +406,9 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
     // Lights are given in the world: move the ones drawn around the mesh with the camera.
     for (Light& l : s.lights)
       if (l.type != LightType::ambient) {
-        const Vec3 local = l.type == LightType::point ? make_vec(l.vector.x - offset.x, l.vector.y - offset.y,
-                                                                 l.vector.z - offset.z + 4)
-                                                      : l.vector;
+        const Vec3 local = l.type == LightType::point
+                               ? make_vec(l.vector.x - offset.x, l.vector.y - offset.y, l.vector.z - offset.z + 4)
+                               : l.vector;
         const Vec3 world = apply(turn, local);
         l.vector = l.type == LightType::point
                        ? make_vec(double(world.x) + offset.x, double(world.y) + offset.y, double(world.z) + offset.z)
