@@ -12,6 +12,10 @@
 # test_fuzz_regressions replays them). Longer runs by hand, e.g. an hour on two cores:
 #   build-fuzz/fuzz_obj -max_total_time=3600 -jobs=2 -workers=2 build-fuzz/corpus/obj tests/fuzz/corpus/obj
 # and to replay one input: build-fuzz/fuzz_obj FILE.
+# FACET_FUZZ_SEED=N fixes libFuzzer's random seed and FACET_FUZZ_RUNS=M stops a target after
+# M inputs (SECONDS still caps it). CI runs seed 1 for 20000 inputs a target: a bounded run
+# that starts the same way on every machine (the renderer's worker threads vary coverage
+# feedback a little, so later inputs can differ), run clean before each change lands.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -33,7 +37,10 @@ for t in "${targets[@]}"; do
   log="build-fuzz/fuzz_$t.log"
   echo "== fuzz_$t: ${seconds} s"
   status=0
-  "build-fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
+  fixed=()  # the seed and the input count, when given
+  [ -z "${FACET_FUZZ_SEED:-}" ] || fixed+=(-seed="$FACET_FUZZ_SEED")
+  [ -z "${FACET_FUZZ_RUNS:-}" ] || fixed+=(-runs="$FACET_FUZZ_RUNS")
+  "build-fuzz/fuzz_$t" "${fixed[@]}" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 \
     -artifact_prefix="build-fuzz/artifacts/$t/" "build-fuzz/corpus/$t" "tests/fuzz/corpus/$t" >"$log" 2>&1 || status=$?
   # The last status line (executions, coverage, corpus) and the final statistics.
   grep -E '^#[0-9]+' "$log" | tail -n 1 || true
@@ -48,4 +55,4 @@ if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz.sh: ${failed[*]} failed; inputs in build-fuzz/artifacts/"
   exit 1
 fi
-echo "fuzz.sh: ${targets[*]}: no crash in ${seconds} s each"
+echo "fuzz.sh: ${targets[*]}: no crash in ${FACET_FUZZ_RUNS:+${FACET_FUZZ_RUNS} inputs or }${seconds} s each"
