@@ -119,7 +119,9 @@ TEST_CASE("tools/llvmpipe_table.sh prints the facet-vs-llvmpipe Markdown table, 
   CHECK(rows == 4);
   CHECK(contains(run.err, "pass 2, 8/8 cell runs"));
   const ProgramRun missing =
-      run_program(folder, "bash", "'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --peer /nonexistent/peer");
+      run_program(folder, "bash",
+                  std::string("'" FACET_SOURCE_DIR "/tools/llvmpipe_table.sh' --facet '") + FACET_CLI +
+                      "' --peer /nonexistent/peer");  // --facet: the default build/facet need not exist
   CHECK(missing.exit_code == 2);
   CHECK(contains(missing.err, "no program at '/nonexistent/peer'"));
 }
