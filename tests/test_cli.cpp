@@ -20,59 +20,27 @@
 
 #include "facet/io.hpp"
 #include "support/build_flavor.hpp"
+#include "support/run_program.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 // A fresh folder per test case, removed afterwards; the program runs inside it.
-struct TempDir {
-  fs::path path;
-  TempDir() {
-    static std::atomic<int> counter{0};
-    path = fs::temp_directory_path() /
-           ("facet-cli-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
+struct TempDir : facet::test::TempFolder {
+  TempDir() : TempFolder("cli-test") {}
 };
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using facet::test::contains;
+using facet::test::slurp;
+using Run = facet::test::ProgramRun;
 
 void write_text(const fs::path& file, const std::string& text) {
   std::ofstream(file, std::ios::binary) << text;
 }
 
-struct Run {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// Runs `facet <args>` in `dir` (relative paths in args land there), after `setup` (shell
-// commands such as a ulimit) when given.
+// Runs `facet <args>` in `dir`, after `setup` (shell commands such as a ulimit) when given.
 Run run_facet(const TempDir& dir, const std::string& args, const std::string& setup = "") {
-  const std::string command = "cd '" + dir.path.string() + "' && " + (setup.empty() ? "" : setup + " && ") + "'" FACET_CLI "' " +
-                              args + " > cli.stdout 2> cli.stderr";
-  const int status = std::system(command.c_str());
-  Run run;
-  run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(dir.path / "cli.stdout");
-  run.err = slurp(dir.path / "cli.stderr");
-  return run;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
+  return facet::test::run_program(dir, FACET_CLI, args, setup);
 }
 
 facet::io::Image read_image(const std::string& path) {

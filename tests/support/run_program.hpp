@@ -1,5 +1,5 @@
 // Running a program of the build as a user would, in a fresh folder, with its stdout,
-// stderr and exit status captured (for the tests of `facet sweep` and the llvmpipe peer).
+// stderr and exit status captured (the tests of the CLI, `facet sweep` and the llvmpipe peer).
 #pragma once
 
 #include <sys/wait.h>
@@ -43,15 +43,17 @@ struct ProgramRun {
   std::string out, err;
 };
 
-// Runs `program args` inside `folder` (relative paths in args land there).
-inline ProgramRun run_program(const TempFolder& folder, const std::string& program, const std::string& args) {
-  const std::string command =
-      "cd '" + folder.path.string() + "' && '" + program + "' " + args + " > run.stdout 2> run.stderr";
+// Runs `program args` inside `folder` (relative paths in args land there), after `setup`
+// (shell commands such as a ulimit) when given. Output is captured in cli.stdout and cli.stderr there.
+inline ProgramRun run_program(const TempFolder& folder, const std::string& program, const std::string& args,
+                              const std::string& setup = "") {
+  const std::string command = "cd '" + folder.path.string() + "' && " + (setup.empty() ? "" : setup + " && ") + "'" +
+                              program + "' " + args + " > cli.stdout 2> cli.stderr";
   const int status = std::system(command.c_str());
   ProgramRun run;
   run.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  run.out = slurp(folder.path / "run.stdout");
-  run.err = slurp(folder.path / "run.stderr");
+  run.out = slurp(folder.path / "cli.stdout");
+  run.err = slurp(folder.path / "cli.stderr");
   return run;
 }
 
