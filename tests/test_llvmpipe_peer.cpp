@@ -69,6 +69,32 @@ TEST_CASE("the peer renders a tiny frame like facet's reference rasterizer, and 
   }
 }
 
+TEST_CASE("the peer's two draw methods give the same pixels, and --json names the one timed") {
+  TempFolder folder("peer-draw");
+  for (const char* mode : {"gouraud", "phong"}) {
+    const std::string common = "--size 64x48 --divs 15 --frames 2 --json --shading " + std::string(mode);
+    const ProgramRun indexed = run_program(folder, FACET_PEER, common + " --draw indexed --out i.png");
+    const ProgramRun arrays = run_program(folder, FACET_PEER, common + " --draw arrays --out a.png");
+    const ProgramRun automatic = run_program(folder, FACET_PEER, common);
+    INFO(mode << "\n" << indexed.err << arrays.err << automatic.err);
+    REQUIRE(indexed.exit_code == 0);
+    REQUIRE(arrays.exit_code == 0);
+    REQUIRE(automatic.exit_code == 0);
+    CHECK(nlohmann::json::parse(indexed.out)["draw"] == "indexed");
+    CHECK(nlohmann::json::parse(arrays.out)["draw"] == "arrays");
+    const std::string chosen = nlohmann::json::parse(automatic.out)["draw"];
+    CHECK((chosen == "indexed" || chosen == "arrays"));
+    CHECK(slurp(folder / "i.png") == slurp(folder / "a.png"));
+  }
+  // Flat corners carry their triangle's values: always unrolled, whatever is asked.
+  const ProgramRun flat = run_program(folder, FACET_PEER, "--size 32x32 --frames 1 --json --shading flat --draw indexed");
+  REQUIRE(flat.exit_code == 0);
+  CHECK(nlohmann::json::parse(flat.out)["draw"] == "arrays");
+  const ProgramRun bad = run_program(folder, FACET_PEER, "--draw sideways");
+  CHECK(bad.exit_code == 2);
+  CHECK(contains(bad.err, "--draw"));
+}
+
 TEST_CASE("facet sweep --peer llvmpipe interleaves llvmpipe's points with facet's") {
   TempFolder folder("peer");
   const ProgramRun run = run_program(

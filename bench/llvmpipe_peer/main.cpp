@@ -34,6 +34,7 @@ struct PeerOptions {
   int threads = 0;
   int frames = 0;
   std::string out;
+  std::string draw = "auto";
   bool json = false;
 };
 
@@ -73,6 +74,12 @@ double median(std::vector<double> v) {
   return n == 0 ? 0 : n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+double time_frame(const facet::peer::SceneDraw& draw) {
+  const auto start = std::chrono::steady_clock::now();
+  draw.draw_frame();
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+}
+
 int fail(const Status& s) {
   std::cerr << "facet_llvmpipe_peer: " << s.message << '\n';
   return s.code == StatusCode::invalid_argument || s.code == StatusCode::invalid_scene ||
@@ -91,14 +98,25 @@ int run(const PeerOptions& o) {
   if (Status s = draw.upload(scene, mode, scene.width, scene.height); !s.ok()) return fail(s);
 
   // One warm-up frame (llvmpipe compiles its shader variants on first use), then N timed.
+  // --draw auto first times a few frames of each draw method and keeps the faster, so
+  // llvmpipe is measured at its best for the mesh (SceneDraw::set_indexed).
   const int timed = std::max(o.frames, 1);
+  bool indexed = o.draw == "indexed" && draw.can_index();
+  if (o.draw == "auto" && draw.can_index() && o.frames > 0) {
+    double best[2];
+    for (int method = 0; method < 2; ++method) {
+      draw.set_indexed(method == 1);
+      draw.draw_frame();
+      std::vector<double> trial;
+      for (int i = 0; i < 3; ++i) trial.push_back(time_frame(draw));
+      best[method] = median(trial);
+    }
+    indexed = best[1] < best[0];
+  }
+  draw.set_indexed(indexed);
   if (o.frames > 0) draw.draw_frame();
   std::vector<double> frame_ms;
-  for (int i = 0; i < timed; ++i) {
-    const auto start = std::chrono::steady_clock::now();
-    draw.draw_frame();
-    frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
+  for (int i = 0; i < timed; ++i) frame_ms.push_back(time_frame(draw));
   if (!o.out.empty()) {
     facet::io::Image image{scene.width, scene.height, gl.read_rgba()};
     if (Status s = facet::io::write_png(o.out, image); !s.ok()) return fail(s);
@@ -117,6 +135,7 @@ int run(const PeerOptions& o) {
     j["height"] = scene.height;
     j["shading"] = facet::to_string(mode);
     j["renderer"] = "llvmpipe";
+    j["draw"] = indexed ? "indexed" : "arrays";
     j["gl_renderer"] = gl.renderer();
     j["gl_version"] = gl.version();
     j["threads"] = o.threads;
@@ -129,8 +148,9 @@ int run(const PeerOptions& o) {
     j["out"] = o.out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(o.out);
     std::cout << j.dump(2) << '\n';
   } else {
-    std::printf("%s %dx%d %s: %s, %d frame%s: median %.3f ms, min %.3f ms%s\n", o.scene.c_str(), scene.width,
-                scene.height, facet::to_string(mode), gl.renderer().c_str(), timed, timed == 1 ? "" : "s", med, lo,
+    std::printf("%s %dx%d %s: %s (%s), %d frame%s: median %.3f ms, min %.3f ms%s\n", o.scene.c_str(), scene.width,
+                scene.height, facet::to_string(mode), gl.renderer().c_str(), indexed ? "indexed" : "arrays", timed,
+                timed == 1 ? "" : "s", med, lo,
                 o.out.empty() ? "" : (" -> " + o.out).c_str());
   }
   return 0;
@@ -165,9 +185,14 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1, 1000000).description(""));
   app.add_option("--out", o.out, "write the last frame as PNG (alpha: object id, as facet render --out)")
       ->type_name("FILE.png");
+  app.add_option("--draw", o.draw,
+                 "auto (time both, keep the faster), indexed (glDrawElements over shared corners) or arrays "
+                 "(three vertices per triangle); flat is always arrays")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"auto", "indexed", "arrays"}).description(""));
   app.add_flag(
       "--json", o.json,
-      "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, gl_renderer, gl_version, "
+      "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, draw, gl_renderer, gl_version, "
       "threads, frames, warmup_frames, median_ms, min_ms, frame_ms, scene_triangles, out");
   try {
     app.parse(argc, argv);

@@ -88,6 +88,38 @@ VertexData shared_vertices(const Model& m) {
   return out;
 }
 
+// The same corners without the index buffer: each triangle's three vertices written out.
+VertexData unrolled(const VertexData& shared, std::size_t floats_per_vertex) {
+  VertexData out;
+  out.floats.reserve(shared.indices.size() * floats_per_vertex);
+  for (std::uint32_t i : shared.indices)
+    out.floats.insert(out.floats.end(), shared.floats.begin() + std::ptrdiff_t(i * floats_per_vertex),
+                      shared.floats.begin() + std::ptrdiff_t((i + 1) * floats_per_vertex));
+  return out;
+}
+
+// A vertex array over `data` (and its index buffer when it has indices): `attributes`
+// vec3 attributes side by side, `stride` bytes a vertex.
+unsigned upload_vertices(const VertexData& data, unsigned attributes, GLsizei stride) {
+  GLuint vertex_array = 0, vertex_buffer = 0, index_buffer = 0;
+  glGenVertexArrays(1, &vertex_array);
+  glBindVertexArray(vertex_array);
+  glGenBuffers(1, &vertex_buffer);
+  glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
+  glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.floats.size() * sizeof(float)), data.floats.data(), GL_STATIC_DRAW);
+  for (unsigned a = 0; a < attributes; ++a) {
+    glEnableVertexAttribArray(a);
+    glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(a * 3 * sizeof(float)));
+  }
+  if (!data.indices.empty()) {
+    glGenBuffers(1, &index_buffer);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer);
+    glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(data.indices.size() * sizeof(std::uint32_t)),
+                 data.indices.data(), GL_STATIC_DRAW);
+  }
+  return vertex_array;
+}
+
 void set_matrix(float out[9], const M3& m) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) out[3 * r + c] = float(m[r][c]);
@@ -110,28 +142,17 @@ Status SceneDraw::upload(const Scene& scene, Shading mode, int width, int height
   const bool flat = mode == Shading::flat;
   const GLsizei stride = GLsizei((flat ? 12 : 9) * sizeof(float));
   for (const Model& model : scene.models) {
-    const VertexData data = flat ? flat_vertices(model) : shared_vertices(model);
     ModelBuffers buffers;
-    GLuint vertex_array = 0, vertex_buffer = 0, index_buffer = 0;
-    glGenVertexArrays(1, &vertex_array);
-    glBindVertexArray(vertex_array);
-    glGenBuffers(1, &vertex_buffer);
-    glBindBuffer(GL_ARRAY_BUFFER, vertex_buffer);
-    glBufferData(GL_ARRAY_BUFFER, GLsizeiptr(data.floats.size() * sizeof(float)), data.floats.data(), GL_STATIC_DRAW);
-    const unsigned attributes = flat ? 4 : 3;
-    for (unsigned a = 0; a < attributes; ++a) {
-      glEnableVertexAttribArray(a);
-      glVertexAttribPointer(a, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<const void*>(a * 3 * sizeof(float)));
+    if (flat) {
+      buffers.arrays_vao = upload_vertices(flat_vertices(model), 4, stride);
+      buffers.arrays_count = int(model.triangles.size() * 3);
+    } else {
+      const VertexData shared = shared_vertices(model);
+      buffers.indexed_vao = upload_vertices(shared, 3, stride);
+      buffers.indexed_count = int(shared.indices.size());
+      buffers.arrays_vao = upload_vertices(unrolled(shared, 9), 3, stride);
+      buffers.arrays_count = int(shared.indices.size());
     }
-    if (!flat) {
-      glGenBuffers(1, &index_buffer);
-      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, index_buffer);
-      glBufferData(GL_ELEMENT_ARRAY_BUFFER, GLsizeiptr(data.indices.size() * sizeof(std::uint32_t)),
-                   data.indices.data(), GL_STATIC_DRAW);
-    }
-    buffers.vertex_array = vertex_array;
-    buffers.indexed = !flat;
-    buffers.count = int(flat ? model.triangles.size() * 3 : data.indices.size());
     models_.push_back(buffers);
   }
   glBindVertexArray(0);
@@ -211,15 +232,20 @@ void SceneDraw::draw_frame() const {
   glUseProgram(program_);
   for (const InstanceDraw& draw : instances_) {
     const ModelBuffers& model = models_[std::size_t(draw.model)];
-    if (model.count == 0) continue;
+    const bool indexed = indexed_ && model.indexed_vao != 0;
+    if ((indexed ? model.indexed_count : model.arrays_count) == 0) continue;
     glUniformMatrix3fv(u_position_matrix_, 1, GL_TRUE, draw.position_matrix);  // row-major
     glUniformMatrix3fv(u_normal_matrix_, 1, GL_TRUE, draw.normal_matrix);
     glUniform3fv(u_translation_, 1, draw.translation);
     glUniform1f(u_specular_, draw.specular);
     glUniform1f(u_alpha_, draw.alpha);
-    glBindVertexArray(model.vertex_array);
-    if (model.indexed) glDrawElements(GL_TRIANGLES, model.count, GL_UNSIGNED_INT, nullptr);
-    else glDrawArrays(GL_TRIANGLES, 0, model.count);
+    if (indexed) {
+      glBindVertexArray(model.indexed_vao);
+      glDrawElements(GL_TRIANGLES, model.indexed_count, GL_UNSIGNED_INT, nullptr);
+    } else {
+      glBindVertexArray(model.arrays_vao);
+      glDrawArrays(GL_TRIANGLES, 0, model.arrays_count);
+    }
   }
   glFinish();
 }
