@@ -15,10 +15,13 @@
 // Time is wall-clock (UseRealTime): the renderer's own oneTBB workers do the work, so the
 // benchmark thread's CPU time would undercount. Counters: triangles/s (triangles of the
 // instances not culled) and shaded pixels/s as rates, the stage split in ms per frame
-// (FrameStats; bench_stages runs each stage alone), flushes per frame, and the renderer's
-// memory. The label is the ISA in use.
+// (FrameStats; bench_stages runs each stage alone), flushes per frame, the median and 99th
+// percentile of the iterations' wall times (median_ms, p99_ms), and the renderer's memory. The label is the ISA in use.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <memory>
@@ -98,7 +101,13 @@ void bench_frame(benchmark::State& state, const Config& c) {
   }
 
   double triangles = 0, pixels_shaded = 0, geometry = 0, binning = 0, tile = 0, resolve = 0, flushes = 0;
+  // Each iteration's wall time, for the median and 99th percentile beside Google
+  // Benchmark's mean: reserved up front, so the timed loop does not allocate (the
+  // iterations past the reservation are timed but not kept).
+  std::vector<double> frame_ms;
+  frame_ms.reserve(1 << 16);
   for (auto _ : state) {
+    const auto start = std::chrono::steady_clock::now();
     const Status st = renderer->render(*scene, c.shading, color, {}, {}, &stats);
     if (!st.ok()) {
       state.SkipWithError("render failed during the timed loop");
@@ -106,6 +115,8 @@ void bench_frame(benchmark::State& state, const Config& c) {
     }
     benchmark::DoNotOptimize(pixels.data());
     benchmark::ClobberMemory();
+    if (frame_ms.size() < frame_ms.capacity())
+      frame_ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
     triangles += double(stats.triangles_in);
     pixels_shaded += double(stats.fragments_shaded);
     geometry += stats.geometry_ms;
@@ -122,6 +133,11 @@ void bench_frame(benchmark::State& state, const Config& c) {
   state.counters["tile_ms"] = Counter(tile, Counter::kAvgIterations);
   state.counters["resolve_ms"] = Counter(resolve, Counter::kAvgIterations);
   state.counters["flushes"] = Counter(flushes, Counter::kAvgIterations);
+  std::sort(frame_ms.begin(), frame_ms.end());
+  if (!frame_ms.empty()) {  // nearest rank, as `facet render --json`
+    state.counters["median_ms"] = frame_ms[(frame_ms.size() - 1) / 2];
+    state.counters["p99_ms"] = frame_ms[std::size_t(std::ceil(0.99 * double(frame_ms.size()))) - 1];
+  }
   state.counters["memory_MiB"] = Counter(double(renderer->memory_bytes()) / (1 << 20));
   state.SetLabel(facet::to_string(renderer->isa()));
 }

@@ -66,7 +66,7 @@ std::size_t covered(const facet::io::Image& image) {
 // The keys `facet render --json` documents in its --help.
 const char* const kRenderKeys[] = {
     "scene", "divs", "width", "height", "shading", "renderer", "isa", "threads", "frames",
-    "warmup_frames", "ids", "median_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
+    "warmup_frames", "ids", "median_ms", "p99_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
     "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
     "fragments_shaded", "pixels_covered", "memory_bytes", "out"};
@@ -129,6 +129,9 @@ TEST_CASE("render --frames --json prints one JSON object with the documented key
   REQUIRE(j["frame_ms"].size() == 3);
   CHECK(j["min_ms"].get<double>() > 0);
   CHECK(j["min_ms"].get<double>() <= j["median_ms"].get<double>());
+  // Nearest rank: of 3 frames, the 99th percentile is the slowest.
+  const std::vector<double> frames = j["frame_ms"].get<std::vector<double>>();
+  CHECK(j["p99_ms"].get<double>() == *std::max_element(frames.begin(), frames.end()));
   // Two cubes of 12 triangles and one sphere(8) of 2 * 8^2.
   CHECK(j["scene_triangles"] == 2 * 12 + 2 * 8 * 8);
   CHECK(j["triangles_drawn"].get<int>() > 0);

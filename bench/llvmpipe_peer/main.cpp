@@ -7,6 +7,7 @@
 // `facet compare --interior` measures it.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <iostream>
 #include <vector>
 
@@ -125,6 +126,9 @@ int run(const PeerOptions& o) {
   std::uint64_t triangles = 0;
   for (const facet::Instance& instance : scene.instances) triangles += scene.models[instance.model].triangles.size();
   const double med = median(frame_ms), lo = *std::min_element(frame_ms.begin(), frame_ms.end());
+  std::vector<double> sorted = frame_ms;  // nearest rank, as `facet render --json`
+  std::sort(sorted.begin(), sorted.end());
+  const double p99 = sorted[std::size_t(std::ceil(0.99 * double(sorted.size()))) - 1];
   if (o.json) {
     nlohmann::ordered_json j;
     j["scene"] = o.scene;
@@ -142,6 +146,7 @@ int run(const PeerOptions& o) {
     j["frames"] = frame_ms.size();
     j["warmup_frames"] = o.frames > 0 ? 1 : 0;
     j["median_ms"] = med;
+    j["p99_ms"] = p99;
     j["min_ms"] = lo;
     j["frame_ms"] = frame_ms;
     j["scene_triangles"] = triangles;
@@ -193,7 +198,7 @@ int main(int argc, char** argv) {
   app.add_flag(
       "--json", o.json,
       "one JSON object: scene, divs, rings, floor_divs, width, height, shading, renderer, draw, gl_renderer, gl_version, "
-      "threads, frames, warmup_frames, median_ms, min_ms, frame_ms, scene_triangles, out");
+      "threads, frames, warmup_frames, median_ms, p99_ms, min_ms, frame_ms, scene_triangles, out");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

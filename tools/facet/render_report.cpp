@@ -1,6 +1,7 @@
 #include "render_report.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 
 namespace facet::cli {
@@ -9,7 +10,8 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   scene, divs (null for a scene file's own), width, height, shading, renderer,
   isa, threads, frames (timed frames), warmup_frames (1 with --frames, else 0),
   ids (whether the timed calls also wrote object ids: only with --out),
-  median_ms, min_ms, frame_ms (every timed frame, ms, of the render call alone),
+  median_ms, p99_ms (99th percentile, nearest rank: the spread an embedder budgets
+  for), min_ms, frame_ms (every timed frame, ms, of the render call alone),
   geometry_ms, binning_ms, tile_ms, resolve_ms (stage medians; 0 for the reference),
   scene_triangles (all instances), triangles_in (of instances not culled),
   triangles_culled (back-facing, zero-area, off-screen, or small and covering no
@@ -25,6 +27,14 @@ double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
   const std::size_t n = values.size();
   return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+double percentile(std::vector<double> values, double q) {
+  if (values.empty()) return 0;
+  std::sort(values.begin(), values.end());
+  // Nearest rank: the smallest value with at least q of the values at or below it.
+  const double rank = std::ceil(q * double(values.size()));
+  return values[std::size_t(std::clamp(rank, 1.0, double(values.size()))) - 1];
 }
 
 FrameStats summarize_stats(const std::vector<FrameStats>& frames) {
@@ -57,6 +67,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["warmup_frames"] = run.timed_run ? 1 : 0;
   j["ids"] = run.ids;
   j["median_ms"] = median(run.frame_ms);
+  j["p99_ms"] = percentile(run.frame_ms, 0.99);
   j["min_ms"] = run.frame_ms.empty() ? 0.0 : *std::min_element(run.frame_ms.begin(), run.frame_ms.end());
   j["frame_ms"] = run.frame_ms;
   j["geometry_ms"] = run.stats.geometry_ms;
@@ -99,8 +110,9 @@ std::string human_summary(const RenderRun& run) {
 
   const FrameStats& s = run.stats;
   std::string text = what + ", " + how + wrote + "\n";
-  text += format("  %zu frames after 1 warm-up: median %.3f ms, min %.3f ms\n", run.frame_ms.size(),
-                 median(run.frame_ms), *std::min_element(run.frame_ms.begin(), run.frame_ms.end()));
+  text += format("  %zu frames after 1 warm-up: median %.3f ms, 99th percentile %.3f ms, min %.3f ms\n",
+                 run.frame_ms.size(), median(run.frame_ms), percentile(run.frame_ms, 0.99),
+                 *std::min_element(run.frame_ms.begin(), run.frame_ms.end()));
   if (run.renderer == "fast")
     text += format("  stages (median ms): geometry %.3f, binning %.3f, tile %.3f, resolve %.3f\n",
                    s.geometry_ms, s.binning_ms, s.tile_ms, s.resolve_ms);

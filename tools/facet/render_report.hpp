@@ -33,6 +33,8 @@ struct RenderRun {
 };
 
 double median(std::vector<double> values);
+// The q-quantile (0 < q <= 1) by nearest rank; 0 for no values.
+double percentile(std::vector<double> values, double q);
 
 // Median of each stage time over `frames`, counts from the last frame.
 FrameStats summarize_stats(const std::vector<FrameStats>& frames);
