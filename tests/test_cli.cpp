@@ -65,7 +65,7 @@ std::size_t covered(const facet::io::Image& image) {
 
 // The keys `facet render --json` documents in its --help.
 const char* const kRenderKeys[] = {
-    "scene", "divs", "width", "height", "shading", "renderer", "isa", "threads", "frames",
+    "scene", "divs", "width", "height", "shading", "renderer", "isa", "threads", "tasking", "frames",
     "warmup_frames", "ids", "median_ms", "p99_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
     "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
@@ -196,6 +196,7 @@ TEST_CASE("bad arguments and bad scenes: exit 2, 'facet: ...' on stderr, no outp
       {"render --bin-budget 0", "--bin-budget"},
       {"render --bin-budget 65537", "--bin-budget"},
       {"render --threads 257", "--threads"},
+      {"render --tasking caller", "--tasking"},
       {"raytrace --threads 257", "--threads"},
       {"render --no-such-option", "--no-such-option"},
       {"render --scene malformed.json", "malformed.json:"},
@@ -425,6 +426,20 @@ TEST_CASE("render --threads reports the threads that really run, at most the cor
     CHECK(nlohmann::json::parse(run.out)["threads"] == std::min(asked, cores));
     CHECK_FALSE(contains(run.err, "TBB Warning"));
   }
+}
+
+TEST_CASE("render --tasking: std_threads runs the threads asked, with oneTBB's pixels") {
+  TempDir dir;
+  const Run tbb = run_facet(dir, "render --size 96x64 --threads 2 --tasking onetbb --json --out t.png");
+  const Run std_threads = run_facet(dir, "render --size 96x64 --threads 3 --tasking std_threads --json --out s.png");
+  INFO(tbb.err, std_threads.err);
+  REQUIRE(tbb.exit_code == 0);
+  REQUIRE(std_threads.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(std_threads.out);
+  CHECK(j["tasking"] == "std_threads");
+  CHECK(j["threads"] == 3);  // as asked: a std::thread pool is not bound to oneTBB's limit
+  CHECK(nlohmann::json::parse(tbb.out)["tasking"] == "onetbb");
+  CHECK(slurp(dir / "t.png") == slurp(dir / "s.png"));
 }
 
 // Sanitizers reserve terabytes of address space up front and abort on a failed

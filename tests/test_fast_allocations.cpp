@@ -17,9 +17,11 @@
 #include <memory>
 #include <new>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "facet/renderer.hpp"
+#include "support/caller_pools.hpp"
 #include "support/build_flavor.hpp"
 #include "support/describe.hpp"
 #include "support/frame_buffers.hpp"
@@ -171,8 +173,12 @@ Counts count_during(Body&& body) {
 }
 
 std::unique_ptr<Renderer> make_renderer(int max_width, int max_height, int threads,
-                                        std::size_t budget = RendererSettings{}.bin_budget_bytes) {
+                                        std::size_t budget = RendererSettings{}.bin_budget_bytes,
+                                        facet::Tasking tasking = facet::Tasking::automatic,
+                                        facet::CallerPool pool = {}) {
   RendererSettings s;
+  s.tasking = tasking;
+  s.caller_pool = pool;
   s.max_width = max_width;
   s.max_height = max_height;
   s.threads = threads;
@@ -301,6 +307,17 @@ TEST_CASE("frames 2..N make no heap allocation") {
     FrameBuffers fb(600, 600);
     const std::vector<Frame> frames(kFrames, Frame{&facet::test::builtin_scene("spheres", 150), Shading::phong});
     record("spheres divs 150 phong 600x600 threads 1", measure_frames(*r, frames, fb), frames);
+  }
+
+  // The other taskings: a std::thread pool of the renderer's own, and a caller's pool
+  // that runs the jobs serially (facet's part of a caller pool: no allocation either).
+  for (const auto& [tasking, pool, what] :
+       {std::tuple{facet::Tasking::std_threads, facet::CallerPool{}, "std_threads"},
+        std::tuple{facet::Tasking::caller, facet::testing::serial_pool(), "caller pool"}}) {
+    auto r = make_renderer(600, 600, 2, RendererSettings{}.bin_budget_bytes, tasking, pool);
+    FrameBuffers fb(600, 600);
+    const std::vector<Frame> frames(kFrames, Frame{&facet::test::builtin_scene("spheres", 150), Shading::phong});
+    record(std::string("spheres divs 150 phong 600x600 threads 2, ") + what, measure_frames(*r, frames, fb), frames);
   }
 
   // A frame far over the bin budget: every flush must reuse the same memory.

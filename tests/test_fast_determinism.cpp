@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <vector>
@@ -17,6 +18,7 @@
 
 #include "facet/renderer.hpp"
 #include "support/build_flavor.hpp"
+#include "support/caller_pools.hpp"
 #include "support/describe.hpp"
 #include "support/frame_buffers.hpp"
 #include "support/scene_cache.hpp"
@@ -94,6 +96,83 @@ TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") 
       }
     }
   }
+}
+
+TEST_CASE("output is bit-identical for every tasking: oneTBB, std::threads and caller pools") {
+  struct Case {
+    const char* name;
+    facet::Tasking tasking;
+    facet::CallerPool pool;
+  };
+  std::vector<Case> cases = {{"std_threads", facet::Tasking::std_threads, {}},
+                             {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
+                             {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
+                             {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()}};
+  const std::unique_ptr<Renderer> one = make_renderer(settings_for(600, 600, 1));
+  for (const Case& c : cases)
+    for (int threads : {2, 3}) {
+      RendererSettings s = settings_for(600, 600, threads);
+      s.tasking = c.tasking;
+      s.caller_pool = c.pool;
+      const std::unique_ptr<Renderer> r = make_renderer(s);
+      CHECK(r->threads() == threads);
+      for (std::string_view scene_name : facet::test::kFastPathScenes) {
+        const Scene& scene = facet::test::builtin_scene(scene_name, 15);
+        for (Shading mode : kModes) {
+          INFO(c.name, ", threads ", threads, ", ", std::string(scene_name), " ", name(mode));
+          const FrameBuffers first = render_frame(*one, scene, mode, 600, 600);
+          const FrameBuffers got = render_frame(*r, scene, mode, 600, 600);
+          CHECK_MESSAGE(got.identical(first), got.differing_pixels(first), " pixels differ from threads 1");
+        }
+      }
+    }
+}
+
+#if defined(__linux__)
+namespace {
+std::size_t threads_in_process() {
+  std::size_t n = 0;
+  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+}  // namespace
+
+TEST_CASE("one thread, or the caller's pool: the renderer creates no thread") {
+  for (const bool caller : {false, true}) {
+    INFO((caller ? "caller pool, threads 2" : "threads 1"));
+    const std::size_t before = threads_in_process();
+    RendererSettings s = settings_for(600, 600, caller ? 2 : 1);
+    if (caller) {
+      s.tasking = facet::Tasking::caller;
+      s.caller_pool = facet::testing::serial_pool();
+    }
+    const std::unique_ptr<Renderer> r = make_renderer(s);
+    for (Shading mode : kModes) render_frame(*r, facet::test::builtin_scene("spheres", 15), mode, 600, 600);
+    CHECK(threads_in_process() <= before);
+  }
+}
+#endif
+
+TEST_CASE("tasking settings are checked, and a renderer reports the tasking it runs") {
+  RendererSettings s = settings_for(64, 64, 2);
+  s.tasking = facet::Tasking::caller;  // without caller_pool.run
+  std::unique_ptr<Renderer> r;
+  Status st = Renderer::create(s, r);
+  CHECK(st.code == facet::StatusCode::invalid_argument);
+  CHECK(st.message.find("caller_pool.run") != std::string::npos);
+  s.tasking = facet::Tasking(200);
+  CHECK(Renderer::create(s, r).code == facet::StatusCode::invalid_argument);
+  s.tasking = facet::Tasking::std_threads;
+  REQUIRE(Renderer::create(s, r).ok());
+  CHECK(r->tasking() == facet::Tasking::std_threads);
+  s.tasking = facet::Tasking::automatic;
+  REQUIRE(r->reserve(s).ok());  // a new pool for a new tasking
+  #if defined(__SANITIZE_THREAD__)  // oneTBB is replaced by std::threads under TSan
+  CHECK(r->tasking() == facet::Tasking::std_threads);
+#else
+  CHECK(r->tasking() == facet::Tasking::onetbb);
+#endif
+  CHECK(std::string(facet::to_string(facet::Tasking::caller)) == "caller");
 }
 
 TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a big budget") {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "base/worker_pool.hpp"
+#include "support/caller_pools.hpp"
 
 #if !FACET_TSAN
 #include <tbb/global_control.h>
@@ -102,4 +103,84 @@ TEST_CASE("threads() is the number of threads that really run: at most oneTBB's 
   }
   CHECK(WorkerPool(0).threads() >= 1);
   CHECK(WorkerPool(0).threads() <= limit);
+}
+
+namespace {
+
+struct Backend {
+  const char* name;
+  facet::Tasking tasking;
+  facet::CallerPool pool;
+};
+
+std::vector<Backend> backends() {
+  std::vector<Backend> out = {{"std_threads", facet::Tasking::std_threads, {}},
+                              {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
+                              {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
+                              {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()}};
+  if (facet::pipeline::tasking_available(facet::Tasking::onetbb)) out.push_back({"onetbb", facet::Tasking::onetbb, {}});
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("every tasking runs every iteration exactly once, naming a worker that runs one call at a time") {
+  const AllowThreads allow;
+  for (const Backend& b : backends())
+    for (int threads : {2, 3, 8}) {
+      INFO(b.name, ", threads ", threads);
+      WorkerPool pool(threads, b.tasking, b.pool);
+      CHECK(pool.threads() == (b.tasking == facet::Tasking::onetbb ? std::min(threads, thread_limit()) : threads));
+      CHECK(pool.tasking() == facet::pipeline::resolve_tasking(b.tasking));
+      std::vector<std::atomic<int>> busy(std::size_t(pool.threads()));
+      std::atomic<int> out_of_range{0}, overlaps{0};
+      for (int round = 0; round < 20; ++round) {
+        std::vector<int> hits(67, 0);
+        pool.for_each_worker(int(hits.size()), [&](int i, int worker) {
+          if (worker < 0 || worker >= pool.threads()) {
+            ++out_of_range;
+            return;
+          }
+          if (busy[std::size_t(worker)].fetch_add(1) != 0) ++overlaps;
+          volatile int spin = 0;
+          for (int k = 0; k < 2000; ++k) spin = spin + k;
+          busy[std::size_t(worker)].fetch_sub(1);
+          hits[std::size_t(i)] += i + 1;
+        });
+        for (int i = 0; i < int(hits.size()); ++i) REQUIRE(hits[std::size_t(i)] == i + 1);
+      }
+      CHECK(out_of_range == 0);
+      CHECK(overlaps == 0);
+    }
+}
+
+TEST_CASE("a caller pool gets at most threads jobs a loop, never more than the iterations") {
+  struct Seen {
+    int calls = 0, most_jobs = 0;
+  } seen;
+  const facet::CallerPool pool{[](void* user, int jobs, facet::CallerPool::Job job, void* context) {
+                                 auto& s = *static_cast<Seen*>(user);
+                                 ++s.calls;
+                                 s.most_jobs = std::max(s.most_jobs, jobs);
+                                 for (int j = 0; j < jobs; ++j) job(context, j);
+                               },
+                               &seen};
+  WorkerPool workers(4, facet::Tasking::caller, pool);
+  int sum = 0;
+  workers.for_each(100, [&](int i) { sum += i; });
+  CHECK(sum == 4950);
+  CHECK(seen.calls == 1);
+  CHECK(seen.most_jobs == 4);
+  workers.for_each(3, [&](int) {});
+  CHECK(seen.most_jobs == 4);
+  CHECK(seen.calls == 2);
+  workers.for_each(1, [&](int) {});  // one iteration runs inline: no call
+  CHECK(seen.calls == 2);
+}
+
+TEST_CASE("threads 0 counts the cores this process may run on, for every tasking") {
+  CHECK(facet::pipeline::available_cores() >= 1);
+  CHECK(WorkerPool(0, facet::Tasking::std_threads).threads() == facet::pipeline::available_cores());
+  CHECK(WorkerPool(0, facet::Tasking::caller, facet::testing::serial_pool()).threads() ==
+        facet::pipeline::available_cores());
 }

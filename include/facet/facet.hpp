@@ -10,3 +10,4 @@
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 #include "facet/status.hpp"
+#include "facet/tasking.hpp"

@@ -2,8 +2,9 @@
 //
 // Pipeline: geometry (transform, cull instances and back faces, clip at the near plane,
 // project, snap to fixed point, triangle setup) -> binning into screen tiles -> tile
-// stage on the renderer's own oneTBB arena (integer half-space coverage with a top-left
-// fill rule, 1/z depth and shading in SIMD lanes) -> resolve into the caller's view.
+// stage on the renderer's thread pool, oneTBB by default (RendererSettings::tasking)
+// (integer half-space coverage with a top-left fill rule, 1/z depth and shading in SIMD
+// lanes) -> resolve into the caller's view.
 //
 // Memory: every buffer is sized by create() or reserve(); render() makes no heap
 // allocation after the first frame. A frame whose triangles overflow the bin budget is
@@ -19,6 +20,7 @@
 #include "facet/isa.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
+#include "facet/tasking.hpp"
 
 namespace facet {
 
@@ -31,6 +33,10 @@ struct RendererSettings {
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;
+  // How parallel loops run (facet/tasking.hpp). threads is the pool's size for every
+  // tasking, the caller's included: Tasking::caller gets at most `threads` jobs a loop.
+  Tasking tasking = Tasking::automatic;
+  CallerPool caller_pool;  // Tasking::caller only
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -59,8 +65,9 @@ struct FrameStats {
 class Renderer {
  public:
   // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
-  // one triangle per tile or above kMaxBinBudgetBytes), unsupported (a forced ISA this CPU
-  // lacks), out_of_memory (an allocation or a worker thread failed; nothing is kept).
+  // one triangle per tile or above kMaxBinBudgetBytes, Tasking::caller without
+  // caller_pool.run), unsupported (a forced ISA this CPU lacks, Tasking::onetbb in a build
+  // without oneTBB), out_of_memory (an allocation or a worker thread failed; nothing is kept).
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
   ~Renderer();
 
@@ -80,9 +87,12 @@ class Renderer {
 
   const RendererSettings& settings() const;
   Isa isa() const;                    // the kernels in use
-  // Threads the pool runs: settings().threads (0: the cores this process may use), at most
-  // what oneTBB allows the process (tbb::global_control::max_allowed_parallelism).
+  // Threads the pool runs: settings().threads (0: the cores this process may use), with
+  // oneTBB at most what it allows the process (tbb::global_control::max_allowed_parallelism).
   int threads() const;
+  // The tasking in use: automatic resolved to onetbb or std_threads (std_threads also
+  // stands in for onetbb under ThreadSanitizer, which cannot see oneTBB's synchronization).
+  Tasking tasking() const;
   std::size_t memory_bytes() const;   // everything the renderer holds
 
   struct Impl;

@@ -1,12 +1,14 @@
-// The renderer's thread pool: a oneTBB task_arena of a fixed size, owned by the renderer.
+// The renderer's thread pool, with the tasking chosen at run time (facet/tasking.hpp):
+// a oneTBB task_arena of a fixed size, a small std::thread pool, or the caller's own pool.
 //
 // threads == 1 runs every loop inline on the caller: no worker threads exist at all.
-// Under ThreadSanitizer (FACET_TSAN, from the compiler's __SANITIZE_THREAD__) the
-// loops run on a small std::thread pool instead: Debian's oneTBB is not instrumented, so
-// TSan cannot see its synchronization and reports its task hand-offs as races. The
-// fallback's mutex and condition variable are visible to TSan, so what TSan checks is
-// facet's own data sharing: which loop iteration writes which memory.
-// Neither path allocates per call once constructed (oneTBB's parallel_for inside a
+// The backend is chosen once, when the pool is built; each loop pays one switch on it.
+// Under ThreadSanitizer (FACET_TSAN, from the compiler's __SANITIZE_THREAD__) oneTBB is
+// replaced by the std::thread pool: Debian's oneTBB is not instrumented, so TSan cannot
+// see its synchronization and reports its task hand-offs as races. The std::thread pool's
+// mutex and condition variable are visible to TSan, so what TSan checks is facet's own data
+// sharing: which loop iteration writes which memory.
+// No backend allocates per call once constructed (oneTBB's parallel_for inside a
 // long-lived arena is allocation-free when warm: docs/design.md section 7).
 #pragma once
 
@@ -16,15 +18,22 @@
 #define FACET_TSAN 0
 #endif
 
-#include <atomic>
-#include <memory>
+#ifndef FACET_HAS_ONETBB  // the build defines it 0 when facet is built without oneTBB
+#define FACET_HAS_ONETBB 1
+#endif
+#define FACET_USE_ONETBB (FACET_HAS_ONETBB && !FACET_TSAN)
 
-#if FACET_TSAN
+#include <atomic>
 #include <condition_variable>
+#include <cstdint>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
-#else
+
+#include "facet/tasking.hpp"
+
+#if FACET_USE_ONETBB
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -32,15 +41,28 @@
 
 namespace facet::pipeline {
 
+// Whether this build can run `tasking` (onetbb: only with oneTBB, not under TSan, where
+// it is replaced by std_threads and reported as such).
+bool tasking_available(Tasking tasking);
+
+// The backend `tasking` runs on in this build (automatic resolved; onetbb under TSan is
+// std_threads).
+Tasking resolve_tasking(Tasking tasking);
+
+// The cores this process may run on (its affinity mask), at least 1.
+int available_cores();
+
 class WorkerPool {
  public:
   // threads <= 0: all cores. With oneTBB, at most the threads oneTBB lets the process run.
-  explicit WorkerPool(int threads);
+  // `tasking` must be available (tasking_available); caller needs pool.run.
+  explicit WorkerPool(int threads, Tasking tasking = Tasking::automatic, CallerPool pool = {});
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }  // threads that run loops, the caller included
+  Tasking tasking() const { return tasking_; }
 
   // Calls body(i) for every i in [0, count), in any order and on any pool thread, and
   // returns when all calls are done. Iterations must not depend on each other.
@@ -58,38 +80,54 @@ class WorkerPool {
       for (int i = 0; i < count; ++i) body(i, 0);
       return;
     }
-#if FACET_TSAN
-    run_erased(count, [](const void* b, int i, int worker) { (*static_cast<const Body*>(b))(i, worker); }, &body);
-#else
-    arena_->execute([&] {
-      tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
-                        [&](const tbb::blocked_range<int>& r) {
-                          // Inside the arena the slot index is in [0, threads_).
-                          const int worker = tbb::this_task_arena::current_thread_index();
-                          for (int i = r.begin(); i != r.end(); ++i) body(i, worker);
-                        },
-                        tbb::simple_partitioner());
-    });
+    const ErasedBody fn = [](const void* b, int i, int worker) { (*static_cast<const Body*>(b))(i, worker); };
+#if FACET_USE_ONETBB
+    if (tasking_ == Tasking::onetbb) {
+      arena_->execute([&] {
+        tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
+                          [&](const tbb::blocked_range<int>& r) {
+                            // Inside the arena the slot index is in [0, threads_).
+                            const int worker = tbb::this_task_arena::current_thread_index();
+                            for (int i = r.begin(); i != r.end(); ++i) body(i, worker);
+                          },
+                          tbb::simple_partitioner());
+      });
+      return;
+    }
 #endif
+    if (tasking_ == Tasking::caller) run_on_caller_pool(count, fn, &body);
+    else run_on_threads(count, fn, &body);
   }
 
  private:
-  int threads_;
-#if FACET_TSAN
   using ErasedBody = void (*)(const void*, int, int);
-  void run_erased(int count, ErasedBody fn, const void* body);
+  void run_on_threads(int count, ErasedBody fn, const void* body);
+  void run_on_caller_pool(int count, ErasedBody fn, const void* body);
   void worker_loop(int worker);
+
+  int threads_;
+  Tasking tasking_;
+  CallerPool caller_;
+  // std_threads: threads_ - 1 workers; the caller takes part in every loop.
   std::vector<std::thread> workers_;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
-  std::uint64_t generation_ = 0;
-  int finished_ = 0;  // workers done with the current generation
-  bool stopping_ = false;
+  // Atomics: workers spin on generation_ and the caller on finished_ before blocking
+  // (worker_pool.cpp); they are written under mutex_.
+  std::atomic<std::uint64_t> generation_{0};
+  std::atomic<int> finished_{0};  // workers done with the current generation
+  std::atomic<bool> stopping_{false};
   ErasedBody fn_ = nullptr;
   const void* body_ = nullptr;
-  int count_ = 0;
-  std::atomic<int> next_{0};
-#else
+  // The iterations of the running loop, split into one contiguous range per worker
+  // (worker_pool.cpp, drain): each on a cache line of its own.
+  struct alignas(64) Range {
+    std::atomic<std::uint64_t> span{0};  // [front, back): front in the low 32 bits
+  };
+  void split(int count);
+  void drain(int worker);
+  std::unique_ptr<Range[]> ranges_;
+#if FACET_USE_ONETBB
   std::unique_ptr<tbb::task_arena> arena_;
 #endif
 };

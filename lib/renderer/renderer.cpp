@@ -35,6 +35,12 @@ Status guard_allocation(const RendererSettings& s, const Build& build) {
   }
 }
 
+// Whether a renderer built with `a` can keep the worker pool of one built with `b`.
+bool same_pool(const RendererSettings& a, const RendererSettings& b) {
+  return a.threads == b.threads && a.tasking == b.tasking && a.caller_pool.run == b.caller_pool.run &&
+         a.caller_pool.user == b.caller_pool.user;
+}
+
 }  // namespace
 
 Status Renderer::Impl::configure(const RendererSettings& s) {
@@ -45,6 +51,14 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   if (s.threads < 0 || s.threads > kMaxThreads)
     return Status::error(StatusCode::invalid_argument,
                          "threads must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(s.threads));
+  if (s.tasking > Tasking::caller)
+    return Status::error(StatusCode::invalid_argument,
+                         "tasking must be a Tasking value, got " + std::to_string(int(s.tasking)));
+  if (!tasking_available(s.tasking))
+    return Status::error(StatusCode::unsupported, std::string("tasking ") + to_string(s.tasking) +
+                                                      ": this build of facet has no oneTBB");
+  if (s.tasking == Tasking::caller && !s.caller_pool.run)
+    return Status::error(StatusCode::invalid_argument, "tasking caller needs caller_pool.run");
   if (s.bin_budget_bytes > kMaxBinBudgetBytes)
     return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
                                                            std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
@@ -69,7 +83,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
                              std::to_string(max_tiles) + " tiles need at least " +
                              std::to_string(block_bytes + min_records * kTriangleRecordBytes));
 
-  if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
+  if (!pool || !same_pool(s, settings)) pool = std::make_unique<WorkerPool>(s.threads, s.tasking, s.caller_pool);
   settings = s;
   isa = chosen;
   kernels = &kernels_for(chosen);
@@ -155,9 +169,9 @@ Status Renderer::reserve(const RendererSettings& settings) {
   std::unique_ptr<Impl> fresh;
   const Status st = guard_allocation(settings, [&] {
     fresh = std::make_unique<Impl>();
-    if (current.pool && settings.threads == current.settings.threads) {
+    if (current.pool && same_pool(settings, current.settings)) {
       fresh->pool = std::move(current.pool);
-      fresh->settings.threads = settings.threads;
+      fresh->settings = current.settings;  // for configure's same_pool
     }
     return fresh->configure(settings);
   });
@@ -172,6 +186,7 @@ Status Renderer::reserve(const RendererSettings& settings) {
 const RendererSettings& Renderer::settings() const { return impl_->settings; }
 Isa Renderer::isa() const { return impl_->isa; }
 int Renderer::threads() const { return impl_->pool->threads(); }
+Tasking Renderer::tasking() const { return impl_->pool->tasking(); }
 std::size_t Renderer::memory_bytes() const { return impl_->memory_bytes(); }
 
 void Renderer::Impl::begin_frame(Shading shading, int width, int height) {

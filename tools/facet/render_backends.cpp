@@ -15,6 +15,7 @@ class FastBackend final : public RenderBackend {
   const char* name() const override { return "fast"; }
   std::string isa() const override { return to_string(renderer_->isa()); }
   int threads() const override { return renderer_->threads(); }
+  std::string tasking() const override { return to_string(renderer_->tasking()); }
   std::size_t memory_bytes() const override { return renderer_->memory_bytes(); }
 
  private:
@@ -38,14 +39,14 @@ class ReferenceBackend final : public RenderBackend {
   const char* name() const override { return "reference"; }
   std::string isa() const override { return "scalar"; }
   int threads() const override { return 1; }
+  std::string tasking() const override { return "none"; }
   std::size_t memory_bytes() const override { return 0; }
 };
 
 }  // namespace
 
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
-                    int height,
-                    std::unique_ptr<RenderBackend>& out) {
+                    int height, std::unique_ptr<RenderBackend>& out, const std::string& tasking) {
   if (name == "reference") {
     out = std::make_unique<ReferenceBackend>();
     return Status::success();
@@ -64,6 +65,12 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (settings.isa == Isa::automatic && isa != "auto")
     return Status::error(StatusCode::invalid_argument,
                          "unknown ISA '" + isa + "' (expected auto, scalar, sse4.2, avx2 or avx512)");
+  settings.tasking = Tasking(255);
+  for (Tasking candidate : {Tasking::automatic, Tasking::onetbb, Tasking::std_threads})
+    if (tasking == to_string(candidate)) settings.tasking = candidate;
+  if (settings.tasking == Tasking(255))
+    return Status::error(StatusCode::invalid_argument,
+                         "unknown tasking '" + tasking + "' (expected automatic, onetbb or std_threads)");
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
     s.message = "cannot create the fast renderer: " + s.message +

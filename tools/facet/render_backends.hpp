@@ -23,14 +23,15 @@ class RenderBackend {
   virtual const char* name() const = 0;   // "fast" or "reference"
   virtual std::string isa() const = 0;    // kernels in use ("scalar" for the reference)
   virtual int threads() const = 0;        // threads that really run (the pool's, not the request)
+  virtual std::string tasking() const = 0;  // Renderer::tasking() ("none" for the reference)
   virtual std::size_t memory_bytes() const = 0;
 };
 
 // `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores)
 // or "reference" (render_reference: single-threaded, holds no memory of its own).
+// `tasking` is automatic, onetbb or std_threads (RendererSettings::tasking).
 // Errors: invalid_argument for another name; facet::Renderer::create's statuses.
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
-                    int height,
-                    std::unique_ptr<RenderBackend>& out);
+                    int height, std::unique_ptr<RenderBackend>& out, const std::string& tasking = "automatic");
 
 }  // namespace facet::cli

@@ -20,6 +20,7 @@ struct RenderOptions {
   std::string shading = "phong";
   std::string renderer = "fast";
   int threads = 0;
+  std::string tasking = "automatic";
   std::string isa = "auto";
   int bin_budget_mib = 64;
   std::string out;
@@ -65,6 +66,7 @@ Status render_mode(const RenderOptions& o, RenderBackend& backend, const Scene& 
   run.renderer = backend.name();
   run.isa = backend.isa();
   run.threads = backend.threads();
+  run.tasking = backend.tasking();
   run.timed_run = o.frames > 0;
   run.ids = !out.empty();
   run.scene_triangles = scene_triangles(scene);
@@ -102,7 +104,9 @@ int run_render(const RenderOptions& o) {
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, backend); !s.ok())
+  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, backend,
+                                o.tasking);
+      !s.ok())
     return report(s);
 
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
@@ -141,6 +145,12 @@ Command add_render_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str()
       ->check(CLI::Range(0, kMaxThreads).description(""));
+  app->add_option("--tasking", options->tasking,
+                  "how the fast renderer runs its parallel loops: automatic (oneTBB when built with it), onetbb, "
+                  "std_threads (a std::thread pool of its own)")
+      ->type_name("NAME")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"automatic", "onetbb", "std_threads"}).description(""));
   app->add_option("--isa", options->isa,
                   "kernels of the fast renderer: auto (the best this CPU has), scalar (one lane), "
                   "sse4.2, avx2 or avx512")

@@ -8,7 +8,8 @@ namespace facet::cli {
 
 const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object with these keys:
   scene, divs (null for a scene file's own), width, height, shading, renderer,
-  isa, threads, frames (timed frames), warmup_frames (1 with --frames, else 0),
+  isa, threads, tasking (onetbb, std_threads; none for the reference),
+  frames (timed frames), warmup_frames (1 with --frames, else 0),
   ids (whether the timed calls also wrote object ids: only with --out),
   median_ms, p99_ms (99th percentile, nearest rank: the spread an embedder budgets
   for), min_ms, frame_ms (every timed frame, ms, of the render call alone),
@@ -63,6 +64,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["renderer"] = run.renderer;
   j["isa"] = run.isa;
   j["threads"] = run.threads;
+  j["tasking"] = run.tasking;
   j["frames"] = run.frame_ms.size();
   j["warmup_frames"] = run.timed_run ? 1 : 0;
   j["ids"] = run.ids;

@@ -22,6 +22,7 @@ struct RenderRun {
   Shading shading = Shading::phong;
   std::string renderer, isa;
   int threads = 0;
+  std::string tasking;         // Renderer::tasking(), "none" for the reference
   bool timed_run = false;      // --frames given: one warm-up, then frame_ms.size() frames
   bool ids = false;            // the timed calls also filled an IdView (only with --out)
   std::vector<double> frame_ms;

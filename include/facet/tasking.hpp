@@ -1,0 +1,36 @@
+// facet: how the renderer runs its parallel loops (RendererSettings::tasking).
+//
+// Every frame runs a few parallel loops (geometry chunks per instance, tiles, depth
+// resolve). Any tasking gives bit-identical pixels: the work of a loop iteration does not
+// depend on which thread runs it or in what order (docs/design.md section 7).
+#pragma once
+
+#include <cstdint>
+
+namespace facet {
+
+enum class Tasking : std::uint8_t {
+  automatic,    // onetbb when facet is built with oneTBB, else std_threads
+  onetbb,       // a oneTBB task_arena the renderer owns (unsupported when built without oneTBB)
+  std_threads,  // threads - 1 std::threads the renderer owns, woken per loop
+  caller,       // the caller's own pool (RendererSettings::caller_pool); facet creates no thread
+};
+
+// The caller's pool, for Tasking::caller. Per parallel loop facet calls
+//   run(user, jobs, job, context)
+// with jobs in [2, RendererSettings::threads]; `run` must call job(context, j) once for
+// every j in [0, jobs) and return when all of them have returned. The jobs may run on up to
+// `jobs` threads at once or one after another on the calling thread: facet hands out the
+// loop's iterations from inside the jobs, and job j is the only one using facet's
+// per-thread scratch slot j. `run` must not call back into the renderer. It is called from
+// the thread that called Renderer::render(), never concurrently with itself.
+struct CallerPool {
+  using Job = void (*)(void* context, int job);
+  void (*run)(void* user, int jobs, Job job, void* context) = nullptr;
+  void* user = nullptr;
+};
+
+// "automatic", "onetbb", "std_threads", "caller".
+const char* to_string(Tasking tasking);
+
+}  // namespace facet
