@@ -1,18 +1,44 @@
 cmake_minimum_required(VERSION 3.25)
 project(facet VERSION 0.1.0 LANGUAGES CXX)
 
+# What is built (README.md, "Embedding the library"; docs/design.md section 7). Everything
+# defaults ON when facet is the top-level project and OFF under add_subdirectory, where a
+# parent gets the core library alone and needs only xsimd and oneTBB. The build type and
+# compile_commands.json are the top-level project's to choose.
+option(FACET_BUILD_REFERENCE "Build facet_reference: reference rasterizer, ray tracer, image metrics, book scenes"
+       ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_IO "Build facet_io: scene files, OBJ, PNG (needs FACET_BUILD_REFERENCE)" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_TOOLS "Build the facet command line and the llvmpipe peer (needs FACET_BUILD_IO)"
+       ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_TESTS "Build the tests (needs FACET_BUILD_TOOLS)" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
+option(FACET_INSTALL "Generate install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_NO_EXCEPTIONS "Build the core library facet with -fno-exceptions -fno-rtti" OFF)
+set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+
+macro(facet_needs option needed)
+  if(${option} AND NOT ${needed})
+    message(FATAL_ERROR "facet: ${option} needs ${needed}=ON")
+  endif()
+endmacro()
+facet_needs(FACET_BUILD_IO FACET_BUILD_REFERENCE)
+facet_needs(FACET_BUILD_TOOLS FACET_BUILD_IO)
+facet_needs(FACET_BUILD_TESTS FACET_BUILD_TOOLS)
+facet_needs(FACET_BUILD_BENCHMARKS FACET_BUILD_REFERENCE)
+facet_needs(FACET_BUILD_FUZZERS FACET_BUILD_IO)
+
+if(PROJECT_IS_TOP_LEVEL)
+  if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+    set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+  endif()
+  set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+endif()
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
-  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
-endif()
 
-set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
-option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
-option(FACET_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
-
+# Directory-scoped: these apply to facet's own targets, not to a parent project's.
 add_compile_options(-Wall -Wextra -Wpedantic)
 # No implicit FMA contraction: whether GCC fuses a * b + c depends on what it inlined where,
 # so one expression could round differently in two call sites or two builds. Fused
@@ -34,6 +60,7 @@ if(FACET_BUILD_FUZZERS)
 endif()
 
 # --- dependencies: Debian 12 packages, installed by tools/install-deps.sh -------------
+# Each is looked for next to the target that needs it, so a partial build needs only its own.
 macro(facet_require pkg debian)
   find_package(${pkg} ${ARGN} QUIET)
   if(NOT ${pkg}_FOUND)
@@ -41,34 +68,41 @@ macro(facet_require pkg debian)
   endif()
 endmacro()
 
+# Adds a static library from lib/<folder>/*.cpp for each folder, with its public headers
+# (include/facet/<name>) as a header file set, installed and exported as facet::<export>.
+# The folder lists are the library column of tools/check_layers.sh.
+function(facet_library target export)
+  cmake_parse_arguments(PARSE_ARGV 2 arg "" "" "FOLDERS;HEADERS")
+  set(sources)
+  foreach(folder ${arg_FOLDERS})
+    file(GLOB folder_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/${folder}/*.cpp)
+    list(APPEND sources ${folder_sources})
+  endforeach()
+  list(TRANSFORM arg_HEADERS PREPEND include/facet/)
+  add_library(${target} STATIC ${sources})
+  add_library(facet::${export} ALIAS ${target})
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export})
+  target_sources(${target} PUBLIC FILE_SET HEADERS BASE_DIRS include FILES ${arg_HEADERS})
+  target_include_directories(${target} PRIVATE lib)
+  target_compile_features(${target} PUBLIC cxx_std_20)
+endfunction()
+
+# --- the core library facet: the pipeline, scene validation, framebuffer views --------
 facet_require(xtl xtl-dev)  # Debian's xsimd target links `xtl` without finding it
 facet_require(xsimd libxsimd-dev)
 facet_require(TBB libtbb-dev)
-facet_require(glm libglm-dev)
-facet_require(nlohmann_json nlohmann-json3-dev)
-facet_require(CLI11 libcli11-dev)
-facet_require(doctest doctest-dev)
-find_package(PkgConfig REQUIRED)
-pkg_check_modules(TINYOBJ QUIET IMPORTED_TARGET tinyobjloader)
-if(NOT TINYOBJ_FOUND)
-  message(FATAL_ERROR "facet needs tinyobjloader (Debian package libtinyobjloader-dev); run tools/install-deps.sh")
+facet_library(facet facet
+  FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer
+  HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp)
+# No public header includes oneTBB or xsimd, so both are private; a static library still
+# passes oneTBB on to the final link ($<LINK_ONLY:TBB::tbb> in the export), while header-only
+# xsimd stays out of the export altogether.
+target_link_libraries(facet PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
+if(FACET_NO_EXCEPTIONS)
+  # The core alone: what it calls that can throw (allocation, thread start) then terminates
+  # instead of returning out_of_memory (docs/design.md section 11).
+  target_compile_options(facet PRIVATE -fno-exceptions -fno-rtti)
 endif()
-find_path(STB_INCLUDE_DIR stb/stb_image_write.h)
-if(NOT STB_INCLUDE_DIR)
-  message(FATAL_ERROR "facet needs stb_image_write.h (Debian package libstb-dev); run tools/install-deps.sh")
-endif()
-
-# --- the core library: one folder per pipeline stage, no I/O dependencies ------------
-set(FACET_STAGES base scene simd shading records geometry binning tile resolve kernels renderer
-                 reference raytrace compare)
-set(FACET_SOURCES)
-foreach(stage ${FACET_STAGES})
-  file(GLOB stage_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/lib/${stage}/*.cpp)
-  list(APPEND FACET_SOURCES ${stage_sources})
-endforeach()
-add_library(facet STATIC ${FACET_SOURCES})
-target_include_directories(facet PUBLIC include PRIVATE lib)
-target_link_libraries(facet PUBLIC TBB::tbb PRIVATE xsimd glm::glm)
 
 # Kernels are written once and compiled per ISA: lib/kernels/kernels_<isa>.cpp gets the -m
 # flags of its row in lib/base/isa_features.def, the table isa_supported() checks at run
@@ -80,114 +114,173 @@ foreach(row ${FACET_ISA_ROWS})
   list(GET parsed 1 features)
   string(REPLACE " " ";" features "${features}")
   list(TRANSFORM features PREPEND "-m")
-  set_source_files_properties(lib/kernels/kernels_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${features}")
+  # Optimized in every configuration: at -O0 GCC 12 cannot compile xsimd 8.1's AVX-512BW
+  # select (its mask-blend intrinsics are macros there that cast the batch class), and an
+  # unoptimized kernel object would emit its ISA's inline helpers out of line, where the
+  # linker may pick them for baseline callers (tools/check_isa_symbols.sh). A parent
+  # project's Debug build therefore still gets -O2 kernels.
   message(STATUS "facet: kernels_${isa}.cpp built with ${features}")
+  list(APPEND features "$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>")
+  set_source_files_properties(lib/kernels/kernels_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${features}")
 endforeach()
+set(FACET_INSTALLED_TARGETS facet)
+
+# --- facet_reference: the test oracles and the book's scenes -------------------------
+if(FACET_BUILD_REFERENCE)
+  facet_require(glm libglm-dev)
+  facet_library(facet_reference reference
+    FOLDERS builtin reference raytrace compare
+    HEADERS builtin_scenes.hpp compare.hpp raytrace.hpp reference.hpp)
+  # oneTBB: the ray tracer runs on the core's worker pool (lib/base/worker_pool.hpp).
+  target_link_libraries(facet_reference PUBLIC facet PRIVATE TBB::tbb $<BUILD_INTERFACE:glm::glm>)
+  list(APPEND FACET_INSTALLED_TARGETS facet_reference)
+endif()
 
 # --- facet_io: scene files, OBJ, PNG -------------------------------------------------
-file(GLOB FACET_IO_SOURCES CONFIGURE_DEPENDS lib/io/*.cpp)
-add_library(facet_io STATIC ${FACET_IO_SOURCES})
-target_include_directories(facet_io PUBLIC include PRIVATE lib ${STB_INCLUDE_DIR})
-target_link_libraries(facet_io PUBLIC facet PRIVATE nlohmann_json::nlohmann_json PkgConfig::TINYOBJ)
+if(FACET_BUILD_IO)
+  facet_require(nlohmann_json nlohmann-json3-dev)
+  find_package(PkgConfig QUIET)
+  if(PkgConfig_FOUND)
+    pkg_check_modules(FACET_TINYOBJ QUIET IMPORTED_TARGET tinyobjloader)
+  endif()
+  if(NOT FACET_TINYOBJ_FOUND)
+    message(FATAL_ERROR "facet_io needs tinyobjloader (Debian package libtinyobjloader-dev) and pkg-config; "
+                        "run tools/install-deps.sh or configure with -DFACET_BUILD_IO=OFF")
+  endif()
+  find_path(STB_INCLUDE_DIR stb/stb_image_write.h)
+  if(NOT STB_INCLUDE_DIR)
+    message(FATAL_ERROR "facet_io needs stb_image_write.h (Debian package libstb-dev); run tools/install-deps.sh")
+  endif()
+  facet_library(facet_io io FOLDERS io HEADERS io.hpp)
+  target_include_directories(facet_io PRIVATE ${STB_INCLUDE_DIR})
+  # facet_reference for make_sphere, which scene files name (private: io.hpp needs only the core).
+  target_link_libraries(facet_io PUBLIC facet
+                        PRIVATE facet_reference $<BUILD_INTERFACE:nlohmann_json::nlohmann_json> PkgConfig::FACET_TINYOBJ)
+  list(APPEND FACET_INSTALLED_TARGETS facet_io)
+endif()
 
-# --- the command-line program --------------------------------------------------------
-file(GLOB FACET_CLI_SOURCES CONFIGURE_DEPENDS tools/facet/*.cpp)
-add_executable(facet_cli ${FACET_CLI_SOURCES})
-set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
-target_include_directories(facet_cli PRIVATE lib)
-target_link_libraries(facet_cli PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json)
+# --- the command-line program and the llvmpipe peer -----------------------------------
+if(FACET_BUILD_TOOLS)
+  facet_require(CLI11 libcli11-dev)
+  file(GLOB FACET_CLI_SOURCES CONFIGURE_DEPENDS tools/facet/*.cpp)
+  add_executable(facet_cli ${FACET_CLI_SOURCES})
+  set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
+  target_include_directories(facet_cli PRIVATE lib)
+  target_link_libraries(facet_cli PRIVATE facet facet_reference facet_io TBB::tbb CLI11::CLI11
+                        nlohmann_json::nlohmann_json)
+  # `facet sweep` runs gnuplot when it finds it on the PATH at run time (Debian package gnuplot-nox).
 
-# --- the llvmpipe peer: Mesa's llvmpipe on the same scenes (docs/performance.md) ---------
-# Optional: built when OSMesa is found (Debian package libosmesa6-dev), for `facet sweep
-# --peer llvmpipe` and the benchmark scripts; its test is skipped without it.
-pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
-if(OSMESA_FOUND)
-  file(GLOB FACET_PEER_SOURCES CONFIGURE_DEPENDS bench/llvmpipe_peer/*.cpp)
-  add_executable(facet_llvmpipe_peer ${FACET_PEER_SOURCES})
-  target_link_libraries(facet_llvmpipe_peer PRIVATE facet facet_io CLI11::CLI11 nlohmann_json::nlohmann_json
-                        PkgConfig::OSMESA)
-  message(STATUS "facet: OSMesa ${OSMESA_VERSION} found, building facet_llvmpipe_peer")
-else()
-  message(STATUS "facet: OSMesa not found (Debian package libosmesa6-dev): facet_llvmpipe_peer not built")
+  # Mesa's llvmpipe on the same scenes (docs/performance.md). Optional: built when OSMesa
+  # is found (Debian package libosmesa6-dev), for `facet sweep --peer llvmpipe` and the
+  # benchmark scripts; its test is skipped without it.
+  pkg_check_modules(OSMESA QUIET IMPORTED_TARGET osmesa)
+  if(OSMESA_FOUND)
+    file(GLOB FACET_PEER_SOURCES CONFIGURE_DEPENDS bench/llvmpipe_peer/*.cpp)
+    add_executable(facet_llvmpipe_peer ${FACET_PEER_SOURCES})
+    target_link_libraries(facet_llvmpipe_peer PRIVATE facet facet_reference facet_io CLI11::CLI11
+                          nlohmann_json::nlohmann_json PkgConfig::OSMESA)
+    message(STATUS "facet: OSMesa ${OSMESA_VERSION} found, building facet_llvmpipe_peer")
+  else()
+    message(STATUS "facet: OSMesa not found (Debian package libosmesa6-dev): facet_llvmpipe_peer not built")
+  endif()
 endif()
 
 # --- tests: each tests/test_*.cpp is one doctest program, run by ctest ---------------
-enable_testing()
-add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
-target_link_libraries(facet_test_main PUBLIC doctest::doctest)
-file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
-if(NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
-  list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
-  add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
-  set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
-endif()
-file(GLOB FACET_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
-list(FILTER FACET_TEST_SUPPORT EXCLUDE REGEX "doctest_main\\.cpp$")
-foreach(test_src ${FACET_TESTS})
-  get_filename_component(test_name ${test_src} NAME_WE)
-  add_executable(${test_name} ${test_src} ${FACET_TEST_SUPPORT})
-  target_include_directories(${test_name} PRIVATE lib tests)
-  target_link_libraries(${test_name} PRIVATE facet_test_main facet facet_io xsimd glm::glm
-                        nlohmann_json::nlohmann_json)
-  target_compile_definitions(${test_name} PRIVATE
-    FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}" FACET_CLI="$<TARGET_FILE:facet_cli>")
-  add_dependencies(${test_name} facet_cli)
-  add_test(NAME ${test_name} COMMAND ${test_name})
-  # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
-  if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
-    set_tests_properties(${test_name} PROPERTIES LABELS threads)
+# Every program the tests use, with the include paths and libraries they share.
+function(facet_test_program target)
+  target_include_directories(${target} PRIVATE lib tests)
+  target_link_libraries(${target} PRIVATE facet facet_reference facet_io TBB::tbb xsimd glm::glm)
+endfunction()
+
+if(FACET_BUILD_TESTS)
+  facet_require(doctest doctest-dev)
+  enable_testing()
+  add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
+  target_link_libraries(facet_test_main PUBLIC doctest::doctest)
+  file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
+  if(NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
+    list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
+    add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
+    set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
   endif()
-  # Random scenes against the reference (docs/design.md section 5): bounded in the default
-  # run; `ctest -L stress` with FACET_DIFF_SEEDS=N for more.
-  if(test_name STREQUAL "test_differential")
-    set_tests_properties(${test_name} PROPERTIES LABELS stress)
+  if(FACET_NO_EXCEPTIONS)  # it checks out_of_memory, which a core without exceptions cannot return
+    list(FILTER FACET_TESTS EXCLUDE REGEX "test_out_of_memory\\.cpp$")
+    add_test(NAME test_out_of_memory COMMAND ${CMAKE_COMMAND} -E echo "skipped: FACET_NO_EXCEPTIONS")
+    set_tests_properties(test_out_of_memory PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: FACET_NO_EXCEPTIONS")
   endif()
-endforeach()
+  file(GLOB FACET_TEST_SUPPORT CONFIGURE_DEPENDS tests/support/*.cpp)
+  list(FILTER FACET_TEST_SUPPORT EXCLUDE REGEX "doctest_main\\.cpp$")
+  foreach(test_src ${FACET_TESTS})
+    get_filename_component(test_name ${test_src} NAME_WE)
+    add_executable(${test_name} ${test_src} ${FACET_TEST_SUPPORT})
+    facet_test_program(${test_name})
+    target_link_libraries(${test_name} PRIVATE facet_test_main nlohmann_json::nlohmann_json)
+    target_compile_definitions(${test_name} PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    # Only the tests that run the command line wait for it, so a few core tests build
+    # without it (.ci/run's no-exceptions stage).
+    file(READ ${test_src} test_text)
+    if(test_text MATCHES "FACET_CLI")
+      target_compile_definitions(${test_name} PRIVATE FACET_CLI="$<TARGET_FILE:facet_cli>")
+      add_dependencies(${test_name} facet_cli)
+    endif()
+    add_test(NAME ${test_name} COMMAND ${test_name})
+    # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
+    if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
+      set_tests_properties(${test_name} PROPERTIES LABELS threads)
+    endif()
+    # Random scenes against the reference (docs/design.md section 5): bounded in the default
+    # run; `ctest -L stress` with FACET_DIFF_SEEDS=N for more.
+    if(test_name STREQUAL "test_differential")
+      set_tests_properties(${test_name} PROPERTIES LABELS stress)
+    endif()
+  endforeach()
 
-# The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
-# path too, once per ISA (tests/test_reference_rules.cpp; 77 = the CPU lacks the ISA).
-foreach(isa scalar sse4.2 avx2 avx512)
-  add_test(NAME test_fast_rules_${isa} COMMAND test_reference_rules)
-  set_tests_properties(test_fast_rules_${isa} PROPERTIES ENVIRONMENT FACET_RULES_RENDERER=fast:${isa}
-                       SKIP_RETURN_CODE 77)
-endforeach()
+  # The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
+  # path too, once per ISA (tests/test_reference_rules.cpp; 77 = the CPU lacks the ISA).
+  foreach(isa scalar sse4.2 avx2 avx512)
+    add_test(NAME test_fast_rules_${isa} COMMAND test_reference_rules)
+    set_tests_properties(test_fast_rules_${isa} PROPERTIES ENVIRONMENT FACET_RULES_RENDERER=fast:${isa}
+                         SKIP_RETURN_CODE 77)
+  endforeach()
 
-# The fuzz targets' seed corpora and the inputs of crashes once found, replayed without
-# libFuzzer in every build (tests/fuzz/replay_main.cpp); tools/fuzz.sh fuzzes with it.
-file(GLOB FACET_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
-foreach(fuzz_src ${FACET_FUZZ_SOURCES})
-  get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
-  string(REGEX REPLACE "^fuzz_" "" fuzz_target ${fuzz_name})
-  add_executable(replay_${fuzz_target} ${fuzz_src} tests/fuzz/replay_main.cpp)
-  target_include_directories(replay_${fuzz_target} PRIVATE lib tests)
-  target_link_libraries(replay_${fuzz_target} PRIVATE facet facet_io)
-  add_test(NAME test_fuzz_${fuzz_target}
-           COMMAND replay_${fuzz_target} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${fuzz_target}
-                   ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/${fuzz_target})
-endforeach()
+  # The fuzz targets' seed corpora and the inputs of crashes once found, replayed without
+  # libFuzzer in every build (tests/fuzz/replay_main.cpp); tools/fuzz.sh fuzzes with it.
+  file(GLOB FACET_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
+  foreach(fuzz_src ${FACET_FUZZ_SOURCES})
+    get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
+    string(REGEX REPLACE "^fuzz_" "" fuzz_target ${fuzz_name})
+    add_executable(replay_${fuzz_target} ${fuzz_src} tests/fuzz/replay_main.cpp)
+    facet_test_program(replay_${fuzz_target})
+    add_test(NAME test_fuzz_${fuzz_target}
+             COMMAND replay_${fuzz_target} ${PROJECT_SOURCE_DIR}/tests/fuzz/corpus/${fuzz_target}
+                     ${PROJECT_SOURCE_DIR}/tests/fuzz/regressions/${fuzz_target})
+  endforeach()
 
-# Structure checks: includes point down the layer order (docs/design.md section 8), and
-# each ISA's kernel object keeps its inline code in its own namespace. The symbol check
-# needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers
-# out of line in every file (a debug build is not meant to run on a CPU other than its own).
-add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
-if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
-  add_test(NAME test_isa_symbols
-           COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
-endif()
+  # Structure checks: includes point down the layer order (docs/design.md section 8), and
+  # each ISA's kernel object keeps its inline code in its own namespace. The symbol check
+  # needs optimized objects: at -O0 GCC emits xsimd's and the stage headers' inline helpers
+  # out of line in every file (a debug build is not meant to run on a CPU other than its own).
+  add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
+  if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
+    add_test(NAME test_isa_symbols
+             COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+  endif()
 
-if(OSMESA_FOUND)
-  target_compile_definitions(test_llvmpipe_peer PRIVATE FACET_PEER="$<TARGET_FILE:facet_llvmpipe_peer>")
-  add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
+  if(OSMESA_FOUND)
+    target_compile_definitions(test_llvmpipe_peer PRIVATE FACET_PEER="$<TARGET_FILE:facet_llvmpipe_peer>")
+    add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
+  endif()
+
+  include(tests/package/package_tests.cmake)
 endif()
 
 # --- fuzz targets: tests/fuzz/fuzz_*.cpp, libFuzzer programs run by tools/fuzz.sh --------
 if(FACET_BUILD_FUZZERS)
+  file(GLOB FACET_FUZZ_SOURCES CONFIGURE_DEPENDS tests/fuzz/fuzz_*.cpp)
   foreach(fuzz_src ${FACET_FUZZ_SOURCES})
     get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
     add_executable(${fuzz_name} ${fuzz_src})
-    target_include_directories(${fuzz_name} PRIVATE lib tests)
-    target_link_libraries(${fuzz_name} PRIVATE facet facet_io)
+    facet_test_program(${fuzz_name})
     target_link_options(${fuzz_name} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()
@@ -204,6 +297,26 @@ if(FACET_BUILD_BENCHMARKS)
     get_filename_component(bench_name ${bench_src} NAME_WE)
     add_executable(${bench_name} ${bench_src})
     target_include_directories(${bench_name} PRIVATE lib)
-    target_link_libraries(${bench_name} PRIVATE facet benchmark::benchmark xsimd glm::glm)
+    target_link_libraries(${bench_name} PRIVATE facet facet_reference benchmark::benchmark TBB::tbb xsimd glm::glm)
   endforeach()
+endif()
+
+# --- install: the libraries, their headers and the CMake package facet ----------------
+if(FACET_INSTALL)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  set(FACET_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/facet)
+  install(TARGETS ${FACET_INSTALLED_TARGETS} EXPORT facetTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT facet_development
+          FILE_SET HEADERS DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} COMPONENT facet_development)
+  install(EXPORT facetTargets NAMESPACE facet:: DESTINATION ${FACET_CMAKE_DIR} COMPONENT facet_development)
+  configure_package_config_file(cmake/facetConfig.cmake.in ${PROJECT_BINARY_DIR}/facetConfig.cmake
+                                INSTALL_DESTINATION ${FACET_CMAKE_DIR})
+  # 0.x: a new minor version may change the API.
+  write_basic_package_version_file(${PROJECT_BINARY_DIR}/facetConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+  install(FILES ${PROJECT_BINARY_DIR}/facetConfig.cmake ${PROJECT_BINARY_DIR}/facetConfigVersion.cmake
+          DESTINATION ${FACET_CMAKE_DIR} COMPONENT facet_development)
+  if(FACET_BUILD_TOOLS)
+    install(TARGETS facet_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT facet_runtime)
+  endif()
 endif()

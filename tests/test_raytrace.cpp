@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "facet/builtin_scenes.hpp"
 #include "facet/raytrace.hpp"
 #include "support/frame_buffers.hpp"
 

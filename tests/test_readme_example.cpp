@@ -1,7 +1,8 @@
 // The README's embedding example, verbatim, compiled and run: if the API drifts, this fails.
 #include <doctest/doctest.h>
 
-#include <facet/facet.hpp>
+#include <facet/builtin_scenes.hpp>  // facet::reference: the book's scenes
+#include <facet/facet.hpp>           // facet::facet: scenes, validation, views, the renderer
 #include <vector>
 
 namespace {

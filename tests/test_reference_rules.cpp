@@ -19,6 +19,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/builtin_scenes.hpp"
 #include "facet/raytrace.hpp"
 #include "facet/reference.hpp"
 #include "facet/renderer.hpp"

@@ -1,12 +1,31 @@
-// facet: the book's reference scenes (docs/design.md section 3), by name.
+// facet: the book's scenes (docs/design.md section 3), by name, and the sphere and cube
+// generators they are built from.
+//
+// Part of facet_reference (CMake target facet::reference), not of the core library: an
+// application that links only facet::facet builds its own scenes (include/facet/scene.hpp).
 #pragma once
 
+#include <cstdint>
 #include <span>
 #include <string_view>
 
 #include "facet/scene.hpp"
 
 namespace facet {
+
+// How make_sphere places its rings of latitude (docs/design.md section 3).
+enum class SphereRings : std::uint8_t {
+  even_in_y,      // the book's: y = (2/divs)(d - divs/2); coarse near the poles
+  even_in_angle,  // y = -cos(pi d/divs), radius sin(pi d/divs): even in latitude
+};
+
+// The book's sphere generator (docs/design.md section 3): (divs + 1) rings of `divs`
+// vertices, normal = vertex, 2 * divs^2 triangles, the pole ones degenerate. divs >= 3.
+// `rings` moves the rings only; vertices, indices and triangles are laid out the same.
+Model make_sphere(int divs, Color8 color, SphereRings rings = SphereRings::even_in_y);
+
+// The book's cube: 8 vertices, 12 triangles, one normal per face, six colors.
+Model make_cube();
 
 // Names accepted by make_builtin_scene: "spheres", "shading", "close-light" and
 // "raytracer" (the book's Part I scene: four true spheres, the yellow one of radius

@@ -1,4 +1,6 @@
 // facet: image error metrics (docs/design.md section 5).
+//
+// Part of facet_reference (CMake target facet::reference), not of the core library facet.
 #pragma once
 
 #include <cstdint>

@@ -1,11 +1,12 @@
-// facet: a C++20 software rasterizer for embedding. Umbrella header of the core library.
+// facet: a C++20 software rasterizer for embedding. Umbrella header of the core library
+// (CMake target facet::facet): scenes, validation, framebuffer views and the fast renderer.
+// The book's scenes, the reference rasterizer, the ray tracer and the image metrics are in
+// facet::reference (facet/builtin_scenes.hpp, reference.hpp, raytrace.hpp, compare.hpp);
+// files and PNG in facet::io (facet/io.hpp).
 #pragma once
 
-#include "facet/builtin_scenes.hpp"
-#include "facet/compare.hpp"
 #include "facet/framebuffer.hpp"
-#include "facet/raytrace.hpp"
-#include "facet/reference.hpp"
+#include "facet/isa.hpp"
 #include "facet/renderer.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"

@@ -1,4 +1,5 @@
-// facet_io: scene files, OBJ models and PNG images. Not part of the core library.
+// facet_io: scene files, OBJ models and PNG images (CMake target facet::io). Not part of the
+// core library; it links facet_reference for the sphere generator that scene files name.
 #pragma once
 
 #include <cstddef>

@@ -5,6 +5,8 @@
 // the same as the rasterizers'; shadows and reflections (book chapter 4) are options,
 // off by default. Rays start at the camera with t >= 1 along (x', y', 1), which is the
 // rasterizer's near plane z = 1.
+//
+// Part of facet_reference (CMake target facet::reference), not of the core library facet.
 #pragma once
 
 #include "facet/framebuffer.hpp"

@@ -5,6 +5,8 @@
 // z = 1 that splits triangles, perspective-correct attributes, a 1/z depth buffer,
 // back-face culling, and the three shading modes. It shares only the scene model with
 // the fast path, so it is an independent check of it.
+//
+// Part of facet_reference (CMake target facet::reference), not of the core library facet.
 #pragma once
 
 #include <cstdint>

@@ -50,20 +50,6 @@ struct Model {
 // Sets model.bounds_center/bounds_radius to a sphere enclosing every position.
 void compute_bounds(Model& model);
 
-// How make_sphere places its rings of latitude (docs/design.md section 3).
-enum class SphereRings : std::uint8_t {
-  even_in_y,      // the book's: y = (2/divs)(d - divs/2); coarse near the poles
-  even_in_angle,  // y = -cos(pi d/divs), radius sin(pi d/divs): even in latitude
-};
-
-// The book's sphere generator (docs/design.md section 3): (divs + 1) rings of `divs`
-// vertices, normal = vertex, 2 * divs^2 triangles, the pole ones degenerate. divs >= 3.
-// `rings` moves the rings only; vertices, indices and triangles are laid out the same.
-Model make_sphere(int divs, Color8 color, SphereRings rings = SphereRings::even_in_y);
-
-// The book's cube: 8 vertices, 12 triangles, one normal per face, six colors.
-Model make_cube();
-
 constexpr float kMatte = -1.0f;  // specular exponent meaning "no specular term"
 
 struct Instance {

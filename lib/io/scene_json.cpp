@@ -5,6 +5,7 @@
 #include <unordered_map>
 
 #include "base/message_text.hpp"
+#include "facet/builtin_scenes.hpp"
 #include "facet/io.hpp"
 #include "io/file_bytes.hpp"
 #include "io/json_fields.hpp"

@@ -16,15 +16,18 @@ using namespace pipeline;
 
 namespace {
 
-std::string describe(const RendererSettings& s) {
+[[maybe_unused]] std::string describe(const RendererSettings& s) {
   return "bin budget " + std::to_string(s.bin_budget_bytes >> 20) + " MiB, " + std::to_string(s.max_width) + "x" +
          std::to_string(s.max_height) + ", threads " + std::to_string(s.threads);
 }
 
 // Runs `build`, which allocates the renderer's memory: an allocation (or a worker thread)
 // that fails becomes out_of_memory instead of an exception across the API.
+// Built with -fno-exceptions (FACET_NO_EXCEPTIONS) there is nothing to catch: a failed
+// allocation or thread start terminates the program (docs/design.md section 11).
 template <class Build>
-Status guard_allocation(const RendererSettings& s, const Build& build) {
+Status guard_allocation([[maybe_unused]] const RendererSettings& s, const Build& build) {
+#if defined(__cpp_exceptions)
   try {
     return build();
   } catch (const std::bad_alloc&) {
@@ -33,6 +36,9 @@ Status guard_allocation(const RendererSettings& s, const Build& build) {
     return Status::error(StatusCode::out_of_memory,
                          "cannot start the renderer's threads (" + describe(s) + "): " + e.what());
   }
+#else
+  return build();
+#endif
 }
 
 }  // namespace
@@ -205,15 +211,22 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
 
   // Every buffer is already allocated; only the first frame can allocate (oneTBB warms up
   // its task pools), so only it can meet an allocation failure, after pixels were written.
-  try {
+  const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
     FrameRun frame(m, scene, shading, lights, color, ids);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(depth);
     if (stats) *stats = frame.stats;
+  };
+#if defined(__cpp_exceptions)
+  try {
+    draw();
   } catch (const std::bad_alloc&) {
     return Status::error(StatusCode::out_of_memory, "out of memory during the renderer's first frame");
   }
+#else
+  draw();
+#endif
   return Status::success();
 }
 

@@ -32,6 +32,7 @@
 #include <string>
 #include <vector>
 
+#include "facet/builtin_scenes.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 

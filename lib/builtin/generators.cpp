@@ -2,7 +2,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "facet/scene.hpp"
+#include "facet/builtin_scenes.hpp"
 
 namespace facet {
 
