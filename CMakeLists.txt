@@ -271,6 +271,11 @@ if(FACET_BUILD_TESTS)
     add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
   endif()
 
+  # Every status-returning call of the public headers warns when its Status is dropped.
+  add_test(NAME test_nodiscard
+           COMMAND ${CMAKE_COMMAND} -DCXX=${CMAKE_CXX_COMPILER} -DSOURCE=${PROJECT_SOURCE_DIR}/tests/api/discarded_status.cpp
+                   -DINCLUDE=${PROJECT_SOURCE_DIR}/include -P ${PROJECT_SOURCE_DIR}/tests/api/check_nodiscard.cmake)
+
   include(tests/package/package_tests.cmake)
 endif()
 

@@ -18,7 +18,11 @@ enum class StatusCode {
 };
 
 // Outcome of an operation. `ok()` statuses carry no message and never allocate.
-struct Status {
+// [[nodiscard]] on the type rather than on each call: every function that returns a Status,
+// in the public headers and inside the library, warns when its outcome is dropped, and a
+// new one cannot be left without it. Where a result is deliberately ignored, say so with
+// a (void) cast.
+struct [[nodiscard]] Status {
   StatusCode code = StatusCode::ok;
   std::string message;
 
