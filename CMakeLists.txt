@@ -321,6 +321,11 @@ if(FACET_INSTALL)
   write_basic_package_version_file(${PROJECT_BINARY_DIR}/facetConfigVersion.cmake COMPATIBILITY SameMinorVersion)
   install(FILES ${PROJECT_BINARY_DIR}/facetConfig.cmake ${PROJECT_BINARY_DIR}/facetConfigVersion.cmake
           DESTINATION ${FACET_CMAKE_DIR} COMPONENT facet_development)
+  # pkg-config, for builds without CMake: the core only (facet.pc).
+  file(RELATIVE_PATH FACET_PC_PREFIX_FROM_PCFILEDIR /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+  configure_file(cmake/facet.pc.in ${PROJECT_BINARY_DIR}/facet.pc @ONLY)
+  install(FILES ${PROJECT_BINARY_DIR}/facet.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
+          COMPONENT facet_development)
   if(FACET_BUILD_TOOLS)
     install(TARGETS facet_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT facet_runtime)
   endif()

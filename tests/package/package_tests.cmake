@@ -1,7 +1,8 @@
 # facet as an embedder consumes it (README.md, "Embedding the library"): ctest -L package.
-#   test_package_installed     installs this build's libraries, headers and CMake package
-#                              into a temporary prefix, then builds and runs a consumer
-#                              that calls find_package(facet COMPONENTS reference io);
+#   test_package_installed     installs this build's libraries, headers, CMake package and
+#                              facet.pc into a temporary prefix, builds and runs a core-only
+#                              program with the flags of `pkg-config --static facet`, then a
+#                              consumer that calls find_package(facet COMPONENTS reference io);
 #   test_package_subdirectory  builds and runs a consumer that add_subdirectory()s the
 #                              source tree with every option at its default: the core only,
 #                              with the other dependencies' find_package disabled, so a

@@ -27,7 +27,7 @@ if(MODE STREQUAL "installed")
   run("install" ${CMAKE_COMMAND} --install ${FACET_BUILD_DIR} --prefix ${prefix} --component facet_development)
   # The package holds the public headers and nothing of lib/.
   foreach(file include/facet/facet.hpp include/facet/builtin_scenes.hpp include/facet/io.hpp
-               lib/cmake/facet/facetConfig.cmake lib/cmake/facet/facetConfigVersion.cmake)
+               lib/cmake/facet/facetConfig.cmake lib/cmake/facet/facetConfigVersion.cmake lib/pkgconfig/facet.pc)
     if(NOT EXISTS ${prefix}/${file})
       message(FATAL_ERROR "the installed package lacks ${file}")
     endif()
@@ -36,6 +36,20 @@ if(MODE STREQUAL "installed")
   if(private_headers)
     message(FATAL_ERROR "the installed package holds private headers: ${private_headers}")
   endif()
+  # pkg-config: the core-only program of the subdirectory consumer, compiled and linked
+  # with nothing but what facet.pc says.
+  find_program(PKG_CONFIG pkg-config REQUIRED)
+  set(ENV{PKG_CONFIG_PATH} ${prefix}/lib/pkgconfig)
+  execute_process(COMMAND ${PKG_CONFIG} --static --cflags --libs facet RESULT_VARIABLE rc OUTPUT_VARIABLE flags
+                  ERROR_VARIABLE flags OUTPUT_STRIP_TRAILING_WHITESPACE)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "pkg-config --static --cflags --libs facet failed: ${flags}")
+  endif()
+  separate_arguments(flags UNIX_COMMAND "${flags}")
+  file(MAKE_DIRECTORY ${WORK_DIR}/pkg-config)
+  run("pkg-config build" ${CXX} -std=c++20 ${FACET_SOURCE_DIR}/tests/package/subdirectory/main.cpp
+      -o ${WORK_DIR}/pkg-config/square ${flags})
+  run("pkg-config run" ${WORK_DIR}/pkg-config/square)
   run("configure" ${CMAKE_COMMAND} -S ${consumer} -B ${WORK_DIR}/build -G ${GENERATOR} -DCMAKE_CXX_COMPILER=${CXX}
       -DCMAKE_BUILD_TYPE=Release -DCMAKE_PREFIX_PATH=${prefix})
 elseif(MODE STREQUAL "subdirectory")
