@@ -151,7 +151,7 @@ Frame* prepare(const Config& c, std::string& error) {
   }
   f.isa = best_isa();
   f.lights = light_set_in_camera_space(f.scene);
-  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).light_batch, kernels_for(f.isa).triangle_cull};
+  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).at(kQualityStandard).light_batch, kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;
@@ -196,7 +196,7 @@ Frame* prepare(const Config& c, std::string& error) {
   f.tf = make_tile_frame(f.store, f.bins, TileDepth{f.depth.data(), f.tile_epoch.data(), 0},
                          ColorView{f.color.data(), c.width, c.height, std::ptrdiff_t(c.width) * 4}, IdView{}, c.shading,
                          f.lights, f.scene.background);
-  f.passes = kernels_for(f.isa).tile_passes;
+  f.passes = kernels_for(f.isa).passes(kQualityStandard);
   return &f;
 }
 

@@ -17,6 +17,7 @@
 
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
+#include "facet/quality.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 
@@ -31,6 +32,10 @@ struct RendererSettings {
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;
+  // The shading approximations (facet/quality.hpp): the default, kQualityStandard, is the
+  // arithmetic of tests/golden/fast_path.txt; kQualityExact, kQualityFast and
+  // kQualityFastest trade speed for error with the bounds that header states.
+  ShadingQuality quality = kQualityStandard;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -59,7 +64,7 @@ struct FrameStats {
 class Renderer {
  public:
   // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
-  // one triangle per tile or above kMaxBinBudgetBytes), unsupported (a forced ISA this CPU
+  // one triangle per tile or above kMaxBinBudgetBytes, a quality outside its enums), unsupported (a forced ISA this CPU
   // lacks), out_of_memory (an allocation or a worker thread failed; nothing is kept).
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
   ~Renderer();

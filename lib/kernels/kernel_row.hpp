@@ -5,18 +5,57 @@
 
 #include "kernels/kernels.hpp"
 #include "shading/batch_lighting_impl.hpp"
+#include "simd/fast_math.hpp"
 #include "simd/isa_namespace.hpp"
 #include "tile/tile_kernel_impl.hpp"
 
 namespace facet::pipeline {
 inline namespace FACET_ISA {
 
-// The row for lane layout `Ops`: the tile kernel built here, with the cull and batch
-// lighting the row names (the scalar row culls without SIMD; AVX-512 lights with AVX2).
+// The row's own batch lighting (every row but AVX-512's, which names the AVX2 build).
 template <class Ops>
-constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull, LightBatchFn light_batch) {
+struct OwnLightBatch {
+  template <ShadingQuality Q>
+  static constexpr LightBatchFn fn() { return &BatchLightingImpl<Ops, Q>::run; }
+};
+
+template <class Ops, ShadingQuality Q>
+void pow_probe(const float* x, const float* s, float* out, int n) {
+  for (int i = 0; i + Ops::lanes <= n; i += Ops::lanes)
+    Ops::store(out + i, simd::specular_pow<Ops, Q.pow>(Ops::load(x + i), Ops::load(s + i)));
+}
+
+template <class Ops, ShadingQuality Q>
+void inv_sqrt_probe(const float* x, float* out, int n) {
+  for (int i = 0; i + Ops::lanes <= n; i += Ops::lanes)
+    Ops::store(out + i, simd::inv_sqrt<Ops, Q.inv_sqrt>(Ops::load(x + i)));
+}
+
+template <class Ops, class LightBatchOf, ShadingQuality Q>
+constexpr ShadeKernels shade_kernels() {
   using Tile = TileKernelImpl<Ops>;
-  return {isa, &Tile::run, {&Tile::rasterize, &Tile::shade_tile}, cull, light_batch};
+  return {&Tile::template run<Q>, &Tile::template shade_tile<Q>, LightBatchOf::template fn<Q>(), &pow_probe<Ops, Q>,
+          &inv_sqrt_probe<Ops, Q>};
+}
+
+template <class Ops, class LightBatchOf, SpecularPow P>
+constexpr std::array<ShadeKernels, kInvSqrtMethods> shade_kernels_for_pow() {
+  return {shade_kernels<Ops, LightBatchOf, ShadingQuality{P, InvSqrt::exact}>(),
+          shade_kernels<Ops, LightBatchOf, ShadingQuality{P, InvSqrt::newton}>(),
+          shade_kernels<Ops, LightBatchOf, ShadingQuality{P, InvSqrt::estimate}>()};
+}
+
+// The row for lane layout `Ops`: the tile kernel built here at every shading quality, with
+// the cull and batch lighting the row names (the scalar row culls without SIMD; AVX-512
+// lights with AVX2).
+template <class Ops, class LightBatchOf = OwnLightBatch<Ops>>
+constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull) {
+  return {isa,
+          &TileKernelImpl<Ops>::rasterize,
+          {shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::exact>(),
+           shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::polynomial>(),
+           shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::fast>()},
+          cull};
 }
 
 }  // namespace FACET_ISA

@@ -10,11 +10,24 @@
 
 namespace facet::pipeline {
 
-void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, LightBatch& batch) {
-  BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>::run(lights, specular, cut, batch);
-}
+#define FACET_DEFINE_LIGHT_BATCH_AVX2(P, R)                                                                     \
+  template <>                                                                                                  \
+  void light_batch_avx2<ShadingQuality{SpecularPow::P, InvSqrt::R}>(const simd::LightSet& lights, float specular, \
+                                                                     float cut, LightBatch& batch) {           \
+    BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, ShadingQuality{SpecularPow::P, InvSqrt::R}>::run( \
+        lights, specular, cut, batch);                                                                         \
+  }
+FACET_EACH_QUALITY(FACET_DEFINE_LIGHT_BATCH_AVX2)
+#undef FACET_DEFINE_LIGHT_BATCH_AVX2
 
-extern const IsaKernels kAvx2Kernels = kernel_row<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>>(
-    Isa::avx2, &TriangleCullImpl<xsimd::fma3<xsimd::avx2>>::run, &light_batch_avx2);
+namespace {
+struct Avx2LightBatch {
+  template <ShadingQuality Q>
+  static constexpr LightBatchFn fn() { return &light_batch_avx2<Q>; }
+};
+}  // namespace
+
+extern const IsaKernels kAvx2Kernels = kernel_row<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, Avx2LightBatch>(
+    Isa::avx2, &TriangleCullImpl<xsimd::fma3<xsimd::avx2>>::run);
 
 }  // namespace facet::pipeline

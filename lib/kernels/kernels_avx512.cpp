@@ -19,7 +19,14 @@ namespace facet::pipeline {
 // Batch lighting takes the AVX2 row's build: a batch is 16 points, 8 lanes suffice, and
 // instantiating the 8-lane batch here would compile xsimd's fma3<avx2> functions with
 // AVX-512 flags under the same names as the AVX2 row's (simd/isa_namespace.hpp).
-extern const IsaKernels kAvx512Kernels = kernel_row<simd::XsimdOps<xsimd::avx512bw>>(
-    Isa::avx512, &TriangleCullImpl<xsimd::avx512bw>::run, &light_batch_avx2);
+namespace {
+struct Avx2LightBatch {
+  template <ShadingQuality Q>
+  static constexpr LightBatchFn fn() { return &light_batch_avx2<Q>; }
+};
+}  // namespace
+
+extern const IsaKernels kAvx512Kernels =
+    kernel_row<simd::XsimdOps<xsimd::avx512bw>, Avx2LightBatch>(Isa::avx512, &TriangleCullImpl<xsimd::avx512bw>::run);
 
 }  // namespace facet::pipeline

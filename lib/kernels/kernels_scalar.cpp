@@ -9,7 +9,6 @@
 
 namespace facet::pipeline {
 
-extern const IsaKernels kScalarKernels = kernel_row<simd::Lane1Ops>(
-    Isa::scalar, &triangle_cull_scalar, &BatchLightingImpl<simd::Lane1Ops>::run);
+extern const IsaKernels kScalarKernels = kernel_row<simd::Lane1Ops>(Isa::scalar, &triangle_cull_scalar);
 
 }  // namespace facet::pipeline

@@ -24,7 +24,7 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading
                    const ColorView& color, const IdView& ids)
     : m_(renderer),
       scene_(scene),
-      view_{color.width, color.height, shading, &lights, renderer.kernels->light_batch, renderer.kernels->triangle_cull},
+      view_{color.width, color.height, shading, &lights, renderer.shade->light_batch, renderer.kernels->triangle_cull},
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
                              shading, lights, scene.background)),
@@ -153,7 +153,7 @@ void FrameRun::run_tiles(bool final_pass) {
   for (int i = 0; i < tile_count_; ++i) m_.tile_counts[std::size_t(i)] = TileCounts{};
   m_.pool->for_each(tile_count_, [&](int tile) {
     if (!final_pass && m_.bins.tile_empty(tile)) return;
-    m_.kernels->tile(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
+    m_.shade->tile(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
   });
   for (int i = 0; i < tile_count_; ++i) {
     stats.fragments_shaded += m_.tile_counts[std::size_t(i)].fragments;

@@ -49,6 +49,10 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
     return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
                                                            std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
                                                            std::to_string(s.bin_budget_bytes));
+  if (int(s.quality.pow) >= kSpecularPowMethods || int(s.quality.inv_sqrt) >= kInvSqrtMethods)
+    return Status::error(StatusCode::invalid_argument, "quality: pow " + std::to_string(int(s.quality.pow)) +
+                                                           " or inv_sqrt " + std::to_string(int(s.quality.inv_sqrt)) +
+                                                           " is not a SpecularPow / InvSqrt value");
   Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
   if (!isa_supported(chosen))
     return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
@@ -73,6 +77,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   settings = s;
   isa = chosen;
   kernels = &kernels_for(chosen);
+  shade = &kernels->at(s.quality);
 
   // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).

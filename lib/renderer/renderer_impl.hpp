@@ -36,6 +36,7 @@ struct Renderer::Impl {
   RendererSettings settings;
   Isa isa = Isa::scalar;
   const pipeline::IsaKernels* kernels = nullptr;  // the row for `isa`, chosen by configure()
+  const pipeline::ShadeKernels* shade = nullptr;  // its kernels at settings.quality
   std::unique_ptr<pipeline::WorkerPool> pool;
 
   // Triangle store: raster records (AoS) + shade data (SoA), carved from `store_arena` per

@@ -1,6 +1,7 @@
 // The batch lighting loop, written once over a lane layout (see batch_lighting.hpp).
 #pragma once
 
+#include "facet/quality.hpp"
 #include "facet/scene.hpp"
 #include "shading/batch_lighting.hpp"
 #include "shading/illuminate.hpp"
@@ -10,7 +11,9 @@
 namespace facet::pipeline {
 inline namespace FACET_ISA {
 
-template <class Ops>
+// Q: the shading quality (facet/quality.hpp) of illuminate(); the normals are made unit
+// with IEEE sqrt and divide at every quality.
+template <class Ops, ShadingQuality Q>
 struct BatchLightingImpl {
   static void run(const simd::LightSet& lights, float specular, float cut, LightBatch& b) {
     using F = typename Ops::F;
@@ -31,7 +34,7 @@ struct BatchLightingImpl {
       const F len = Ops::sqrt(simd::dot3<Ops>(n, n));
       const F inv = Ops::select(len > F(0.0f), F(1.0f) / len, F(0.0f));
       for (auto& c : n) c = c * inv;
-      const F intensity = simd::illuminate<Ops>(lights, p, n, F(specular), F(cut), specular != kMatte);
+      const F intensity = simd::illuminate<Ops, Q>(lights, p, n, F(specular), F(cut), specular != kMatte);
       Ops::store(b.out + i, intensity);
     }
   }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "facet/quality.hpp"
 #include "shading/light_set.hpp"
 #include "simd/fast_math.hpp"
 #include "simd/ops.hpp"
@@ -21,7 +22,8 @@ inline namespace FACET_ISA {
 // power entirely; matte materials have cut = 2 and are never lit.
 // With v = -p and unit N: <R, V> = 2 <N, L> <N, V> - <L, V> = <L, P> - 2 <N, L> <N, P>
 // (one fnma, no negations), |R| = |L|.
-template <class Ops>
+// Q picks the approximations (include/facet/quality.hpp); kQualityStandard is the default.
+template <class Ops, ShadingQuality Q>
 [[gnu::always_inline]] inline typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3],
                                                          const typename Ops::F n[3], typename Ops::F s,
                                                          typename Ops::F cut, bool specular) {
@@ -29,7 +31,7 @@ template <class Ops>
   F intensity(lights.ambient);
   F inv_v(1.0f), n_dot_p(0.0f);
   if (specular) {
-    inv_v = Ops::rsqrt(dot3<Ops>(p, p));
+    inv_v = inv_sqrt<Ops, Q.inv_sqrt>(dot3<Ops>(p, p));
     n_dot_p = dot3<Ops>(n, p);
   }
   auto add_light = [&](const F l[3], F inv_l, float light_intensity) {
@@ -42,14 +44,14 @@ template <class Ops>
       const auto lit = (r_dot_v > F(0.0f)) & (cos_rv_raw > cut);
       if (Ops::any(lit)) {
         const F cos_rv = Ops::select(lit, cos_rv_raw, F(1.0f));
-        intensity = intensity + Ops::select(lit, li * fast_pow<Ops>(cos_rv, s), F(0.0f));
+        intensity = intensity + Ops::select(lit, li * specular_pow<Ops, Q.pow>(cos_rv, s), F(0.0f));
       }
     }
   };
   for (int i = 0; i < lights.points; ++i) {
     const F l[3] = {F(lights.point_pos[i][0]) - p[0], F(lights.point_pos[i][1]) - p[1],
                     F(lights.point_pos[i][2]) - p[2]};
-    add_light(l, Ops::rsqrt(dot3<Ops>(l, l)), lights.point_intensity[i]);
+    add_light(l, inv_sqrt<Ops, Q.inv_sqrt>(dot3<Ops>(l, l)), lights.point_intensity[i]);
   }
   for (int i = 0; i < lights.directionals; ++i) {
     const float* d = lights.dir_vec[i];

@@ -11,6 +11,8 @@
 
 #include "simd/lane1.hpp"
 
+#include <xmmintrin.h>  // SSE, part of baseline x86-64: Lane1Ops's estimates
+
 #if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
 #include <xsimd/xsimd.hpp>
 #endif
@@ -95,19 +97,34 @@ struct XsimdOps {
     return xsimd::fnma(a, b, c);
   }
   static F sqrt(F a) { return xsimd::sqrt(a); }
-  // 1/sqrt(a): the hardware estimate (14 bits on AVX-512, 12 otherwise) and one Newton
-  // step, ~22 bits or better (xsimd 8.1's rsqrt does not compile for AVX-512).
-  static F rsqrt(F a) {
-    F y;
+  // The bare hardware estimates of 1/sqrt(a) and 1/a: relative error <= 2^-14 on AVX-512
+  // (vrsqrt14ps, vrcp14ps), <= 1.5 x 2^-12 otherwise (rsqrtps, rcpps; Intel SDM).
+  static F rsqrt_estimate(F a) {
 #if defined(__AVX512F__)
-    if constexpr (lanes == 16) y = _mm512_rsqrt14_ps(a);
+    if constexpr (lanes == 16) return _mm512_rsqrt14_ps(a);
     else
 #endif
 #if defined(__AVX2__)
-    if constexpr (lanes == 8) y = _mm256_rsqrt_ps(a);
+    if constexpr (lanes == 8) return _mm256_rsqrt_ps(a);
     else
 #endif
-    y = _mm_rsqrt_ps(a);
+    return _mm_rsqrt_ps(a);
+  }
+  static F rcp_estimate(F a) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return _mm512_rcp14_ps(a);
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return _mm256_rcp_ps(a);
+    else
+#endif
+    return _mm_rcp_ps(a);
+  }
+  // 1/sqrt(a): the hardware estimate and one Newton step, ~22 bits or better (xsimd 8.1's
+  // rsqrt does not compile for AVX-512).
+  static F rsqrt(F a) {
+    const F y = rsqrt_estimate(a);
     // y (1.5 - 0.5 a y^2), with 1.5 - (0.5 a y) y one fnma where the ISA has FMA.
     return y * fnma(F(0.5f) * a * y, y, F(1.5f));
   }
@@ -169,6 +186,9 @@ struct Lane1Ops {
   static F fnma(F a, F b, F c) { return c.v - a.v * b.v; }
   static F sqrt(F a) { return std::sqrt(a.v); }
   static F rsqrt(F a) { return 1.0f / std::sqrt(a.v); }
+  // SSE's scalar estimates (baseline x86-64), as the 4-lane build's: 1.5 x 2^-12 relative.
+  static F rsqrt_estimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a.v))); }
+  static F rcp_estimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a.v))); }
   static F min(F a, F b) { return a.v < b.v ? a : b; }
   static F max(F a, F b) { return a.v > b.v ? a : b; }
   static F floor(F a) { return std::floor(a.v); }

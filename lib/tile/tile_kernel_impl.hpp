@@ -61,10 +61,12 @@ struct TileKernelImpl {
   }
 
   // Both passes with the scratch on the stack (64 KiB, no allocation): the renderer's entry.
+  // Q is the shading quality (facet/quality.hpp): pass 2 only, one build per setting.
+  template <ShadingQuality Q>
   static void run(const TileFrame& f, int tile, TileCounts& counts) {
     TileScratch scratch;
     rasterize(f, tile, scratch);
-    shade_tile(f, tile, scratch, counts);
+    shade_tile<Q>(f, tile, scratch, counts);
   }
 
   // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. With up to
@@ -501,7 +503,9 @@ struct TileKernelImpl {
     }
   }
 
-  // Pass 2: shade each pixel whose winner changed, once; write the caller's view.
+  // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
+  // Phong's approximations (the normal's 1/sqrt, and those of illuminate()).
+  template <ShadingQuality Q>
   static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     if (cx1 < 0) return;
@@ -555,12 +559,12 @@ struct TileKernelImpl {
             const F z = F(1.0f) / iz;
             const F p[3] = {(px + F(x_bias)) * F(inv_h) * z, F(view_y) * z, z};
             F n[3] = {plane(0), plane(1), plane(2)};
-            const F inv_len = Ops::rsqrt(simd::dot3<Ops>(n, n));
+            const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
             for (auto& c : n) c = c * inv_len;
             const F spec = fetch(s.specular);
             const F cut = fetch(s.specular_cut);
             const bool specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
-            rgba = shade(material, simd::illuminate<Ops>(lights, p, n, spec, cut, specular));
+            rgba = shade(material, simd::illuminate<Ops, Q>(lights, p, n, spec, cut, specular));
           }
         }
         if (i + W <= w) {

@@ -1,5 +1,7 @@
 #include "render_backends.hpp"
 
+#include <optional>
+
 #include "facet/reference.hpp"
 
 namespace facet::cli {
@@ -14,6 +16,7 @@ class FastBackend final : public RenderBackend {
   }
   const char* name() const override { return "fast"; }
   std::string isa() const override { return to_string(renderer_->isa()); }
+  std::string quality() const override { return to_string(renderer_->settings().quality); }
   int threads() const override { return renderer_->threads(); }
   std::size_t memory_bytes() const override { return renderer_->memory_bytes(); }
 
@@ -37,16 +40,24 @@ class ReferenceBackend final : public RenderBackend {
   }
   const char* name() const override { return "reference"; }
   std::string isa() const override { return "scalar"; }
+  std::string quality() const override { return ""; }
   int threads() const override { return 1; }
   std::size_t memory_bytes() const override { return 0; }
 };
 
 }  // namespace
 
+const char* const kQualityHelp =
+    "the fast path's shading approximations (include/facet/quality.hpp): standard (the default), exact, fast, "
+    "fastest, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
+
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
-                    int height,
-                    std::unique_ptr<RenderBackend>& out) {
+                    int height, const std::string& quality, std::unique_ptr<RenderBackend>& out) {
   if (name == "reference") {
+    if (quality != "standard")
+      return Status::error(StatusCode::invalid_argument,
+                           "--quality " + quality + ": only the fast renderer has quality settings (the reference "
+                           "evaluates the equation in double)");
     out = std::make_unique<ReferenceBackend>();
     return Status::success();
   }
@@ -64,6 +75,13 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (settings.isa == Isa::automatic && isa != "auto")
     return Status::error(StatusCode::invalid_argument,
                          "unknown ISA '" + isa + "' (expected auto, scalar, sse4.2, avx2 or avx512)");
+  const std::optional<ShadingQuality> q = parse_quality(quality);
+  if (!q)
+    return Status::error(StatusCode::invalid_argument,
+                         "unknown quality '" + quality +
+                             "' (expected standard, exact, fast, fastest or POW/INVSQRT, POW one of exact, "
+                             "polynomial, fast and INVSQRT one of exact, newton, estimate)");
+  settings.quality = *q;
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
     s.message = "cannot create the fast renderer: " + s.message +

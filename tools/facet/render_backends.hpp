@@ -22,15 +22,19 @@ class RenderBackend {
                         const IdView& ids, FrameStats& stats) = 0;
   virtual const char* name() const = 0;   // "fast" or "reference"
   virtual std::string isa() const = 0;    // kernels in use ("scalar" for the reference)
+  virtual std::string quality() const = 0;  // the fast path's shading quality ("" for the reference)
   virtual int threads() const = 0;        // threads that really run (the pool's, not the request)
   virtual std::size_t memory_bytes() const = 0;
 };
 
-// `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores)
-// or "reference" (render_reference: single-threaded, holds no memory of its own).
-// Errors: invalid_argument for another name; facet::Renderer::create's statuses.
+// `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores,
+// at shading `quality`: a name parse_quality takes) or "reference" (render_reference:
+// single-threaded, holds no memory of its own, takes no quality). Errors:
+// invalid_argument for another name or an unknown quality; Renderer::create's statuses.
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
-                    int height,
-                    std::unique_ptr<RenderBackend>& out);
+                    int height, const std::string& quality, std::unique_ptr<RenderBackend>& out);
+
+// What --quality says about the levels, for the help texts.
+extern const char* const kQualityHelp;
 
 }  // namespace facet::cli

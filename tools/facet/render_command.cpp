@@ -21,6 +21,7 @@ struct RenderOptions {
   std::string renderer = "fast";
   int threads = 0;
   std::string isa = "auto";
+  std::string quality = "standard";
   int bin_budget_mib = 64;
   std::string out;
   int frames = 0;
@@ -64,6 +65,7 @@ Status render_mode(const RenderOptions& o, RenderBackend& backend, const Scene& 
   run.shading = mode;
   run.renderer = backend.name();
   run.isa = backend.isa();
+  run.quality = backend.quality();
   run.threads = backend.threads();
   run.timed_run = o.frames > 0;
   run.ids = !out.empty();
@@ -102,7 +104,8 @@ int run_render(const RenderOptions& o) {
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, backend); !s.ok())
+  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality,
+                                backend); !s.ok())
     return report(s);
 
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
@@ -147,6 +150,9 @@ Command add_render_command(CLI::App& parent) {
       ->type_name("NAME")
       ->capture_default_str()
       ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
+  app->add_option("--quality", options->quality, std::string(kQualityHelp) + "; fast renderer only")
+      ->type_name("LEVEL")
+      ->capture_default_str();
   app->add_option("--bin-budget", options->bin_budget_mib,
                   "MiB of the fast renderer's triangle records and bins (RendererSettings::bin_budget_bytes); "
                   "a frame needing more is flushed in parts")

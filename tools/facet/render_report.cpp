@@ -7,7 +7,7 @@ namespace facet::cli {
 
 const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object with these keys:
   scene, divs (null for a scene file's own), width, height, shading, renderer,
-  isa, threads, frames (timed frames), warmup_frames (1 with --frames, else 0),
+  isa, quality (the fast renderer's shading quality; null for the reference), threads, frames (timed frames), warmup_frames (1 with --frames, else 0),
   ids (whether the timed calls also wrote object ids: only with --out),
   median_ms, min_ms, frame_ms (every timed frame, ms, of the render call alone),
   geometry_ms, binning_ms, tile_ms, resolve_ms (stage medians; 0 for the reference),
@@ -52,6 +52,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["shading"] = to_string(run.shading);
   j["renderer"] = run.renderer;
   j["isa"] = run.isa;
+  j["quality"] = run.quality.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(run.quality);
   j["threads"] = run.threads;
   j["frames"] = run.frame_ms.size();
   j["warmup_frames"] = run.timed_run ? 1 : 0;
@@ -91,8 +92,9 @@ std::string format(const char* fmt, auto... args) {
 std::string human_summary(const RenderRun& run) {
   const std::string what =
       format("%s %dx%d %s", run.scene.c_str(), run.width, run.height, to_string(run.shading));
-  const std::string how = format("%s renderer (%s, %d thread%s)", run.renderer.c_str(),
-                                 run.isa.c_str(), run.threads, run.threads == 1 ? "" : "s");
+  const std::string quality = run.quality.empty() || run.quality == "standard" ? "" : ", quality " + run.quality;
+  const std::string how = format("%s renderer (%s, %d thread%s%s)", run.renderer.c_str(), run.isa.c_str(),
+                                 run.threads, run.threads == 1 ? "" : "s", quality.c_str());
   const std::string wrote = run.out.empty() ? "" : " -> " + run.out;
   if (!run.timed_run)
     return format("%s: %s %.3f ms%s\n", what.c_str(), how.c_str(), median(run.frame_ms), wrote.c_str());

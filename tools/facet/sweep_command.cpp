@@ -4,6 +4,7 @@
 // tessellation is divs, the sphere's rings and the floor's grid); with
 // `--peer llvmpipe`, Mesa's llvmpipe at the same point, run right after facet's so that
 // both are timed at the same moment. Writes CSV, JSON and a gnuplot PNG; prints a summary.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -34,6 +35,7 @@ struct SweepOptions {
   std::vector<std::string> sizes = {"600x600", "1920x1080"};
   std::vector<std::string> rings = {"y"};
   std::vector<int> floor_divs = {1};
+  std::vector<std::string> quality = {"standard"};
   bool quick = false;
   int threads = 0;
   std::string isa = "auto";
@@ -61,7 +63,8 @@ std::string duration_text(double seconds) {
 
 std::string point_name(const SweepPoint& p) {
   return p.renderer + " " + to_string(p.shading) + " divs " + std::to_string(p.divs) + " " + std::to_string(p.width) +
-         "x" + std::to_string(p.height);
+         "x" + std::to_string(p.height) +
+         (p.quality.empty() || p.quality == "standard" ? std::string() : " quality " + p.quality);
 }
 
 class Progress {
@@ -106,6 +109,7 @@ Status check_output_prefix(const std::string& prefix) {
 struct SweepPlan {
   std::vector<Shading> modes;
   std::vector<Size> sizes;
+  std::vector<std::string> qualities;  // canonical names (to_string), standard first when listed
   bool with_peer = false;
   std::string peer_path;
   Scene probe;  // the book's tessellation at the first divs: what the ray tracer traces
@@ -171,16 +175,30 @@ Status plan_sweep(const SweepOptions& o, SweepPlan& plan) {
           !s.ok())
         return s;
     }
+  for (const std::string& name : o.quality) {
+    const std::optional<ShadingQuality> q = parse_quality(name);
+    if (!q)
+      return Status::error(StatusCode::invalid_argument,
+                           "--quality: unknown quality '" + name + "' (" + kQualityHelp + ")");
+    // By the canonical name, so that "polynomial/newton" is the standard series.
+    const std::string canonical = to_string(*q);
+    if (std::find(plan.qualities.begin(), plan.qualities.end(), canonical) != plan.qualities.end())
+      return Status::error(StatusCode::invalid_argument, "--quality: '" + name + "' is listed twice");
+    plan.qualities.push_back(canonical);
+  }
+  // The standard level first: the others are measured against its image as well.
+  std::stable_partition(plan.qualities.begin(), plan.qualities.end(),
+                        [](const std::string& q) { return q == "standard"; });
   plan.total = plan.sizes.size() * o.rings.size() * o.floor_divs.size() * o.divs.size() * plan.modes.size() *
-               (plan.with_peer ? 2 : 1);
+               (plan.qualities.size() + (plan.with_peer ? 1 : 0));
   return Status::success();
 }
 
 // One cell at one mode: facet's point, then (with the peer) llvmpipe's right after it, both
 // measured against the ray tracer's `truth` and the reference rasterizer's image.
 Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& size, const Cell& cell,
-                    const Scene& scene, Shading mode, RenderBackend& backend, const ImageView& truth,
-                    Progress& progress, SweepRun& run) {
+                    const Scene& scene, Shading mode, const std::vector<std::unique_ptr<RenderBackend>>& backends,
+                    const ImageView& truth, Progress& progress, SweepRun& run) {
   std::optional<Framebuffer> reference;  // serves facet's point and the peer's
   if (!o.no_reference && cell.divs <= o.reference_max_divs) {
     reference.emplace(size.width, size.height);
@@ -204,15 +222,28 @@ Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& si
   FramePolicy policy;
   policy.frames = o.frames;
   policy.min_total_ms = o.min_ms;
-  Framebuffer fb(size.width, size.height);
-  if (Status s = time_fast_point(backend, scene, mode, policy, fb, fast); !s.ok()) return s;
-  measure(fast, view_of(fb.image, fb.ids));
-  run.points.push_back(fast);
-  progress.point_done(run.points.back());
+  // One point per quality, the standard one first (plan_sweep): its image is what the
+  // others' vs_standard is measured against.
+  std::optional<Framebuffer> standard;
+  for (std::size_t q = 0; q < backends.size(); ++q) {
+    SweepPoint point = fast;
+    point.quality = plan.qualities[q];
+    Framebuffer fb(size.width, size.height);
+    if (Status s = time_fast_point(*backends[q], scene, mode, policy, fb, point); !s.ok()) return s;
+    const ImageView image = view_of(fb.image, fb.ids);
+    measure(point, image);
+    if (standard) point.vs_standard = measure_error(view_of(standard->image, standard->ids), image, o.interior, plan.objects);
+    else if (point.quality == "standard") point.vs_standard = measure_error(image, image, o.interior, plan.objects);
+    if (point.quality == "standard") standard.emplace(std::move(fb));
+    run.points.push_back(point);
+    progress.point_done(run.points.back());
+    if (q == 0) fast.frame_ms = point.frame_ms;  // the peer's frame count follows the first point's
+  }
   if (!plan.with_peer) return Status::success();
 
   SweepPoint peer = fast;
   peer.renderer = "llvmpipe";
+  peer.quality.clear();
   PeerRequest request;
   request.path = plan.peer_path;
   request.scene = o.scene;
@@ -238,10 +269,13 @@ Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& si
 
 // Every cell at one size: one renderer sized for it, the ray tracer's image once.
 Status measure_size(const SweepOptions& o, const SweepPlan& plan, const Size& size, Progress& progress, SweepRun& run) {
-  std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, backend); !s.ok()) return s;
-  run.isa = backend->isa();
-  run.threads = backend->threads();
+  std::vector<std::unique_ptr<RenderBackend>> backends(plan.qualities.size());
+  for (std::size_t q = 0; q < backends.size(); ++q)
+    if (Status s = make_backend("fast", o.threads, o.isa, 64, size.width, size.height, plan.qualities[q], backends[q]);
+        !s.ok())
+      return s;
+  run.isa = backends[0]->isa();
+  run.threads = backends[0]->threads();
   Scene traced = plan.probe;
   traced.width = size.width, traced.height = size.height;
   Framebuffer truth(size.width, size.height);
@@ -256,7 +290,7 @@ Status measure_size(const SweepOptions& o, const SweepPlan& plan, const Size& si
         Scene scene;
         if (Status s = build_scene(o.scene, tessellation_of(cell), true, size.text, scene); !s.ok()) return s;
         for (Shading mode : plan.modes)
-          if (Status s = measure_cell(o, plan, size, cell, scene, mode, *backend, truth_view, progress, run); !s.ok())
+          if (Status s = measure_cell(o, plan, size, cell, scene, mode, backends, truth_view, progress, run); !s.ok())
             return s;
       }
   return Status::success();
@@ -274,6 +308,7 @@ Status write_outputs(const SweepOptions& o, const SweepPlan& plan, const SweepRu
   settings["sizes"] = o.sizes;
   settings["rings"] = o.rings;
   settings["floor_divs"] = o.floor_divs;
+  settings["quality"] = plan.qualities;
   settings["interior"] = o.interior;
   settings["frames"] = o.frames > 0 ? nlohmann::ordered_json(o.frames) : nlohmann::ordered_json();
   settings["min_ms"] = o.min_ms;
@@ -350,6 +385,12 @@ Command add_sweep_command(CLI::App& parent) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(1, 1024).description(""));
+  app->add_option("--quality", o.quality,
+                  "facet's shading qualities, comma-separated, each a series of its own (" + std::string(kQualityHelp) +
+                      ")")
+      ->type_name("LIST")
+      ->delimiter(',')
+      ->capture_default_str();
   app->add_flag("--quick", o.quick, "a short sweep: divs 4,15,60 at 300x300, 60 ms a point (options given win)");
   app->add_option("--threads", o.threads, "threads of the fast renderer, the ray tracer and llvmpipe; 0 = all cores")
       ->type_name("N")

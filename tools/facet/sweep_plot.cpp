@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <map>
 #include <sstream>
+#include <tuple>
 
 #include "sweep_report.hpp"
 
@@ -86,21 +87,22 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
   for (const auto& [w, h] : sizes) {
     std::ostringstream plot;
     std::map<std::string, std::vector<std::size_t>> by_renderer;
-    // Tessellations in the order they first appear; each is a series of its own per mode.
-    std::vector<std::pair<std::string, int>> tessellations;
+    // Tessellations and qualities in the order they first appear; each is a series of its
+    // own per mode.
+    std::vector<std::tuple<std::string, int, std::string>> tessellations;
     for (const SweepPoint& p : points)
-      if (std::find(tessellations.begin(), tessellations.end(), std::make_pair(p.rings, p.floor_divs)) ==
+      if (std::find(tessellations.begin(), tessellations.end(), std::make_tuple(p.rings, p.floor_divs, p.quality)) ==
           tessellations.end())
-        tessellations.emplace_back(p.rings, p.floor_divs);
+        tessellations.emplace_back(p.rings, p.floor_divs, p.quality);
     for (const char* renderer : {"facet", "llvmpipe"})
       for (std::size_t t = 0; t < tessellations.size(); ++t)
         for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
-          const auto& [rings, floor_divs] = tessellations[t];
+          const auto& [rings, floor_divs, quality] = tessellations[t];
           std::vector<std::size_t> series;
           for (std::size_t i = 0; i < points.size(); ++i) {
             const SweepPoint& p = points[i];
             if (p.renderer == renderer && p.shading == mode && p.rings == rings && p.floor_divs == floor_divs &&
-                p.width == w && p.height == h && plottable(p))
+                p.quality == quality && p.width == w && p.height == h && plottable(p))
               series.push_back(i);
           }
           if (series.empty()) continue;
@@ -119,7 +121,7 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
                << (facet ? "pt " + std::to_string(kFilled[shape]) + " ps 1.0"
                          : "dt 2 pt " + std::to_string(kOpen[shape]) + " ps 1.3")
                << " lc rgb '" << mode_color(mode) << "' title "
-               << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs)) << ", \\\n     " << name
+               << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs, quality)) << ", \\\n     " << name
                << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '" << mode_color(mode) << "' notitle";
         }
     for (const auto& [renderer, candidates] : by_renderer) {

@@ -1,6 +1,6 @@
 // `facet sweep`: what one point of the sweep is and how it is measured (docs/performance.md,
-// "Run time against error"). A point is a renderer (facet's fast path, or the llvmpipe
-// peer) at one shading mode, divs and size: its median ms per frame, and its error
+// "Run time against error"). A point is a renderer (facet's fast path at one shading
+// quality, or the llvmpipe peer) at one shading mode, divs and size: its median ms per frame, and its error
 // against the analytic ray tracer and against the reference rasterizer, for the whole
 // image and per object.
 #pragma once
@@ -35,11 +35,14 @@ struct SweepPoint {
   int divs = 0;
   std::string rings = "y";  // sphere rings: y (the book's) or angle
   int floor_divs = 1;       // the floor as an N x N grid
+  std::string quality;      // facet's shading quality (facet/quality.hpp); empty for llvmpipe
   int width = 0, height = 0;
   std::uint64_t triangles = 0;   // in the scene, all instances
   std::vector<double> frame_ms;  // the timed frames, after one warm-up
   double median_ms = 0, min_ms = 0;
-  ErrorFigures vs_raytrace, vs_reference;
+  // vs_standard: against facet's image at the standard quality, same cell and mode
+  // (measured when the sweep's qualities include standard; for standard itself, 0).
+  ErrorFigures vs_raytrace, vs_reference, vs_standard;
 };
 
 // How many frames a point is timed over: `frames` > 0 exactly that many; otherwise at

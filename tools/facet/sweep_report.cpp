@@ -67,18 +67,19 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 
 const char* const kSweepColumns = R"(CSV (one row per point; the JSON's "points" hold the same figures):
   renderer (facet or llvmpipe), scene, shading, divs, rings (y or angle), floor_divs,
-  width, height, triangles (scene), frames (timed, after one warm-up), median_ms,
-  min_ms, then for R in rt (against the ray tracer) and ref (against the reference
-  rasterizer), for O in all and id1, id2, ... (one object, by instance index + 1):
+  quality (facet's shading quality; empty for llvmpipe), width, height, triangles
+  (scene), frames (timed, after one warm-up), median_ms, min_ms, then for R in rt
+  (against the ray tracer), ref (against the reference rasterizer) and std (against
+  facet's image at the standard quality, when --quality lists it), for O in all and id1, id2, ... (one object, by instance index + 1):
   R_O_rmse, R_O_psnr_db (inf when exact), R_O_p99_abs, R_O_max_abs (8-bit levels),
   R_O_share_over_1, R_O_share_over_8 (share of compared pixels off by more than 1 / 8
   levels), R_O_coverage_mismatch, R_O_pixels_compared; empty where R was not run.
 JSON: {"machine": {cpu_model, cores, threads, isa, compiler, gl_renderer},
   "settings": {the sweep's options, seconds}, "objects": N,
-  "points": [{renderer, scene, shading, divs, rings, floor_divs, width, height,
-  triangles, frames, median_ms, min_ms, frame_ms, vs_raytrace, vs_reference:
-  {all: {metrics}, objects: [{id, metrics}]} or null}],
-  "summary": [{renderer, width, height, shading, rings, floor_divs, target_rmse,
+  "points": [{renderer, scene, shading, divs, rings, floor_divs, quality, width, height,
+  triangles, frames, median_ms, min_ms, frame_ms, vs_raytrace, vs_reference,
+  vs_standard: {all: {metrics}, objects: [{id, metrics}]} or null}],
+  "summary": [{renderer, width, height, shading, rings, floor_divs, quality, target_rmse,
   cheapest_reaching, budget_ms, best_within: point index or null}]}.)";
 
 Machine describe_machine(int threads, const std::string& isa) {
@@ -103,10 +104,11 @@ Machine describe_machine(int threads, const std::string& isa) {
   return m;
 }
 
-std::string series_name(Shading mode, const std::string& rings, int floor_divs) {
+std::string series_name(Shading mode, const std::string& rings, int floor_divs, const std::string& quality) {
   std::string name = to_string(mode);
   if (rings != "y") name += " rings-" + rings;
   if (floor_divs != 1) name += " floor-" + std::to_string(floor_divs);
+  if (!quality.empty() && quality != "standard") name += " quality-" + quality;
   return name;
 }
 
@@ -117,13 +119,14 @@ std::optional<double> headline_error(const SweepPoint& p) {
 
 std::vector<SeriesSummary> summarize(const std::vector<SweepPoint>& points, double target_rmse, double budget_ms) {
   std::vector<SeriesSummary> out;
-  std::map<std::tuple<std::string, int, int, int, std::string, int>, std::size_t> series;
+  std::map<std::tuple<std::string, int, int, int, std::string, int, std::string>, std::size_t> series;
   for (std::size_t i = 0; i < points.size(); ++i) {
     const SweepPoint& p = points[i];
-    const auto key = std::make_tuple(p.renderer, p.width, p.height, int(p.shading), p.rings, p.floor_divs);
+    const auto key = std::make_tuple(p.renderer, p.width, p.height, int(p.shading), p.rings, p.floor_divs, p.quality);
     auto [it, added] = series.try_emplace(key, out.size());
     if (added)
-      out.push_back({p.renderer, p.width, p.height, p.shading, p.rings, p.floor_divs, std::nullopt, std::nullopt});
+      out.push_back(
+          {p.renderer, p.width, p.height, p.shading, p.rings, p.floor_divs, p.quality, std::nullopt, std::nullopt});
     SeriesSummary& s = out[it->second];
     const std::optional<double> error = headline_error(p);
     if (!error) continue;
@@ -136,18 +139,19 @@ std::vector<SeriesSummary> summarize(const std::vector<SweepPoint>& points, doub
 }
 
 std::string to_csv(const std::vector<SweepPoint>& points, int objects) {
-  std::string text = "renderer,scene,shading,divs,rings,floor_divs,width,height,triangles,frames,median_ms,min_ms";
-  for (const char* r : {"rt", "ref"})
+  std::string text =
+      "renderer,scene,shading,divs,rings,floor_divs,quality,width,height,triangles,frames,median_ms,min_ms";
+  for (const char* r : {"rt", "ref", "std"})
     for (int o = 0; o <= objects; ++o)
       for (const char* metric : kMetricNames)
         text += std::string(",") + r + "_" + (o == 0 ? std::string("all") : "id" + std::to_string(o)) + "_" + metric;
   text += '\n';
   for (const SweepPoint& p : points) {
     text += p.renderer + "," + p.scene + "," + to_string(p.shading) + "," + std::to_string(p.divs) + "," + p.rings +
-            "," + std::to_string(p.floor_divs) + "," + std::to_string(p.width) + "," + std::to_string(p.height) + "," +
+            "," + std::to_string(p.floor_divs) + "," + p.quality + "," + std::to_string(p.width) + "," + std::to_string(p.height) + "," +
             std::to_string(p.triangles) + "," + std::to_string(p.frame_ms.size()) + "," + csv_number(p.median_ms) +
             "," + csv_number(p.min_ms);
-    for (const ErrorFigures* e : {&p.vs_raytrace, &p.vs_reference})
+    for (const ErrorFigures* e : {&p.vs_raytrace, &p.vs_reference, &p.vs_standard})
       for (int o = 0; o <= objects; ++o) {
         const bool have = e->measured && (o == 0 || std::size_t(o) <= e->objects.size());
         const std::vector<double> values = have ? metric_values(o == 0 ? e->all : e->objects[std::size_t(o - 1)])
@@ -184,6 +188,7 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
     r["divs"] = p.divs;
     r["rings"] = p.rings;
     r["floor_divs"] = p.floor_divs;
+    r["quality"] = p.quality.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(p.quality);
     r["width"] = p.width;
     r["height"] = p.height;
     r["triangles"] = p.triangles;
@@ -193,6 +198,7 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
     r["frame_ms"] = p.frame_ms;
     r["vs_raytrace"] = json_errors(p.vs_raytrace);
     r["vs_reference"] = json_errors(p.vs_reference);
+    r["vs_standard"] = json_errors(p.vs_standard);
     rows.push_back(r);
   }
   j["points"] = rows;
@@ -207,6 +213,7 @@ nlohmann::ordered_json to_json(const Machine& machine, const nlohmann::ordered_j
                       {"shading", to_string(s.shading)},
                       {"rings", s.rings},
                       {"floor_divs", s.floor_divs},
+                      {"quality", s.quality.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(s.quality)},
                       {"target_rmse", target_rmse},
                       {"cheapest_reaching", index(s.cheapest_reaching)},
                       {"budget_ms", budget_ms},
@@ -229,7 +236,7 @@ std::string summary_text(const std::vector<SweepPoint>& points, const std::vecto
       return format("divs %d: %.3f ms, RMSE %.3f", p.divs, p.median_ms, *headline_error(p));
     };
     const std::string name =
-        s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs);
+        s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs, s.quality);
     text += format("  %-42s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
                    describe(s.best_within).c_str());
   }

@@ -24,17 +24,18 @@ struct Machine {
 };
 Machine describe_machine(int threads, const std::string& isa);
 
-// A series' name: the mode, with the tessellation when it is not the book's
-// ("phong rings-angle floor-16").
-std::string series_name(Shading mode, const std::string& rings, int floor_divs);
+// A series' name: the mode, with the tessellation when it is not the book's and the
+// quality when it is not the standard one ("phong rings-angle floor-16 quality-fast").
+std::string series_name(Shading mode, const std::string& rings, int floor_divs, const std::string& quality);
 
-// The summary of one series (renderer, size, shading, tessellation): indices into the points.
+// The summary of one series (renderer, size, shading, tessellation, quality): indices into the points.
 struct SeriesSummary {
   std::string renderer;
   int width = 0, height = 0;
   Shading shading = Shading::phong;
   std::string rings;
   int floor_divs = 1;
+  std::string quality;
   std::optional<std::size_t> cheapest_reaching;  // lowest median_ms with RMSE <= target
   std::optional<std::size_t> best_within;        // lowest RMSE with median_ms <= budget
 };
