@@ -210,7 +210,9 @@ void prepare_scratch(Frame& f) {
   f.scratch_ready = true;
 }
 
-void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
+// `quality`: the shading quality of the shade stage (facet/quality.hpp); the other stages
+// run at the standard one.
+void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQuality quality = kQualityStandard) {
   std::string error;
   Frame* frame = prepare(c, error);
   if (!frame) {
@@ -260,9 +262,10 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
     }
     case Stage::shade: {
       prepare_scratch(f);
+      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade;
       for (auto _ : state) {
         TileCounts counts;
-        for (int tile = 0; tile < tiles; ++tile) f.passes.shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
+        for (int tile = 0; tile < tiles; ++tile) shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
         benchmark::DoNotOptimize(f.color.data());
         benchmark::ClobberMemory();
         pixels += double(counts.fragments);
@@ -297,6 +300,14 @@ void register_matrix() {
           const Config c{mode, w, h, divs};
           benchmark::RegisterBenchmark(name, [stage, c](benchmark::State& s) { bench_stage(s, stage, c); })
               ->Unit(benchmark::kMillisecond);
+          // Phong's per-pixel shading at the other named qualities (the standard one is above).
+          if (stage != Stage::shade || mode != Shading::phong) continue;
+          for (ShadingQuality q : {kQualityExact, kQualityFast, kQualityFastest}) {
+            const std::string named = std::string(name) + "/quality=" + facet::to_string(q);
+            benchmark::RegisterBenchmark(named.c_str(), [c, q](benchmark::State& s) {
+              bench_stage(s, Stage::shade, c, q);
+            })->Unit(benchmark::kMillisecond);
+          }
         }
 }
 

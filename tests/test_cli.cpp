@@ -65,7 +65,7 @@ std::size_t covered(const facet::io::Image& image) {
 
 // The keys `facet render --json` documents in its --help.
 const char* const kRenderKeys[] = {
-    "scene", "divs", "width", "height", "shading", "renderer", "isa", "threads", "frames",
+    "scene", "divs", "width", "height", "shading", "renderer", "isa", "quality", "threads", "frames",
     "warmup_frames", "ids", "median_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
     "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
@@ -376,6 +376,34 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(bad.exit_code == 2);
   CHECK(contains(bad.err, "facet: "));
   CHECK(contains(bad.err, "--isa"));
+}
+
+TEST_CASE("render --quality picks the fast renderer's shading quality; a bad one is a usage error") {
+  TempDir dir;
+  auto quality_of = [&](const std::string& args) {
+    const Run run = run_facet(dir, "render --size 48x48 --frames 1 --json " + args);
+    INFO(args, "\n", run.err);
+    REQUIRE(run.exit_code == 0);
+    return nlohmann::json::parse(run.out)["quality"];
+  };
+  CHECK(quality_of("") == "standard");
+  CHECK(quality_of("--quality exact") == "exact");
+  CHECK(quality_of("--quality fastest") == "fastest");
+  CHECK(quality_of("--quality fast/estimate") == "fastest");  // the level's own name
+  CHECK(quality_of("--quality polynomial/estimate") == "polynomial/estimate");
+  CHECK(quality_of("--renderer reference").is_null());
+  // The levels give different images (the setting reaches the kernels).
+  REQUIRE(run_facet(dir, "render --size 96x96 --out standard.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --size 96x96 --quality fastest --out fastest.png").exit_code == 0);
+  CHECK(read_image(dir / "standard.png").rgba != read_image(dir / "fastest.png").rgba);
+  for (const char* bad : {"--quality best", "--quality fast/", "--renderer reference --quality fast"}) {
+    const Run run = run_facet(dir, std::string("render --size 32x32 --out bad.png ") + bad);
+    INFO(bad, "\n", run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, "quality"));
+    CHECK(!std::filesystem::exists(dir / "bad.png"));
+  }
 }
 
 TEST_CASE("--scene that is not a regular file or is empty says so") {

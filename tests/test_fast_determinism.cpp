@@ -331,3 +331,48 @@ TEST_CASE("reserve() between frames changes the capacity") {
   const FrameBuffers small_again = render_frame(*r, scene, Shading::phong, 600, 600);
   CHECK(small_again.identical(small_before));
 }
+
+TEST_CASE("every shading quality setting is deterministic across thread counts and is applied") {
+  const Scene& scene = facet::test::builtin_scene("spheres", 15);
+  for (SpecularPow p : {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast}) {
+    for (InvSqrt q : {InvSqrt::exact, InvSqrt::newton, InvSqrt::estimate}) {
+      const ShadingQuality quality{p, q};
+      RendererSettings one = settings_for(600, 600, 1), three = settings_for(600, 600, 3);
+      one.quality = three.quality = quality;
+      auto r1 = make_renderer(one);
+      auto r3 = make_renderer(three);
+      auto standard = make_renderer(settings_for(600, 600, 2));
+      for (Shading mode : kModes) {
+        INFO("quality ", to_string(quality), " ", name(mode));
+        const FrameBuffers a = render_frame(*r1, scene, mode, 600, 600);
+        const FrameBuffers b = render_frame(*r3, scene, mode, 600, 600);
+        CHECK_MESSAGE(a.identical(b), a.differing_pixels(b), " pixels differ between 1 and 3 threads");
+        CHECK(render_frame(*r3, scene, mode, 600, 600).identical(b));  // and on every run
+        // The cheap levels really run other kernels: Phong's highlights move.
+        if (mode == Shading::phong && (quality == kQualityFast || quality == kQualityFastest))
+          CHECK(!a.identical(render_frame(*standard, scene, mode, 600, 600)));
+      }
+    }
+  }
+}
+
+TEST_CASE("reserve() switches the shading quality; a quality outside its enums is refused") {
+  const Scene& scene = facet::test::builtin_scene("spheres", 15);
+  auto r = make_renderer(settings_for(600, 600, 2));
+  RendererSettings fastest = settings_for(600, 600, 2);
+  fastest.quality = kQualityFastest;
+  REQUIRE(r->reserve(fastest).ok());
+  CHECK(r->settings().quality == kQualityFastest);
+  auto fresh = make_renderer(fastest);
+  CHECK(render_frame(*r, scene, Shading::phong, 600, 600).identical(render_frame(*fresh, scene, Shading::phong, 600, 600)));
+
+  RendererSettings bad = settings_for(600, 600, 2);
+  bad.quality.pow = SpecularPow(7);
+  std::unique_ptr<Renderer> none;
+  const Status st = Renderer::create(bad, none);
+  CHECK(st.code == StatusCode::invalid_argument);
+  CHECK(st.message.find("quality") != std::string::npos);
+  CHECK(none == nullptr);
+  CHECK(r->reserve(bad).code == StatusCode::invalid_argument);
+  CHECK(r->settings().quality == kQualityFastest);  // left as it was
+}

@@ -68,14 +68,15 @@ TEST_CASE("a tiny sweep writes CSV, JSON and the plot script; Phong's error fall
   std::vector<std::string> header;
   const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
   REQUIRE(rows.size() == 2);
-  // 12 point columns, then 8 figures x (all + 4 objects of `spheres`) x 2 references.
-  CHECK(header.size() == 12 + 8 * 5 * 2);
+  // 13 point columns, then 8 figures x (all + 4 objects of `spheres`) x 3 references.
+  CHECK(header.size() == 13 + 8 * 5 * 3);
   for (const char* column : {"renderer",
                              "scene",
                              "shading",
                              "divs",
                              "rings",
                              "floor_divs",
+                             "quality",
                              "width",
                              "height",
                              "triangles",
@@ -167,6 +168,8 @@ TEST_CASE("bad sweep options fail before any work, with a message and no file") 
       {"sweep --out no-such-folder/s", "no-such-folder/s"},
       {"sweep --scene no-such-scene --out s", "unknown scene 'no-such-scene'"},
       {"sweep --peer llvmpipe --peer-path /nonexistent/peer --out s", "no peer program at '/nonexistent/peer'"},
+      {"sweep --quality best --out s", "unknown quality 'best'"},
+      {"sweep --quality fast,fast/newton --out s", "'fast/newton' is listed twice"},
   };
   for (const Case& c : cases) {
     const ProgramRun run = run_program(folder, FACET_CLI, c.args);
@@ -207,4 +210,45 @@ TEST_CASE("tessellation axes: each sphere mesh and floor grid is its own series;
       folder, FACET_CLI, "sweep --scene '" FACET_SOURCE_DIR "/scenes/spheres.json' --floor-divs 4 --out s2");
   CHECK(file.exit_code == 2);
   CHECK(contains(file.err, "apply to built-in scenes only"));
+}
+
+TEST_CASE("quality axis: one series per mode and quality, standard first, each measured against standard") {
+  TempFolder folder("sweep");
+  const ProgramRun run = run_program(
+      folder, FACET_CLI,
+      "sweep --shading gouraud,phong --divs 15 --sizes 96x96 --quality fastest,standard --min-ms 1 --out s");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  CHECK(contains(run.err, "[2/4] facet gouraud divs 15 96x96 quality fastest"));
+  std::vector<std::string> header;
+  const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
+  REQUIRE(rows.size() == 4);
+  for (int mode = 0; mode < 2; ++mode) {
+    const Row& standard = rows[std::size_t(2 * mode)];
+    const Row& fastest = rows[std::size_t(2 * mode + 1)];
+    CHECK(standard.at("quality") == "standard");
+    CHECK(fastest.at("quality") == "fastest");
+    CHECK(number(standard, "std_all_rmse") == 0);
+    CHECK(number(fastest, "std_all_pixels_compared") > 1000);
+    CHECK(number(fastest, "std_all_rmse") < 1);  // the level's promise, on a small frame
+    CHECK(number(fastest, "ref_all_rmse") < 1);
+  }
+  CHECK(number(rows[3], "std_all_rmse") > 0);  // Phong's highlights do move
+  CHECK(contains(run.out, "facet 96x96 phong quality-fastest"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(folder.path / "s.json"));
+  CHECK(j["summary"].size() == 4);
+  CHECK(j["points"][1]["quality"] == "fastest");
+  CHECK(j["points"][1]["vs_standard"]["all"]["rmse"].get<double>() ==
+        doctest::Approx(number(rows[1], "std_all_rmse")).epsilon(1e-5));
+  CHECK(j["settings"]["quality"] == nlohmann::json::array({"standard", "fastest"}));
+  CHECK(contains(slurp(folder.path / "s.gp"), "facet phong quality-fastest"));
+
+  // Without standard in the list there is nothing to measure against.
+  const ProgramRun alone = run_program(
+      folder, FACET_CLI, "sweep --shading phong --divs 15 --sizes 48x48 --quality fast --min-ms 1 --quiet --out t");
+  REQUIRE(alone.exit_code == 0);
+  const std::vector<Row> fast_rows = read_csv(slurp(folder.path / "t.csv"), header);
+  REQUIRE(fast_rows.size() == 1);
+  CHECK(fast_rows[0].at("quality") == "fast");
+  CHECK(fast_rows[0].at("std_all_rmse").empty());
 }
