@@ -151,7 +151,12 @@ Frame* prepare(const Config& c, std::string& error) {
   }
   f.isa = best_isa();
   f.lights = light_set_in_camera_space(f.scene);
-  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).at(kQualityStandard).light_batch, kernels_for(f.isa).triangle_cull};
+  f.view = ViewSetup{c.width,
+                     c.height,
+                     c.shading,
+                     &f.lights,
+                     kernels_for(f.isa).at(kQualityStandard).light_batch,
+                     kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;

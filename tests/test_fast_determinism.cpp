@@ -364,7 +364,8 @@ TEST_CASE("reserve() switches the shading quality; a quality outside its enums i
   REQUIRE(r->reserve(fastest).ok());
   CHECK(r->settings().quality == kQualityFastest);
   auto fresh = make_renderer(fastest);
-  CHECK(render_frame(*r, scene, Shading::phong, 600, 600).identical(render_frame(*fresh, scene, Shading::phong, 600, 600)));
+  CHECK(render_frame(*r, scene, Shading::phong, 600, 600)
+            .identical(render_frame(*fresh, scene, Shading::phong, 600, 600)));
 
   RendererSettings bad = settings_for(600, 600, 2);
   bad.quality.pow = SpecularPow(7);

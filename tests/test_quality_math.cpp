@@ -145,8 +145,8 @@ TEST_CASE("x^s at every SpecularPow setting is within the bound the header state
         if (in.ref[i] >= 0x1p-8) max_rel = std::max(max_rel, err / in.ref[i]);
         if (in.s[i] == 0.0f && out[i] != 1.0f) s0_exact = false;
       }
-      MESSAGE(std::string(to_string(isa)), " pow ", std::string(to_string(m)), ": max |error| ", max_abs, " (", max_abs * 255,
-              " levels; at x = ", in.x[worst], ", s = ", in.s[worst], "), max relative ", max_rel);
+      MESSAGE(std::string(to_string(isa)), " pow ", std::string(to_string(m)), ": max |error| ", max_abs, " (",
+              max_abs * 255, " levels; at x = ", in.x[worst], ", s = ", in.s[worst], "), max relative ", max_rel);
       INFO(std::string(to_string(isa)), " pow ", std::string(to_string(m)));
       CHECK(max_abs <= pow_abs_bound(m, isa));
       CHECK(max_rel <= pow_rel_bound(m, isa));
@@ -170,8 +170,8 @@ TEST_CASE("1/sqrt at every InvSqrt setting is within the bound the header states
         const double rel = std::fabs(double(out[i]) - ref) / ref;
         if (!(rel <= max_rel)) max_rel = rel, worst = i;
       }
-      MESSAGE(std::string(to_string(isa)), " inv_sqrt ", std::string(to_string(m)), ": max relative error ", max_rel, " (", max_rel * 255,
-              " levels on a diffuse term; at a = ", a[worst], ")");
+      MESSAGE(std::string(to_string(isa)), " inv_sqrt ", std::string(to_string(m)), ": max relative error ", max_rel,
+              " (", max_rel * 255, " levels on a diffuse term; at a = ", a[worst], ")");
       INFO(std::string(to_string(isa)), " inv_sqrt ", std::string(to_string(m)));
       CHECK(max_rel <= inv_sqrt_bound(m, isa));
     }

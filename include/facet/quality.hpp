@@ -32,12 +32,13 @@
 // u e^-u r <= r/e, whatever s.
 //
 // An error e relative in 1/sqrt moves a diffuse term by e and cos(R, V) by up to ~5e
-// (|L|, |V| and the normal's length), which the power multiplies by s: with s = 500,
-// `estimate` errs by tens of levels at the peak of a highlight (README, docs/performance.md
-// "Quality levels" give the image errors). The scalar ISA's `newton` is 1/std::sqrt (its
-// `estimate` is SSE's rsqrtss, baseline x86-64). Flat and Gouraud normals are made unit
-// with IEEE sqrt and divide at every level (once per triangle or corner), and a
-// directional light's 1/|L| is computed once per light in float.
+// (|L|, |V| and the normal's length), which the power multiplies by s: on `spheres`
+// (s = 500) `estimate` moves highlight pixels by up to 3 levels, 0.04 levels RMSE over the
+// image (docs/performance.md, "Quality levels", gives every level's image error). The
+// scalar ISA's `newton` is 1/std::sqrt (its `estimate` is SSE's rsqrtss, baseline
+// x86-64). Flat and Gouraud normals are made unit with IEEE sqrt and divide at every level
+// (once per triangle or corner), and a directional light's 1/|L| is computed once per
+// light in float.
 #pragma once
 
 #include <cstdint>

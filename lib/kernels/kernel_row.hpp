@@ -16,7 +16,9 @@ inline namespace FACET_ISA {
 template <class Ops>
 struct OwnLightBatch {
   template <ShadingQuality Q>
-  static constexpr LightBatchFn fn() { return &BatchLightingImpl<Ops, Q>::run; }
+  static constexpr LightBatchFn fn() {
+    return &BatchLightingImpl<Ops, Q>::run;
+  }
 };
 
 template <class Ops, ShadingQuality Q>

@@ -25,16 +25,16 @@ using InvSqrtProbeFn = void (*)(const float* x, float* out, int n);
 
 // What one shading quality setting changes in a row.
 struct ShadeKernels {
-  TileKernel tile;            // both tile passes, scratch on the stack
-  TileShadeFn shade;          // tile pass 2 alone
-  LightBatchFn light_batch;   // flat triangles and Gouraud corners, many at a time
+  TileKernel tile;           // both tile passes, scratch on the stack
+  TileShadeFn shade;         // tile pass 2 alone
+  LightBatchFn light_batch;  // flat triangles and Gouraud corners, many at a time
   PowProbeFn pow;
   InvSqrtProbeFn inv_sqrt;
 };
 
 struct IsaKernels {
   Isa isa;
-  TileRasterFn rasterize;     // tile pass 1 alone (no quality setting)
+  TileRasterFn rasterize;  // tile pass 1 alone (no quality setting)
   // [SpecularPow][InvSqrt]
   std::array<std::array<ShadeKernels, kInvSqrtMethods>, kSpecularPowMethods> shading;
   TriangleCullFn triangle_cull;   // a cached chunk's triangles, many at a time
@@ -55,9 +55,10 @@ Isa best_isa();
 extern const IsaKernels kScalarKernels, kSse42Kernels, kAvx2Kernels, kAvx512Kernels;
 
 // Every shading quality setting, as X(pow, inv_sqrt).
-#define FACET_EACH_QUALITY(X)                                                                                        \
-  X(exact, exact) X(exact, newton) X(exact, estimate) X(polynomial, exact) X(polynomial, newton)                     \
-      X(polynomial, estimate) X(fast, exact) X(fast, newton) X(fast, estimate)
+#define FACET_EACH_QUALITY(X)                                                                            \
+  X(exact, exact)                                                                                        \
+  X(exact, newton) X(exact, estimate) X(polynomial, exact) X(polynomial, newton) X(polynomial, estimate) \
+      X(fast, exact) X(fast, newton) X(fast, estimate)
 
 // The AVX2 build of batch lighting at each quality, which the AVX-512 row uses too
 // (kernels_avx512.cpp). Defined in kernels_avx2.cpp as explicit specializations: ordinary
@@ -65,10 +66,10 @@ extern const IsaKernels kScalarKernels, kSse42Kernels, kAvx2Kernels, kAvx512Kern
 // (tools/check_isa_symbols.sh).
 template <ShadingQuality Q>
 void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, LightBatch& batch);
-#define FACET_DECLARE_LIGHT_BATCH_AVX2(P, R)                                                           \
-  template <>                                                                                         \
+#define FACET_DECLARE_LIGHT_BATCH_AVX2(P, R)                                                                      \
+  template <>                                                                                                     \
   void light_batch_avx2<ShadingQuality{SpecularPow::P, InvSqrt::R}>(const simd::LightSet& lights, float specular, \
-                                                                     float cut, LightBatch& batch);
+                                                                    float cut, LightBatch& batch);
 FACET_EACH_QUALITY(FACET_DECLARE_LIGHT_BATCH_AVX2)
 #undef FACET_DECLARE_LIGHT_BATCH_AVX2
 

@@ -10,12 +10,12 @@
 
 namespace facet::pipeline {
 
-#define FACET_DEFINE_LIGHT_BATCH_AVX2(P, R)                                                                     \
-  template <>                                                                                                  \
+#define FACET_DEFINE_LIGHT_BATCH_AVX2(P, R)                                                                       \
+  template <>                                                                                                     \
   void light_batch_avx2<ShadingQuality{SpecularPow::P, InvSqrt::R}>(const simd::LightSet& lights, float specular, \
-                                                                     float cut, LightBatch& batch) {           \
+                                                                    float cut, LightBatch& batch) {               \
     BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, ShadingQuality{SpecularPow::P, InvSqrt::R}>::run( \
-        lights, specular, cut, batch);                                                                         \
+        lights, specular, cut, batch);                                                                            \
   }
 FACET_EACH_QUALITY(FACET_DEFINE_LIGHT_BATCH_AVX2)
 #undef FACET_DEFINE_LIGHT_BATCH_AVX2
@@ -23,7 +23,9 @@ FACET_EACH_QUALITY(FACET_DEFINE_LIGHT_BATCH_AVX2)
 namespace {
 struct Avx2LightBatch {
   template <ShadingQuality Q>
-  static constexpr LightBatchFn fn() { return &light_batch_avx2<Q>; }
+  static constexpr LightBatchFn fn() {
+    return &light_batch_avx2<Q>;
+  }
 };
 }  // namespace
 

@@ -22,7 +22,9 @@ namespace facet::pipeline {
 namespace {
 struct Avx2LightBatch {
   template <ShadingQuality Q>
-  static constexpr LightBatchFn fn() { return &light_batch_avx2<Q>; }
+  static constexpr LightBatchFn fn() {
+    return &light_batch_avx2<Q>;
+  }
 };
 }  // namespace
 

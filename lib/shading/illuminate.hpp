@@ -9,8 +9,8 @@
 #include "facet/quality.hpp"
 #include "shading/light_set.hpp"
 #include "simd/fast_math.hpp"
-#include "simd/ops.hpp"
 #include "simd/isa_namespace.hpp"
+#include "simd/ops.hpp"
 
 namespace facet::simd {
 inline namespace FACET_ISA {

@@ -56,8 +56,9 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (name == "reference") {
     if (quality != "standard")
       return Status::error(StatusCode::invalid_argument,
-                           "--quality " + quality + ": only the fast renderer has quality settings (the reference "
-                           "evaluates the equation in double)");
+                           "--quality " + quality +
+                               ": only the fast renderer has quality settings (the reference "
+                               "evaluates the equation in double)");
     out = std::make_unique<ReferenceBackend>();
     return Status::success();
   }

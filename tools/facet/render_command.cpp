@@ -104,8 +104,9 @@ int run_render(const RenderOptions& o) {
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality,
-                                backend); !s.ok())
+  if (Status s =
+          make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality, backend);
+      !s.ok())
     return report(s);
 
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();

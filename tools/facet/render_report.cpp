@@ -93,8 +93,8 @@ std::string human_summary(const RenderRun& run) {
   const std::string what =
       format("%s %dx%d %s", run.scene.c_str(), run.width, run.height, to_string(run.shading));
   const std::string quality = run.quality.empty() || run.quality == "standard" ? "" : ", quality " + run.quality;
-  const std::string how = format("%s renderer (%s, %d thread%s%s)", run.renderer.c_str(), run.isa.c_str(),
-                                 run.threads, run.threads == 1 ? "" : "s", quality.c_str());
+  const std::string how = format("%s renderer (%s, %d thread%s%s)", run.renderer.c_str(), run.isa.c_str(), run.threads,
+                                 run.threads == 1 ? "" : "s", quality.c_str());
   const std::string wrote = run.out.empty() ? "" : " -> " + run.out;
   if (!run.timed_run)
     return format("%s: %s %.3f ms%s\n", what.c_str(), how.c_str(), median(run.frame_ms), wrote.c_str());

@@ -21,7 +21,7 @@ struct RenderRun {
   int width = 0, height = 0;
   Shading shading = Shading::phong;
   std::string renderer, isa;
-  std::string quality;         // the fast renderer's shading quality; empty for the reference
+  std::string quality;  // the fast renderer's shading quality; empty for the reference
   int threads = 0;
   bool timed_run = false;      // --frames given: one warm-up, then frame_ms.size() frames
   bool ids = false;            // the timed calls also filled an IdView (only with --out)

@@ -232,7 +232,8 @@ Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& si
     if (Status s = time_fast_point(*backends[q], scene, mode, policy, fb, point); !s.ok()) return s;
     const ImageView image = view_of(fb.image, fb.ids);
     measure(point, image);
-    if (standard) point.vs_standard = measure_error(view_of(standard->image, standard->ids), image, o.interior, plan.objects);
+    if (standard)
+      point.vs_standard = measure_error(view_of(standard->image, standard->ids), image, o.interior, plan.objects);
     else if (point.quality == "standard") point.vs_standard = measure_error(image, image, o.interior, plan.objects);
     if (point.quality == "standard") standard.emplace(std::move(fb));
     run.points.push_back(point);
@@ -385,9 +386,9 @@ Command add_sweep_command(CLI::App& parent) {
       ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(1, 1024).description(""));
-  app->add_option("--quality", o.quality,
-                  "facet's shading qualities, comma-separated, each a series of its own (" + std::string(kQualityHelp) +
-                      ")")
+  app->add_option(
+         "--quality", o.quality,
+         "facet's shading qualities, comma-separated, each a series of its own (" + std::string(kQualityHelp) + ")")
       ->type_name("LIST")
       ->delimiter(',')
       ->capture_default_str();

@@ -121,8 +121,9 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
                << (facet ? "pt " + std::to_string(kFilled[shape]) + " ps 1.0"
                          : "dt 2 pt " + std::to_string(kOpen[shape]) + " ps 1.3")
                << " lc rgb '" << mode_color(mode) << "' title "
-               << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs, quality)) << ", \\\n     " << name
-               << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '" << mode_color(mode) << "' notitle";
+               << gp_quoted(std::string(renderer) + " " + series_name(mode, rings, floor_divs, quality))
+               << ", \\\n     " << name << " using 1:2:3 with labels offset char 0.9,0.6 font ',8' tc rgb '"
+               << mode_color(mode) << "' notitle";
         }
     for (const auto& [renderer, candidates] : by_renderer) {
       const std::vector<std::size_t> front = pareto_front(points, candidates);

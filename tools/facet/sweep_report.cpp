@@ -148,9 +148,9 @@ std::string to_csv(const std::vector<SweepPoint>& points, int objects) {
   text += '\n';
   for (const SweepPoint& p : points) {
     text += p.renderer + "," + p.scene + "," + to_string(p.shading) + "," + std::to_string(p.divs) + "," + p.rings +
-            "," + std::to_string(p.floor_divs) + "," + p.quality + "," + std::to_string(p.width) + "," + std::to_string(p.height) + "," +
-            std::to_string(p.triangles) + "," + std::to_string(p.frame_ms.size()) + "," + csv_number(p.median_ms) +
-            "," + csv_number(p.min_ms);
+            "," + std::to_string(p.floor_divs) + "," + p.quality + "," + std::to_string(p.width) + "," +
+            std::to_string(p.height) + "," + std::to_string(p.triangles) + "," + std::to_string(p.frame_ms.size()) +
+            "," + csv_number(p.median_ms) + "," + csv_number(p.min_ms);
     for (const ErrorFigures* e : {&p.vs_raytrace, &p.vs_reference, &p.vs_standard})
       for (int o = 0; o <= objects; ++o) {
         const bool have = e->measured && (o == 0 || std::size_t(o) <= e->objects.size());
@@ -235,8 +235,8 @@ std::string summary_text(const std::vector<SweepPoint>& points, const std::vecto
       const SweepPoint& p = points[*i];
       return format("divs %d: %.3f ms, RMSE %.3f", p.divs, p.median_ms, *headline_error(p));
     };
-    const std::string name =
-        s.renderer + " " + size_text(s.width, s.height) + " " + series_name(s.shading, s.rings, s.floor_divs, s.quality);
+    const std::string name = s.renderer + " " + size_text(s.width, s.height) + " " +
+                             series_name(s.shading, s.rings, s.floor_divs, s.quality);
     text += format("  %-42s %-40s %s\n", name.c_str(), describe(s.cheapest_reaching).c_str(),
                    describe(s.best_within).c_str());
   }
