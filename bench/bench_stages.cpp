@@ -151,7 +151,12 @@ Frame* prepare(const Config& c, std::string& error) {
   }
   f.isa = best_isa();
   f.lights = light_set_in_camera_space(f.scene);
-  f.view = ViewSetup{c.width, c.height, c.shading, &f.lights, kernels_for(f.isa).light_batch, kernels_for(f.isa).triangle_cull};
+  f.view = ViewSetup{c.width,
+                     c.height,
+                     c.shading,
+                     &f.lights,
+                     kernels_for(f.isa).at(kQualityStandard).light_batch,
+                     kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;
@@ -196,7 +201,7 @@ Frame* prepare(const Config& c, std::string& error) {
   f.tf = make_tile_frame(f.store, f.bins, TileDepth{f.depth.data(), f.tile_epoch.data(), 0},
                          ColorView{f.color.data(), c.width, c.height, std::ptrdiff_t(c.width) * 4}, IdView{}, c.shading,
                          f.lights, f.scene.background);
-  f.passes = kernels_for(f.isa).tile_passes;
+  f.passes = kernels_for(f.isa).passes(kQualityStandard);
   return &f;
 }
 
@@ -210,7 +215,9 @@ void prepare_scratch(Frame& f) {
   f.scratch_ready = true;
 }
 
-void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
+// `quality`: the shading quality of the shade stage (facet/quality.hpp); the other stages
+// run at the standard one.
+void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQuality quality = kQualityStandard) {
   std::string error;
   Frame* frame = prepare(c, error);
   if (!frame) {
@@ -260,9 +267,10 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c) {
     }
     case Stage::shade: {
       prepare_scratch(f);
+      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade;
       for (auto _ : state) {
         TileCounts counts;
-        for (int tile = 0; tile < tiles; ++tile) f.passes.shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
+        for (int tile = 0; tile < tiles; ++tile) shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
         benchmark::DoNotOptimize(f.color.data());
         benchmark::ClobberMemory();
         pixels += double(counts.fragments);
@@ -297,6 +305,14 @@ void register_matrix() {
           const Config c{mode, w, h, divs};
           benchmark::RegisterBenchmark(name, [stage, c](benchmark::State& s) { bench_stage(s, stage, c); })
               ->Unit(benchmark::kMillisecond);
+          // Phong's per-pixel shading at the other named qualities (the standard one is above).
+          if (stage != Stage::shade || mode != Shading::phong) continue;
+          for (ShadingQuality q : {kQualityExact, kQualityFast, kQualityFastest}) {
+            const std::string named = std::string(name) + "/quality=" + facet::to_string(q);
+            benchmark::RegisterBenchmark(named.c_str(), [c, q](benchmark::State& s) {
+              bench_stage(s, Stage::shade, c, q);
+            })->Unit(benchmark::kMillisecond);
+          }
         }
 }
 

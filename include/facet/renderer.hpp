@@ -18,6 +18,7 @@
 
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
+#include "facet/quality.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 #include "facet/tasking.hpp"
@@ -33,6 +34,10 @@ struct RendererSettings {
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;
+  // The shading approximations (facet/quality.hpp): the default, kQualityStandard, is the
+  // arithmetic of tests/golden/fast_path.txt; kQualityExact, kQualityFast and
+  // kQualityFastest trade speed for error with the bounds that header states.
+  ShadingQuality quality = kQualityStandard;
   // How parallel loops run (facet/tasking.hpp). threads is the pool's size for every
   // tasking, the caller's included: Tasking::caller gets at most `threads` jobs a loop.
   Tasking tasking = Tasking::automatic;
@@ -65,9 +70,10 @@ struct FrameStats {
 class Renderer {
  public:
   // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
-  // one triangle per tile or above kMaxBinBudgetBytes, Tasking::caller without
-  // caller_pool.run), unsupported (a forced ISA this CPU lacks, Tasking::onetbb in a build
-  // without oneTBB), out_of_memory (an allocation or a worker thread failed; nothing is kept).
+  // one triangle per tile or above kMaxBinBudgetBytes, a quality outside its enums,
+  // Tasking::caller without caller_pool.run), unsupported (a forced ISA this CPU lacks,
+  // Tasking::onetbb in a build without oneTBB), out_of_memory (an allocation or a worker
+  // thread failed; nothing is kept).
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
   ~Renderer();
 
