@@ -137,9 +137,10 @@ foreach(test_src ${FACET_TESTS})
   if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
     set_tests_properties(${test_name} PROPERTIES LABELS threads)
   endif()
-  # Random scenes against the reference (docs/design.md section 5): bounded in the default
-  # run; `ctest -L stress` with FACET_DIFF_SEEDS=N for more.
-  if(test_name STREQUAL "test_differential")
+  # Random scenes against the reference (docs/design.md section 5) and the conformance
+  # suite (exactly once, far from the origin, depth and continuity; section 12): bounded in
+  # the default run; `ctest -L stress` with FACET_DIFF_SEEDS=N for more.
+  if(test_name MATCHES "^test_(differential|exactly_once|far_from_origin|depth_continuity)$")
     set_tests_properties(${test_name} PROPERTIES LABELS stress)
   endif()
 endforeach()

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "base/limits.hpp"
 #include "records/triangle_records.hpp"
 
 namespace facet::pipeline {
@@ -202,6 +203,31 @@ constexpr int kMaxPiecesPerTriangle = 5;
 // Guard band limit in pixels, a little inside +-2^14 so that snapped coordinates stay in
 // [-2^22, 2^22) subpixels.
 constexpr double kGuardLimitPixels = double(kGuardBandPixels) - 1.0;
+
+// The fixed-point range (docs/design.md section 12), each bound against its type. M is
+// the largest |snapped coordinate|: corners within +-kGuardLimitPixels snap (llround of
+// v 256) to at most 16383 * 256. Then in store_triangle and snapped_visible:
+//   |a|, |b| = |Yi - Yj|, |Xj - Xi| <= 2M                          (int32 in EdgeSetup)
+//   |c| <= |Xi Yj| + |Yi Xj| + 1 <= 2M^2 + 1                         (int64)
+//   |area| <= |(X1 - X0)(Y2 - Y0)| + |(X2 - X0)(Y1 - Y0)| <= 8M^2     (int64)
+//   |E| at a pixel center of the largest view, |x|, |y| < V = 8192 * 256:
+//        |a x| + |b y| + |c| <= 4M V + 2M^2 + 1                      (int64, tile corners)
+//   the tile kernel's stepped form inside a rectangle of at most T = 64 pixels a side
+//   (lib/tile/tile_kernel_impl.hpp): |q + a i + b j| <= T (|a| + |b|) <= 4 T M (int32).
+constexpr std::int64_t kMaxSnappedCoordinate = std::int64_t(kGuardLimitPixels) * kSubpixelScale;
+constexpr std::int64_t kMaxViewPixels = 8192;  // facet::kMaxFramebufferSize may not exceed it
+constexpr std::int64_t kMaxEdgeCoefficient = 2 * kMaxSnappedCoordinate;
+constexpr std::int64_t kMaxEdgeConstant = 2 * kMaxSnappedCoordinate * kMaxSnappedCoordinate + 1;
+constexpr std::int64_t kMaxSnappedArea = 8 * kMaxSnappedCoordinate * kMaxSnappedCoordinate;
+constexpr std::int64_t kMaxEdgeValue =
+    4 * kMaxSnappedCoordinate * (kMaxViewPixels * kSubpixelScale) + kMaxEdgeConstant;
+constexpr std::int64_t kMaxSteppedEdgeValue = 4 * std::int64_t(kTileSize) * kMaxSnappedCoordinate;
+static_assert(kMaxSnappedCoordinate == 4194048 && kMaxSnappedCoordinate < (std::int64_t(1) << 22));
+static_assert(kMaxEdgeCoefficient <= INT32_MAX);
+static_assert(kMaxEdgeConstant < (std::int64_t(1) << 46) && kMaxSnappedArea < (std::int64_t(1) << 47));
+static_assert(kMaxEdgeValue < (std::int64_t(1) << 47) && kMaxEdgeValue <= INT64_MAX / 4);
+static_assert(kMaxSteppedEdgeValue < (std::int64_t(1) << 30));
+static_assert(kMaxViewPixels - 1 <= INT16_MAX);  // RasterRecord's int16 pixel box
 
 // Snaps, sets up and stores the triangle (sx, sy) with `planes`; returns how many records
 // it wrote (0: zero area after snapping, or no pixel center inside the view). Triangles

@@ -14,6 +14,10 @@ namespace facet {
 
 using namespace pipeline;
 
+// The fixed-point bounds of lib/geometry/triangle_setup.hpp hold for views up to
+// kMaxViewPixels a side (docs/design.md section 12).
+static_assert(kMaxFramebufferSize <= kMaxViewPixels);
+
 namespace {
 
 std::string describe(const RendererSettings& s) {
