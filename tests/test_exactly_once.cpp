@@ -197,8 +197,11 @@ TEST_CASE("exactly once: every pixel of a mesh's union is covered by exactly one
       MESSAGE("skipped ISA ", to_string(isa), ": this CPU lacks it");
       continue;
     }
+    // Sanitizer builds (several times slower): threads 1 with the smallest budget and
+    // threads 2 with the default one.
     for (int threads : {1, 2})
-      for (bool min : {true, false}) settings.push_back({isa, threads, min});
+      for (bool min : {true, false})
+        if (!kSanitized || min == (threads == 1)) settings.push_back({isa, threads, min});
   }
   Renderers renderers;
   long meshes = 0, triangles = 0, renders = 0, pixels = 0, union_pixels = 0;
