@@ -4,6 +4,9 @@
 // then a ctest result, not a hand comparison of PNGs: a refactoring that moves one bit of
 // one pixel fails here, naming the cell.
 //
+// Each cell is rendered twice, from the Scene and from its PreparedScene (normals made unit
+// once per scene instead of per frame): the two must give the same hashes.
+//
 // A deliberate change of output re-baselines the file in the same commit, with the reason
 // in the commit message:
 //   FACET_GOLDEN_UPDATE=1 build/test_golden      (rewrites tests/golden/fast_path.txt)
@@ -174,6 +177,8 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
     for (const GoldenSize& size : kSizes) {
       for (std::string_view scene_name : facet::test::kFastPathScenes) {
         const Scene& scene = facet::test::builtin_scene(scene_name, size.divs);
+        facet::PreparedScene prepared;  // its cached unit normals must give the same bits
+        REQUIRE(facet::PreparedScene::prepare(scene, prepared).ok());
         for (Shading mode : kModes) {
           const std::string key = cell_key(scene_name, size, mode, isa);
           facet::test::FrameBuffers fb(size.width, size.height);
@@ -182,6 +187,11 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
           REQUIRE_MESSAGE(st.ok(), key, ": ", facet::test::describe(st));
           const std::string h = frame_hashes(fb);
           if (dump_dir) dump_planes(dump_dir, key, fb);
+          fb.fill(0x5A, -7.0f, 0xDEADBEEF);
+          const Status prepared_st =
+              renderer->render(prepared, mode, fb.color_view(), fb.depth_view(), fb.id_view());
+          REQUIRE_MESSAGE(prepared_st.ok(), key, " (prepared): ", facet::test::describe(prepared_st));
+          CHECK_MESSAGE(frame_hashes(fb) == h, key, ": the prepared scene gives other pixels than the plain one");
           if (update) {
             golden.hashes[key] = h;
             continue;

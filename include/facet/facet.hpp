@@ -4,6 +4,7 @@
 #include "facet/builtin_scenes.hpp"
 #include "facet/compare.hpp"
 #include "facet/framebuffer.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/raytrace.hpp"
 #include "facet/reference.hpp"
 #include "facet/renderer.hpp"

@@ -17,6 +17,7 @@
 
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 
@@ -69,13 +70,20 @@ class Renderer {
   Status reserve(const RendererSettings& settings);
 
   // Renders `scene` into `color` (and 1/z into `depth`, instance index + 1 into `ids`,
-  // when given; same size as color). Errors: capacity_exceeded when the view is larger
-  // than max_width x max_height or the scene has more than 16 point or 16 directional
-  // lights; invalid_argument for a malformed view. Nothing is written on error, except
-  // out_of_memory, which only the first frame can meet (oneTBB's warm-up). The scene
-  // must have passed validate(). Cost: O(triangles + covered pixels) / threads; no heap
+  // when given; same size as color). Any scene may be passed: it is validated first, as
+  // validate() does (invalid_scene, naming the model, triangle, instance or light), so
+  // nothing out of range or non-finite reaches the pipeline. Other errors:
+  // capacity_exceeded when the view is larger than max_width x max_height or the scene
+  // has more than 16 point or 16 directional lights; invalid_argument for a malformed
+  // view. Nothing is written on error, except out_of_memory, which only the first frame
+  // can meet (oneTBB's warm-up). Cost: O(triangles + covered pixels) / threads, plus the
+  // validation, O(positions + normals + triangles) on the calling thread; no heap
   // allocation after the renderer's first frame.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+  // The same pixels for a scene validated once (PreparedScene::prepare): no per-frame
+  // validation, and normals made unit once per scene instead of per frame.
+  Status render(const PreparedScene& scene, Shading shading, const ColorView& color,
                 const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
 
   const RendererSettings& settings() const;
@@ -89,6 +97,8 @@ class Renderer {
 
  private:
   explicit Renderer(std::unique_ptr<Impl> impl);
+  Status render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading, const ColorView& color,
+                        const DepthView& depth, const IdView& ids, FrameStats* stats);
   std::unique_ptr<Impl> impl_;
 };
 

@@ -7,6 +7,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "base/unit_normal.hpp"
 
 namespace facet::pipeline {
 
@@ -98,29 +99,6 @@ ScreenVertex project(const ViewSetup& view, const ClipVertex& v) {
 }
 
 }  // namespace
-
-// Corner normals are made unit before use (docs/design.md section 2), as the references
-// make theirs, so that the flat mean and Phong's interpolation weight every corner equally
-// whatever length the model stored. Done on the model normal, before the instance's
-// rotation (which keeps lengths, section 11), so that a tiny normal cannot underflow to
-// zero in the transform. A normal whose squared length is within 2^-20 of 1 is kept as it
-// is: its length is then within 2^-21 of 1, a weight error far below float interpolation
-// error, and the unit normals of the generators and the OBJ loader keep their bits.
-// Otherwise it is divided by its largest |component| m first, so that the squared length
-// is in [1, 3]: no overflow for components near FLT_MAX, no underflow for denormal
-// normals (validation refuses only exact zeros); then by that length. Branch-free and
-// written once, so project_block's vectorized loop and camera_normal give the same bits
-// (division and sqrt are correctly rounded in every lane).
-[[gnu::always_inline]] inline void make_unit(float& x, float& y, float& z) {
-  const float len2 = x * x + y * y + z * z;
-  const float m = std::max(std::fabs(x), std::max(std::fabs(y), std::fabs(z)));
-  const float a = x / m, b = y / m, c = z / m;
-  const float inv = 1.0f / std::sqrt(a * a + b * b + c * c);
-  const bool unit = std::fabs(len2 - 1.0f) <= 0x1p-20f;
-  x = unit ? x : a * inv;
-  y = unit ? y : b * inv;
-  z = unit ? z : c * inv;
-}
 
 void VertexCache::clear() {
   std::memset(vertex_tag, 0xff, sizeof(vertex_tag));
@@ -229,13 +207,14 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     v.Y = Y[i];
   }
   if (!normals) return;
-  const Vec3* nrm = g.model->normals.data() + lo;
+  const Vec3* nrm = g.normals + lo;
   for (int i = 0; i < n; ++i) {
     x[i] = nrm[i].x;
     y[i] = nrm[i].y;
     z[i] = nrm[i].z;
   }
-  for (int i = 0; i < n; ++i) make_unit(x[i], y[i], z[i]);
+  if (!g.normals_unit)
+    for (int i = 0; i < n; ++i) make_unit(x[i], y[i], z[i]);
   for (int i = 0; i < n; ++i) {
     c0[i] = xf.n[0][0] * x[i] + xf.n[0][1] * y[i] + xf.n[0][2] * z[i];
     c1[i] = xf.n[1][0] * x[i] + xf.n[1][1] * y[i] + xf.n[1][2] * z[i];
@@ -344,9 +323,9 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
-  const Vec3& model_normal = g.model->normals[index];
+  const Vec3& model_normal = g.normals[index];
   float x = model_normal.x, y = model_normal.y, z = model_normal.z;
-  make_unit(x, y, z);
+  if (!g.normals_unit) make_unit(x, y, z);
   const InstanceTransform& xf = g.transform;
   for (int r = 0; r < 3; ++r) out[r] = xf.n[r][0] * x + xf.n[r][1] * y + xf.n[r][2] * z;
 }

@@ -39,6 +39,11 @@ struct CameraVertex {
 // The instance being set up.
 struct InstanceGeometry {
   const Model* model;
+  // The corner normals to read, indexed like model->normals: the model's own, made unit
+  // per use (make_unit), or, when `normals_unit`, the same normals already made unit once
+  // per scene (PreparedScene), which are the bits make_unit gives.
+  const Vec3* normals;
+  bool normals_unit;
   InstanceTransform transform;
   std::uint32_t id;  // instance index + 1
   float specular;

@@ -11,7 +11,9 @@
 namespace facet::pipeline {
 
 // Instance `index` of `scene` as setup_triangles takes it, or nullopt when it is culled
-// whole for a width x height view.
-std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height);
+// whole for a width x height view. `unit_normals`: its model's normals already made unit
+// (a prepared scene's), or nullptr to read the model's own and make them unit per use.
+std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height,
+                                                 const Vec3* unit_normals = nullptr);
 
 }  // namespace facet::pipeline

@@ -20,10 +20,11 @@ double ms_since(Clock::time_point t0) {
 
 }  // namespace
 
-FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading, const simd::LightSet& lights,
-                   const ColorView& color, const IdView& ids)
+FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
+                   const simd::LightSet& lights, const ColorView& color, const IdView& ids)
     : m_(renderer),
       scene_(scene),
+      prepared_(prepared),
       view_{color.width, color.height, shading, &lights, renderer.kernels->light_batch, renderer.kernels->triangle_cull},
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
@@ -32,7 +33,8 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading
 
 void FrameRun::draw_instance(std::size_t index) {
   const auto t0 = Clock::now();
-  const std::optional<InstanceGeometry> g = visible_instance(scene_, index, view_.width, view_.height);
+  const Vec3* unit_normals = prepared_ ? prepared_->unit_normals(scene_.instances[index].model) : nullptr;
+  const std::optional<InstanceGeometry> g = visible_instance(scene_, index, view_.width, view_.height, unit_normals);
   if (!g) {
     ++stats.instances_culled;
     return;

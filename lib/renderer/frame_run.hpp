@@ -8,6 +8,7 @@
 #include <cstdint>
 
 #include "facet/framebuffer.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "renderer/renderer_impl.hpp"
@@ -18,8 +19,9 @@ namespace facet::pipeline {
 class FrameRun {
  public:
   // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
-  FrameRun(Renderer::Impl& renderer, const Scene& scene, Shading shading, const simd::LightSet& lights,
-           const ColorView& color, const IdView& ids);
+  // `prepared`: the scene's prepared form (its unit normals are read), or nullptr.
+  FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
+           const simd::LightSet& lights, const ColorView& color, const IdView& ids);
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
   void draw_instance(std::size_t index);
@@ -47,6 +49,7 @@ class FrameRun {
 
   Renderer::Impl& m_;
   const Scene& scene_;
+  const PreparedScene* prepared_;
   ViewSetup view_;
   TileFrame tiles_;
   int tile_count_;

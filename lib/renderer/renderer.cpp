@@ -187,6 +187,22 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
 
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats) {
+  // The pipeline indexes the caller's arrays with the scene's own indices and converts
+  // its floats to integers: only a scene that passed validate() is known to stay in
+  // range (docs/design.md section 11). validate() allocates nothing on success.
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = validate(scene); !st.ok()) return st;
+  return render_trusted(scene, nullptr, shading, color, depth, ids, stats);
+}
+
+Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
+                        const IdView& ids, FrameStats* stats) {
+  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats);
+}
+
+Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
+                                const ColorView& color, const DepthView& depth, const IdView& ids,
+                                FrameStats* stats) {
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
@@ -207,7 +223,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   // its task pools), so only it can meet an allocation failure, after pixels were written.
   try {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, shading, lights, color, ids);
+    FrameRun frame(m, scene, prepared, shading, lights, color, ids);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(depth);
     if (stats) *stats = frame.stats;

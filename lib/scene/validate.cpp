@@ -139,31 +139,33 @@ Status validate(const Scene& s) {
     if (Status st = validate_model(i, s.models[i]); !st.ok()) return st;
   for (std::size_t i = 0; i < s.instances.size(); ++i) {
     const Instance& in = s.instances[i];
-    const std::string label = "instance " + std::to_string(i);
+    // Built on the error path only: Renderer::render validates every frame, and a frame
+    // allocates nothing.
+    const auto label = [i] { return "instance " + std::to_string(i); };
     if (in.model >= s.models.size())
-      return fail(label + ": model index " + std::to_string(in.model) + " out of range (scene has " +
+      return fail(label() + ": model index " + std::to_string(in.model) + " out of range (scene has " +
                   std::to_string(s.models.size()) + " models)");
     if (!finite(in.position) || !finite(in.orientation))
-      return fail(label + ": position or orientation is not finite");
+      return fail(label() + ": position or orientation is not finite");
     if (const std::string problem = orthonormal_problem(in.orientation); !problem.empty())
-      return fail(label + ": " + problem);
+      return fail(label() + ": " + problem);
     if (!std::isfinite(in.scale) || !(in.scale > 0))
-      return fail(label + ": scale must be positive, got " + std::to_string(in.scale));
+      return fail(label() + ": scale must be positive, got " + std::to_string(in.scale));
     if (in.scale < float(kMinScale))  // as the float a caller writes, kMinScale passes
-      return fail(label + ": scale " + number(in.scale) + " is below the supported minimum " + number(kMinScale));
-    if (const std::string p = coordinate_problem("position", in.position); !p.empty()) return fail(label + ": " + p);
+      return fail(label() + ": scale " + number(in.scale) + " is below the supported minimum " + number(kMinScale));
+    if (const std::string p = coordinate_problem("position", in.position); !p.empty()) return fail(label() + ": " + p);
     // Where the model's vertices can reach in the world: its bounding sphere, scaled and
     // moved (the orientation keeps lengths).
     const Model& m = s.models[in.model];
     const double reach = max_abs(in.position) + double(in.scale) * (length(m.bounds_center) + m.bounds_radius);
     if (!(reach <= kMaxCoordinate))
-      return fail(label + ": model " + std::to_string(in.model) + " '" + m.name + "' at scale " + number(in.scale) +
+      return fail(label() + ": model " + std::to_string(in.model) + " '" + m.name + "' at scale " + number(in.scale) +
                   " reaches " + number(reach) + " from the world origin, outside the supported range (at most " +
                   number(kMaxCoordinate) + ")");
     if (!std::isfinite(in.specular) || !(in.specular == kMatte || in.specular >= 0))
-      return fail(label + ": specular must be -1 (matte) or >= 0, got " + std::to_string(in.specular));
+      return fail(label() + ": specular must be -1 (matte) or >= 0, got " + std::to_string(in.specular));
     if (!std::isfinite(in.reflective) || in.reflective < 0 || in.reflective > 1)
-      return fail(label + ": reflective must be in [0, 1], got " + std::to_string(in.reflective));
+      return fail(label() + ": reflective must be in [0, 1], got " + std::to_string(in.reflective));
   }
   if (!finite(s.camera.position) || !finite(s.camera.orientation))
     return fail("camera: position or orientation is not finite");
@@ -172,25 +174,25 @@ Status validate(const Scene& s) {
     return fail("camera: " + problem);
   for (std::size_t i = 0; i < s.lights.size(); ++i) {
     const Light& l = s.lights[i];
-    const std::string label = "light " + std::to_string(i);
+    const auto label = [i] { return "light " + std::to_string(i); };
     if (l.type != LightType::ambient && l.type != LightType::point && l.type != LightType::directional)
-      return fail(label + ": unknown light type");
+      return fail(label() + ": unknown light type");
     if (!std::isfinite(l.intensity) || l.intensity < 0)
-      return fail(label + ": intensity must be finite and >= 0");
-    if (!finite(l.vector)) return fail(label + ": position/direction is not finite");
+      return fail(label() + ": intensity must be finite and >= 0");
+    if (!finite(l.vector)) return fail(label() + ": position/direction is not finite");
     if (l.type == LightType::directional && l.vector.x == 0 && l.vector.y == 0 && l.vector.z == 0)
-      return fail(label + ": directional light has a zero direction");
+      return fail(label() + ": directional light has a zero direction");
     if (l.intensity > kMaxIntensity)
-      return fail(label + ": intensity " + number(l.intensity) + " is above the supported maximum " +
+      return fail(label() + ": intensity " + number(l.intensity) + " is above the supported maximum " +
                   number(kMaxIntensity));
     if (l.type == LightType::point) {
-      if (const std::string p = coordinate_problem("position", l.vector); !p.empty()) return fail(label + ": " + p);
+      if (const std::string p = coordinate_problem("position", l.vector); !p.empty()) return fail(label() + ": " + p);
     } else if (l.type == LightType::directional) {
       // The fast path normalizes it in float: its squared length must neither overflow nor
       // underflow.
       const double m = max_abs(l.vector);
       if (m > kMaxCoordinate || m < 1 / kMaxCoordinate)
-        return fail(label + ": direction (" + number(l.vector.x) + ", " + number(l.vector.y) + ", " +
+        return fail(label() + ": direction (" + number(l.vector.x) + ", " + number(l.vector.y) + ", " +
                     number(l.vector.z) + ") is outside the supported range: largest |component| in [" +
                     number(1 / kMaxCoordinate) + ", " + number(kMaxCoordinate) + "]");
     }

@@ -8,8 +8,14 @@ namespace {
 class FastBackend final : public RenderBackend {
  public:
   explicit FastBackend(std::unique_ptr<Renderer> renderer) : renderer_(std::move(renderer)) {}
+  Status prepare(const Scene& scene) override {
+    if (Status s = PreparedScene::prepare(scene, prepared_); !s.ok()) return s;
+    prepared_from_ = &scene;
+    return Status::success();
+  }
   Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids,
                 FrameStats& stats) override {
+    if (&scene == prepared_from_) return renderer_->render(prepared_, shading, color, {}, ids, &stats);
     return renderer_->render(scene, shading, color, {}, ids, &stats);
   }
   const char* name() const override { return "fast"; }
@@ -19,6 +25,8 @@ class FastBackend final : public RenderBackend {
 
  private:
   std::unique_ptr<Renderer> renderer_;
+  PreparedScene prepared_;
+  const Scene* prepared_from_ = nullptr;  // the scene prepared_ was made from
 };
 
 class ReferenceBackend final : public RenderBackend {

@@ -17,6 +17,10 @@ namespace facet::cli {
 class RenderBackend {
  public:
   virtual ~RenderBackend() = default;
+  // Called once before the frames of `scene`, which must stay unchanged while they are
+  // rendered: the fast backend validates it here and renders its PreparedScene, as an
+  // application drawing one scene many times would. Errors: PreparedScene::prepare's.
+  virtual Status prepare(const Scene& scene) { (void)scene; return Status::success(); }
   // One frame into `color` (and `ids`, when it is a non-null view).
   virtual Status render(const Scene& scene, Shading shading, const ColorView& color,
                         const IdView& ids, FrameStats& stats) = 0;

@@ -69,6 +69,7 @@ Status render_mode(const RenderOptions& o, RenderBackend& backend, const Scene& 
   run.ids = !out.empty();
   run.scene_triangles = scene_triangles(scene);
 
+  if (Status s = backend.prepare(scene); !s.ok()) return s;
   const int timed_frames = run.timed_run ? o.frames : 1;
   std::vector<FrameStats> stats(timed_frames);
   run.frame_ms.assign(timed_frames, 0.0);

@@ -23,6 +23,7 @@ ErrorFigures measure_error(const ImageView& reference, const ImageView& image, i
 Status time_fast_point(RenderBackend& backend, const Scene& scene, Shading mode, const FramePolicy& policy,
                        Framebuffer& fb, SweepPoint& point) {
   FrameStats stats;
+  if (Status s = backend.prepare(scene); !s.ok()) return s;
   if (Status s = backend.render(scene, mode, fb.color(), {}, stats); !s.ok()) return s;  // warm-up
   point.frame_ms.clear();
   double total = 0;

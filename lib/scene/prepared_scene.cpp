@@ -1,0 +1,34 @@
+// A validated scene with its unit normals, made once (include/facet/prepared_scene.hpp).
+#include "facet/prepared_scene.hpp"
+
+#include <new>
+#include <utility>
+
+#include "base/unit_normal.hpp"
+
+namespace facet {
+
+Status PreparedScene::prepare(Scene scene, PreparedScene& out) {
+  if (Status st = validate(scene); !st.ok()) return st;
+  try {
+    std::size_t total = 0;
+    for (const Model& m : scene.models) total += m.normals.size();
+    PreparedScene fresh;
+    fresh.unit_normals_.reserve(total);
+    fresh.first_normal_.reserve(scene.models.size());
+    for (const Model& m : scene.models) {
+      fresh.first_normal_.push_back(fresh.unit_normals_.size());
+      for (Vec3 n : m.normals) {
+        pipeline::make_unit(n.x, n.y, n.z);
+        fresh.unit_normals_.push_back(n);
+      }
+    }
+    fresh.scene_ = std::move(scene);
+    out = std::move(fresh);
+  } catch (const std::bad_alloc&) {
+    return Status::error(StatusCode::out_of_memory, "out of memory preparing the scene");
+  }
+  return Status::success();
+}
+
+}  // namespace facet
