@@ -38,6 +38,7 @@ namespace {
 std::atomic<bool> counting{false};
 std::atomic<std::uint64_t> allocations{0};
 std::atomic<std::uint64_t> deallocations{0};
+std::atomic<std::uint64_t> new_bytes{0};  // bytes asked of operator new while counting
 
 inline void note_allocation() {
   if (counting.load(std::memory_order_relaxed)) allocations.fetch_add(1, std::memory_order_relaxed);
@@ -103,11 +104,13 @@ int posix_memalign(void** out, std::size_t alignment, std::size_t n) noexcept {
 namespace {
 void* counted_new(std::size_t n) {
   note_allocation();
+  if (counting.load(std::memory_order_relaxed)) new_bytes.fetch_add(n, std::memory_order_relaxed);
   if (void* p = __libc_malloc(n ? n : 1)) return p;
   throw std::bad_alloc();
 }
 void* counted_new_aligned(std::size_t n, std::align_val_t al) {
   note_allocation();
+  if (counting.load(std::memory_order_relaxed)) new_bytes.fetch_add(n, std::memory_order_relaxed);
   if (void* p = __libc_memalign(static_cast<std::size_t>(al), n ? n : 1)) return p;
   throw std::bad_alloc();
 }
@@ -164,6 +167,7 @@ template <class Body>
 Counts count_during(Body&& body) {
   allocations.store(0);
   deallocations.store(0);
+  new_bytes.store(0);
   counting.store(true);
   body();
   counting.store(false);
@@ -340,4 +344,71 @@ TEST_CASE("memory_bytes() does not change when a huge scene is flushed through a
   }
   MESSAGE("memory_bytes with the default bin budget (", RendererSettings{}.bin_budget_bytes, " B), threads 2:\n",
           sizes);
+}
+
+// Renderer::memory_required(settings) is what memory_bytes() reports after create(), and,
+// with threads = 1 (no oneTBB arena), exactly the bytes create() takes from operator new;
+// with worker threads, oneTBB's arena allocates beyond it (reported, not counted by facet).
+TEST_CASE("memory_required() is exact") {
+  struct Sized {
+    int width, height, threads;
+    std::size_t budget;
+  };
+  const Sized cases[] = {{600, 600, 1, RendererSettings{}.bin_budget_bytes},
+                         {1920, 1080, 1, RendererSettings{}.bin_budget_bytes},
+                         {3840, 2160, 1, std::size_t(16) << 20},
+                         {64, 64, 1, std::size_t(8) << 10},
+                         {600, 600, 2, RendererSettings{}.bin_budget_bytes},
+                         {1920, 1080, 2, RendererSettings{}.bin_budget_bytes},
+                         {3840, 2160, 2, RendererSettings{}.bin_budget_bytes},
+                         {100, 30, 0, std::size_t(1) << 20}};
+  std::string report;
+  for (const Sized& c : cases) {
+    RendererSettings s;
+    s.max_width = c.width;
+    s.max_height = c.height;
+    s.threads = c.threads;
+    s.bin_budget_bytes = c.budget;
+    const std::string label = std::to_string(c.width) + "x" + std::to_string(c.height) + " threads " +
+                              std::to_string(c.threads) + " budget " + std::to_string(c.budget);
+    CAPTURE(label);
+    std::size_t required = 0;
+    const Status sized = Renderer::memory_required(s, required);
+    REQUIRE_MESSAGE(sized.ok(), describe(sized));
+    std::unique_ptr<Renderer> r;
+    Status created;
+    const Counts counts = count_during([&] { created = Renderer::create(s, r); });
+    const std::uint64_t taken = new_bytes.load();
+    REQUIRE_MESSAGE(created.ok(), describe(created));
+    CHECK(r->memory_bytes() == required);
+    if (!facet::test::kSanitized) {
+      if (r->threads() == 1) CHECK(taken == required);
+      else CHECK(taken >= required);
+    }
+    report += label + ": memory_required " + std::to_string(required) + " B; operator new during create " +
+              std::to_string(taken) + " B in " + std::to_string(counts.allocations) + " allocations\n";
+  }
+  MESSAGE(report);
+  std::size_t unused = 0;
+  RendererSettings bad;
+  bad.max_width = 0;
+  CHECK(Renderer::memory_required(bad, unused).code == StatusCode::invalid_argument);
+  bad = RendererSettings{};
+  bad.bin_budget_bytes = 1000;
+  CHECK(Renderer::memory_required(bad, unused).code == StatusCode::invalid_argument);
+}
+
+TEST_CASE("render(PreparedScene) makes no heap allocation after the first frame") {
+  if (facet::test::kSanitized) return;
+  auto r = make_renderer(600, 600, 2);
+  PreparedScene prepared;
+  REQUIRE(PreparedScene::prepare(facet::test::builtin_scene("spheres", 150), prepared).ok());
+  FrameBuffers fb(600, 600);
+  for (Shading mode : kModes) {
+    REQUIRE(r->render(prepared, mode, fb.color_view(), fb.depth_view(), fb.id_view()).ok());
+    const Counts c = count_during([&] {
+      for (int i = 0; i < 5; ++i) (void)r->render(prepared, mode, fb.color_view(), fb.depth_view(), fb.id_view());
+    });
+    CHECK_MESSAGE(c.allocations == 0, name(mode));
+  }
 }

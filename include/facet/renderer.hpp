@@ -63,6 +63,12 @@ class Renderer {
   // one triangle per tile or above kMaxBinBudgetBytes), unsupported (a forced ISA this CPU
   // lacks), out_of_memory (an allocation or a worker thread failed; nothing is kept).
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
+  // The bytes a renderer created with `settings` holds (what memory_bytes() will report),
+  // without creating one: its buffers, the renderer objects and the pool's handle, all
+  // taken from operator new by create(). Not counted: what oneTBB allocates inside the
+  // pool's arena and the worker threads' stacks (threads > 1 only). Errors: create()'s
+  // invalid_argument; a forced ISA is not checked.
+  static Status memory_required(const RendererSettings& settings, std::size_t& bytes);
   ~Renderer();
 
   // Re-sizes the buffers between frames (allocates). Same errors as create(); on error the

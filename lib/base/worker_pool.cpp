@@ -12,19 +12,19 @@ namespace facet::pipeline {
 
 #if !FACET_TSAN
 
-namespace {
 // oneTBB runs at most max_allowed_parallelism threads in the process, the caller's
 // included (by default the cores the process's affinity mask allows): an arena with more
 // slots gets no more workers, and oneTBB says so on stderr. The pool asks for what will
 // run, so that threads() is the number of threads that really work.
-int resolve_threads(int threads) {
+int WorkerPool::threads_for(int threads) {
   const int limit = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
   const int wanted = threads > 0 ? threads : tbb::info::default_concurrency();
   return std::max(1, std::min(wanted, limit));
 }
-}  // namespace
 
-WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
+std::size_t WorkerPool::heap_bytes_for(int threads) { return threads_for(threads) > 1 ? sizeof(tbb::task_arena) : 0; }
+
+WorkerPool::WorkerPool(int threads) : threads_(threads_for(threads)) {
   if (threads_ > 1) {
     arena_ = std::make_unique<tbb::task_arena>(threads_);
     arena_->initialize();
@@ -35,16 +35,19 @@ WorkerPool::~WorkerPool() = default;
 
 #else
 
-namespace {
 // std::threads are created as asked: every one of them runs.
-int resolve_threads(int threads) {
+int WorkerPool::threads_for(int threads) {
   if (threads > 0) return threads;
   return std::max(1, int(std::thread::hardware_concurrency()));
 }
-}  // namespace
 
-WorkerPool::WorkerPool(int threads) : threads_(resolve_threads(threads)) {
+std::size_t WorkerPool::heap_bytes_for(int threads) {
+  return std::size_t(threads_for(threads) - 1) * sizeof(std::thread);
+}
+
+WorkerPool::WorkerPool(int threads) : threads_(threads_for(threads)) {
   // The caller takes part in every loop, so threads - 1 workers.
+  workers_.reserve(std::size_t(threads_ - 1));
   for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
 }
 

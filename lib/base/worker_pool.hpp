@@ -17,6 +17,7 @@
 #endif
 
 #include <atomic>
+#include <cstddef>
 #include <memory>
 
 #if FACET_TSAN
@@ -41,6 +42,12 @@ class WorkerPool {
   WorkerPool& operator=(const WorkerPool&) = delete;
 
   int threads() const { return threads_; }  // threads that run loops, the caller included
+  // The threads() a pool made with `threads` runs, without making one.
+  static int threads_for(int threads);
+  // What the constructor takes from the heap itself for `threads` (the arena object, or
+  // the std::thread handles under TSan); not what oneTBB allocates inside the arena, nor
+  // thread stacks.
+  static std::size_t heap_bytes_for(int threads);
 
   // Calls body(i) for every i in [0, count), in any order and on any pool thread, and
   // returns when all calls are done. Iterations must not depend on each other.

@@ -37,53 +37,100 @@ Status guard_allocation(const RendererSettings& s, const Build& build) {
 
 }  // namespace
 
-Status Renderer::Impl::configure(const RendererSettings& s) {
-  if (s.max_width < 1 || s.max_height < 1 || s.max_width > kMaxFramebufferSize || s.max_height > kMaxFramebufferSize)
-    return Status::error(StatusCode::invalid_argument,
-                         "max_width and max_height must be in [1, " + std::to_string(kMaxFramebufferSize) + "], got " +
-                             std::to_string(s.max_width) + "x" + std::to_string(s.max_height));
-  if (s.threads < 0 || s.threads > kMaxThreads)
-    return Status::error(StatusCode::invalid_argument,
-                         "threads must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(s.threads));
-  if (s.bin_budget_bytes > kMaxBinBudgetBytes)
-    return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
-                                                           std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
-                                                           std::to_string(s.bin_budget_bytes));
-  Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
-  if (!isa_supported(chosen))
-    return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
+namespace {
 
-  const int max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
+// The sizes of every buffer for settings `s`, computed without allocating: configure()
+// allocates exactly these, memory_required() adds them up.
+struct Sizing {
+  int threads = 1, max_tiles = 0;
+  std::size_t blocks = 0, block_bytes = 0, store_arena_bytes = 0;
+  std::uint32_t max_chunks = 0;
+};
+
+Sizing sizing_for(const RendererSettings& s) {
+  Sizing z;
+  z.threads = WorkerPool::threads_for(s.threads);
+  z.max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
   // Budget split: an eighth for bin blocks (at least one block per tile plus one, so any
   // single triangle can be binned after a flush), the rest for triangle records. Records
   // are what flushes are made of: on the built-in scenes the blocks fill far less than their
   // eighth while the records fill the rest (docs/performance.md, "Flushes"); a scene that runs
   // the pool dry is flushed like one that fills the store.
-  const std::size_t min_blocks = std::size_t(max_tiles) + 1;
-  const std::size_t blocks = std::max(min_blocks, s.bin_budget_bytes / 8 / sizeof(BinBlock));
-  const std::size_t block_bytes = blocks * sizeof(BinBlock);
-  const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
-  if (s.bin_budget_bytes < block_bytes + min_records * kTriangleRecordBytes)
+  const std::size_t min_blocks = std::size_t(z.max_tiles) + 1;
+  z.blocks = std::max(min_blocks, s.bin_budget_bytes / 8 / sizeof(BinBlock));
+  z.block_bytes = z.blocks * sizeof(BinBlock);
+  // Whole records of the cheapest layout (flat), so that every layout's arrays fit.
+  z.store_arena_bytes =
+      s.bin_budget_bytes > z.block_bytes ? (s.bin_budget_bytes - z.block_bytes) / record_bytes(0) * record_bytes(0) : 0;
+  // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
+  // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
+  z.max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(z.threads), 64);
+  return z;
+}
+
+// Everything memory_bytes() counts, from the sizes alone.
+std::size_t bytes_for(const Sizing& z) {
+  const std::size_t tiles = std::size_t(z.max_tiles), threads = std::size_t(z.threads);
+  std::size_t n =
+      sizeof(Renderer) + sizeof(Renderer::Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(z.threads);
+  n += z.store_arena_bytes + z.block_bytes + 2 * tiles * sizeof(std::uint32_t);  // store, TileBins
+  n += z.max_chunks * (sizeof(GeometryChunk) + sizeof(LocalBins) + 3 * tiles * sizeof(std::uint32_t));
+  n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(TileCounts));
+  n += threads * (sizeof(StoreCursor) + sizeof(VertexCache) + sizeof(std::uint64_t));
+  return n;
+}
+
+// Settings create() refuses, whatever the machine.
+Status check_settings(const RendererSettings& s) {
+  if (s.max_width < 1 || s.max_height < 1 || s.max_width > kMaxFramebufferSize || s.max_height > kMaxFramebufferSize)
     return Status::error(StatusCode::invalid_argument,
-                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) + " is too small: " +
-                             std::to_string(max_tiles) + " tiles need at least " +
-                             std::to_string(block_bytes + min_records * kTriangleRecordBytes));
+                         "max_width and max_height must be in [1, " + std::to_string(kMaxFramebufferSize) + "], got " +
+                             std::to_string(s.max_width) + "x" + std::to_string(s.max_height));
+  if (s.threads < 0 || s.threads > kMaxThreads)
+    return Status::error(StatusCode::invalid_argument, "threads must be in [0, " + std::to_string(kMaxThreads) +
+                                                           "], got " + std::to_string(s.threads));
+  if (s.bin_budget_bytes > kMaxBinBudgetBytes)
+    return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
+                                                           std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
+                                                           std::to_string(s.bin_budget_bytes));
+  const Sizing z = sizing_for(s);
+  const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
+  if (s.bin_budget_bytes < z.block_bytes + min_records * kTriangleRecordBytes)
+    return Status::error(StatusCode::invalid_argument,
+                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) +
+                             " is too small: " + std::to_string(z.max_tiles) + " tiles need at least " +
+                             std::to_string(z.block_bytes + min_records * kTriangleRecordBytes));
+  return Status::success();
+}
+
+}  // namespace
+
+Status Renderer::memory_required(const RendererSettings& settings, std::size_t& bytes) {
+  if (Status st = check_settings(settings); !st.ok()) return st;
+  bytes = bytes_for(sizing_for(settings));
+  return Status::success();
+}
+
+Status Renderer::Impl::configure(const RendererSettings& s) {
+  if (Status st = check_settings(s); !st.ok()) return st;
+  Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
+  if (!isa_supported(chosen))
+    return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
+  const Sizing z = sizing_for(s);
+  const int max_tiles = z.max_tiles;
 
   if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
   settings = s;
   isa = chosen;
   kernels = &kernels_for(chosen);
 
-  // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
-  // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
-  max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(pool->threads()), 64);
+  max_chunks = z.max_chunks;
   store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
-  // Whole records of the cheapest layout (flat), so that every layout's arrays fit.
-  store_arena_bytes = (s.bin_budget_bytes - block_bytes) / record_bytes(0) * record_bytes(0);
+  store_arena_bytes = z.store_arena_bytes;
   store_arena = std::make_unique<std::byte[]>(store_arena_bytes);  // zeroed: touched now, not in a frame
   store_planes = -1;
   lay_out_store(ShadeStore::kPlanes);
-  bins.allocate(blocks, max_tiles);
+  bins.allocate(z.blocks, max_tiles);
   chunks.assign(max_chunks, GeometryChunk{});
   local_bins.resize(max_chunks);
   for (LocalBins& lb : local_bins) lb.allocate(max_tiles);
@@ -124,7 +171,10 @@ std::uint64_t Renderer::Impl::chunks_sure_to_fit() const {
 }
 
 std::size_t Renderer::Impl::memory_bytes() const {
-  std::size_t n = sizeof(Impl);
+  // What the renderer holds, counted from the buffers themselves (memory_required() adds
+  // up the same from the settings alone; tests/test_fast_allocations.cpp checks both
+  // against the bytes create() takes from operator new).
+  std::size_t n = sizeof(Renderer) + sizeof(Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(pool->threads());
   n += store_arena_bytes + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
   n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
@@ -201,8 +251,7 @@ Status Renderer::render(const PreparedScene& scene, Shading shading, const Color
 }
 
 Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
-                                const ColorView& color, const DepthView& depth, const IdView& ids,
-                                FrameStats* stats) {
+                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats) {
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
