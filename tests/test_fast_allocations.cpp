@@ -412,3 +412,66 @@ TEST_CASE("render(PreparedScene) makes no heap allocation after the first frame"
     CHECK_MESSAGE(c.allocations == 0, name(mode));
   }
 }
+
+#if !FACET_TEST_SANITIZED
+namespace {
+// Callbacks that take memory straight from glibc, past the counting replacements, so that
+// what the counters see during create/reserve/render is facet's own (and oneTBB's).
+std::atomic<std::uint64_t> callback_bytes{0};
+void* libc_allocate(std::size_t bytes, std::size_t alignment, void*) {
+  callback_bytes.fetch_add(bytes);
+  return __libc_memalign(alignment, bytes);
+}
+void libc_deallocate(void* p, std::size_t, void*) { __libc_free(p); }
+}  // namespace
+#endif
+
+// With allocation callbacks given, facet calls neither operator new nor malloc: create()
+// and reserve() with one thread, and every frame, count 0; with worker threads, what is
+// counted during create() is oneTBB's arena and threads (reported).
+TEST_CASE("with allocator callbacks, facet itself calls no global allocator") {
+#if FACET_TEST_SANITIZED
+  MESSAGE("sanitizer build: the sanitizer owns malloc, allocation counting skipped");
+#else
+  std::string report;
+  for (int threads : {1, 2}) {
+    CAPTURE(threads);
+    RendererSettings s;
+    s.max_width = 600;
+    s.max_height = 600;
+    s.threads = threads;
+    s.allocator = {&libc_allocate, &libc_deallocate, nullptr};
+    std::size_t required = 0;
+    REQUIRE(Renderer::memory_required(s, required).ok());
+    std::unique_ptr<Renderer> r;
+    Status created;
+    callback_bytes.store(0);
+    const Counts create_counts = count_during([&] { created = Renderer::create(s, r); });
+    REQUIRE_MESSAGE(created.ok(), describe(created));
+    CHECK(callback_bytes.load() == required);
+    if (threads == 1) CHECK(create_counts.allocations == 0);
+    RendererSettings bigger = s;
+    bigger.max_width = 1920;
+    bigger.max_height = 1080;
+    Status reserved;
+    const Counts reserve_counts = count_during([&] { reserved = r->reserve(bigger); });
+    REQUIRE_MESSAGE(reserved.ok(), describe(reserved));
+    CHECK(reserve_counts.allocations == 0);
+    CHECK(reserve_counts.deallocations == 0);
+    FrameBuffers fb(1920, 1080);
+    const Scene& scene = facet::test::builtin_scene("spheres", 150);
+    REQUIRE(r->render(scene, Shading::phong, fb.color_view(), fb.depth_view(), fb.id_view()).ok());
+    const Counts frames = count_during([&] {
+      for (Shading mode : kModes) (void)r->render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view());
+    });
+    CHECK(frames.allocations == 0);
+    const Counts destroy_counts = count_during([&] { r.reset(); });
+    if (threads == 1) CHECK(destroy_counts.deallocations == 0);
+    report += "threads " + std::to_string(threads) + ": operator new/malloc calls during create " +
+              std::to_string(create_counts.allocations) + ", reserve " + std::to_string(reserve_counts.allocations) +
+              ", 3 frames " + std::to_string(frames.allocations) + ", frees on destruction " +
+              std::to_string(destroy_counts.deallocations) + "\n";
+  }
+  MESSAGE("with callbacks: ", report);
+#endif
+}

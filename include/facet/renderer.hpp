@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 
+#include "facet/allocator.hpp"
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
 #include "facet/prepared_scene.hpp"
@@ -32,6 +33,10 @@ struct RendererSettings {
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;
   Isa isa = Isa::automatic;
+  // Where the renderer's memory comes from: the caller's aligned allocation callbacks, or
+  // (unset) operator new. Everything create() and reserve() allocate goes through it,
+  // memory_required() bytes in all; oneTBB's arena internals do not (threads > 1).
+  AllocatorCallbacks allocator;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -62,16 +67,23 @@ class Renderer {
   // Builds a renderer. Errors: invalid_argument (sizes, threads, budget too small to hold
   // one triangle per tile or above kMaxBinBudgetBytes), unsupported (a forced ISA this CPU
   // lacks), out_of_memory (an allocation or a worker thread failed; nothing is kept).
+  // The renderer, like all its memory, comes from settings.allocator when given; deleting
+  // it (std::unique_ptr does) gives it back there.
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
   // The bytes a renderer created with `settings` holds (what memory_bytes() will report),
-  // without creating one: its buffers, the renderer objects and the pool's handle, all
-  // taken from operator new by create(). Not counted: what oneTBB allocates inside the
-  // pool's arena and the worker threads' stacks (threads > 1 only). Errors: create()'s
-  // invalid_argument; a forced ISA is not checked.
+  // without creating one: its buffers and the renderer and pool objects, all taken by
+  // create() from settings.allocator (or operator new). Not counted: what oneTBB allocates
+  // inside the pool's arena and the worker threads' stacks (threads > 1 only). Errors:
+  // create()'s invalid_argument; a forced ISA is not checked.
   static Status memory_required(const RendererSettings& settings, std::size_t& bytes);
   ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  // Gives the renderer's block back to the allocator create() took it from.
+  static void operator delete(void* p) noexcept;
 
-  // Re-sizes the buffers between frames (allocates). Same errors as create(); on error the
+  // Re-sizes the buffers between frames (allocates, from settings.allocator: the old
+  // buffers go back to the allocator they came from). Same errors as create(); on error the
   // renderer is left as it was. While it runs, the old and the new buffers coexist.
   Status reserve(const RendererSettings& settings);
 
@@ -102,10 +114,10 @@ class Renderer {
   struct Impl;
 
  private:
-  explicit Renderer(std::unique_ptr<Impl> impl);
+  explicit Renderer(Impl* impl);
   Status render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading, const ColorView& color,
                         const DepthView& depth, const IdView& ids, FrameStats* stats);
-  std::unique_ptr<Impl> impl_;
+  Impl* impl_;  // from the renderer's allocator, destroyed by ~Renderer
 };
 
 }  // namespace facet

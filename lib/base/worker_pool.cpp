@@ -22,11 +22,11 @@ int WorkerPool::threads_for(int threads) {
   return std::max(1, std::min(wanted, limit));
 }
 
-std::size_t WorkerPool::heap_bytes_for(int threads) { return threads_for(threads) > 1 ? sizeof(tbb::task_arena) : 0; }
+std::size_t WorkerPool::heap_bytes_for(int) { return 0; }
 
 WorkerPool::WorkerPool(int threads) : threads_(threads_for(threads)) {
   if (threads_ > 1) {
-    arena_ = std::make_unique<tbb::task_arena>(threads_);
+    arena_.emplace(threads_);
     arena_->initialize();
   }
 }

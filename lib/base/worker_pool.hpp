@@ -29,6 +29,8 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
+
+#include <optional>
 #endif
 
 namespace facet::pipeline {
@@ -44,9 +46,9 @@ class WorkerPool {
   int threads() const { return threads_; }  // threads that run loops, the caller included
   // The threads() a pool made with `threads` runs, without making one.
   static int threads_for(int threads);
-  // What the constructor takes from the heap itself for `threads` (the arena object, or
-  // the std::thread handles under TSan); not what oneTBB allocates inside the arena, nor
-  // thread stacks.
+  // What the constructor takes from operator new itself for `threads`: nothing with
+  // oneTBB (the arena object is a member), the std::thread handles under TSan; not what
+  // oneTBB allocates inside the arena, nor thread stacks.
   static std::size_t heap_bytes_for(int threads);
 
   // Calls body(i) for every i in [0, count), in any order and on any pool thread, and
@@ -97,7 +99,7 @@ class WorkerPool {
   int count_ = 0;
   std::atomic<int> next_{0};
 #else
-  std::unique_ptr<tbb::task_arena> arena_;
+  std::optional<tbb::task_arena> arena_;  // inline: no allocation of facet's own for it
 #endif
 };
 

@@ -2,17 +2,17 @@
 
 namespace facet::pipeline {
 
-void LocalBins::allocate(int max_tiles) {
-  head.assign(std::size_t(max_tiles), TileBins::kNone);
-  tail.assign(std::size_t(max_tiles), TileBins::kNone);
-  touched.assign(std::size_t(max_tiles), 0u);
+void LocalBins::allocate(const Heap& heap, int max_tiles) {
+  head.assign(heap, std::size_t(max_tiles), TileBins::kNone);
+  tail.assign(heap, std::size_t(max_tiles), TileBins::kNone);
+  touched.assign(heap, std::size_t(max_tiles), 0u);
   touched_count = 0;
 }
 
-void TileBins::allocate(std::size_t blocks, int max_tiles) {
-  pool_.assign(blocks, BinBlock{});
-  head_.assign(std::size_t(max_tiles), kNone);
-  tail_.assign(std::size_t(max_tiles), kNone);
+void TileBins::allocate(const Heap& heap, std::size_t blocks, int max_tiles) {
+  pool_.assign(heap, blocks, BinBlock{});
+  head_.assign(heap, std::size_t(max_tiles), kNone);
+  tail_.assign(heap, std::size_t(max_tiles), kNone);
   used_.store(0, std::memory_order_relaxed);
 }
 

@@ -12,8 +12,7 @@
 
 #include <atomic>
 #include <cstdint>
-#include <vector>
-
+#include "base/heap.hpp"
 #include "base/limits.hpp"
 #include "records/triangle_records.hpp"
 
@@ -30,11 +29,12 @@ struct BinBlock {
 // tiles they touch. Sized for the renderer's largest tile grid; all entries kNone between
 // uses.
 struct LocalBins {
-  std::vector<std::uint32_t> head, tail;  // per tile
-  std::vector<std::uint32_t> touched;     // tiles with a chain, first `touched_count`
+  Buffer<std::uint32_t> head, tail;  // per tile
+  Buffer<std::uint32_t> touched;     // tiles with a chain, first `touched_count`
   std::uint32_t touched_count = 0;
-  void allocate(int max_tiles);
-  std::size_t memory_bytes() const { return (head.capacity() + tail.capacity() + touched.capacity()) * 4; }
+  void allocate(int max_tiles) { allocate(Heap{}, max_tiles); }
+  void allocate(const Heap& heap, int max_tiles);
+  std::size_t memory_bytes() const { return head.bytes() + tail.bytes() + touched.bytes(); }
 };
 
 // Where a chunk's binning stopped when the pool ran dry: `records` whole records binned,
@@ -48,7 +48,8 @@ class TileBins {
   static constexpr std::uint32_t kNone = 0xffffffffu;
 
   // Allocates the pool (blocks) and per-tile heads for up to `max_tiles` tiles.
-  void allocate(std::size_t blocks, int max_tiles);
+  void allocate(std::size_t blocks, int max_tiles) { allocate(Heap{}, blocks, max_tiles); }
+  void allocate(const Heap& heap, std::size_t blocks, int max_tiles);
   // Starts an empty binning for a tiles_x * tiles_y grid.
   void reset(int tiles_x, int tiles_y);
 
@@ -71,16 +72,14 @@ class TileBins {
   const BinBlock& block(std::uint32_t b) const { return pool_[b]; }
   bool empty() const { return used_.load(std::memory_order_relaxed) == 0; }
   bool tile_empty(int tile) const { return head_[tile] == kNone; }
-  std::size_t memory_bytes() const {
-    return pool_.capacity() * sizeof(BinBlock) + (head_.capacity() + tail_.capacity()) * sizeof(std::uint32_t);
-  }
+  std::size_t memory_bytes() const { return pool_.bytes() + head_.bytes() + tail_.bytes(); }
 
  private:
   // A fresh block, or kNone when the pool is dry. Thread-safe.
   std::uint32_t take_block();
 
-  std::vector<BinBlock> pool_;
-  std::vector<std::uint32_t> head_, tail_;
+  Buffer<BinBlock> pool_;
+  Buffer<std::uint32_t> head_, tail_;
   // Blocks handed out; may run past pool_.size() when several chunks find the pool dry.
   std::atomic<std::uint32_t> used_{0};
   int tiles_x_ = 0, tiles_y_ = 0;

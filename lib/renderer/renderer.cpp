@@ -39,6 +39,13 @@ Status guard_allocation(const RendererSettings& s, const Build& build) {
 
 namespace {
 
+// The renderer object is allocated behind the Heap it came from, one cache line before it
+// (Renderer::operator delete reads it back).
+constexpr std::size_t kRendererPrefix = kHeapAlignment;
+static_assert(sizeof(Heap) <= kRendererPrefix && alignof(Heap) <= kRendererPrefix);
+static_assert(alignof(Renderer) <= kHeapAlignment);
+constexpr std::size_t kRendererBytes = kRendererPrefix + sizeof(Renderer);
+
 // The sizes of every buffer for settings `s`, computed without allocating: configure()
 // allocates exactly these, memory_required() adds them up.
 struct Sizing {
@@ -71,8 +78,7 @@ Sizing sizing_for(const RendererSettings& s) {
 // Everything memory_bytes() counts, from the sizes alone.
 std::size_t bytes_for(const Sizing& z) {
   const std::size_t tiles = std::size_t(z.max_tiles), threads = std::size_t(z.threads);
-  std::size_t n =
-      sizeof(Renderer) + sizeof(Renderer::Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(z.threads);
+  std::size_t n = kRendererBytes + sizeof(Renderer::Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(z.threads);
   n += z.store_arena_bytes + z.block_bytes + 2 * tiles * sizeof(std::uint32_t);  // store, TileBins
   n += z.max_chunks * (sizeof(GeometryChunk) + sizeof(LocalBins) + 3 * tiles * sizeof(std::uint32_t));
   n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(TileCounts));
@@ -119,26 +125,26 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   const Sizing z = sizing_for(s);
   const int max_tiles = z.max_tiles;
 
-  if (!pool || s.threads != settings.threads) pool = std::make_unique<WorkerPool>(s.threads);
+  if (!pool || s.threads != settings.threads) pool = Owned<WorkerPool>::make(heap, s.threads);
   settings = s;
   isa = chosen;
   kernels = &kernels_for(chosen);
 
   max_chunks = z.max_chunks;
-  store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
+  store_cursors.assign(heap, std::size_t(pool->threads()), StoreCursor{});
   store_arena_bytes = z.store_arena_bytes;
-  store_arena = std::make_unique<std::byte[]>(store_arena_bytes);  // zeroed: touched now, not in a frame
+  store_arena.assign(heap, store_arena_bytes, std::byte{0});  // zeroed: touched now, not in a frame
   store_planes = -1;
   lay_out_store(ShadeStore::kPlanes);
-  bins.allocate(z.blocks, max_tiles);
-  chunks.assign(max_chunks, GeometryChunk{});
-  local_bins.resize(max_chunks);
-  for (LocalBins& lb : local_bins) lb.allocate(max_tiles);
-  vertex_caches = std::vector<VertexCache>(std::size_t(pool->threads()));
-  vertex_cache_owner.assign(std::size_t(pool->threads()), ~std::uint64_t(0));
-  depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
-  tile_epoch.assign(std::size_t(max_tiles), 0u);
-  tile_counts.assign(std::size_t(max_tiles), TileCounts{});
+  bins.allocate(heap, z.blocks, max_tiles);
+  chunks.assign(heap, max_chunks, GeometryChunk{});
+  local_bins.assign(heap, max_chunks);
+  for (LocalBins& lb : local_bins) lb.allocate(heap, max_tiles);
+  vertex_caches.assign(heap, std::size_t(pool->threads()));
+  vertex_cache_owner.assign(heap, std::size_t(pool->threads()), ~std::uint64_t(0));
+  depth.assign(heap, std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
+  tile_epoch.assign(heap, std::size_t(max_tiles), 0u);
+  tile_counts.assign(heap, std::size_t(max_tiles), TileCounts{});
   epoch = 0;
   return Status::success();
 }
@@ -146,7 +152,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
 void Renderer::Impl::lay_out_store(int planes) {
   if (planes == store_planes) return;
   store_planes = planes;
-  store = lay_out_triangle_store(store_arena.get(), store_arena_bytes, planes);
+  store = lay_out_triangle_store(store_arena.data(), store_arena_bytes, planes);
   // Chunks of 4096 triangles (fewer when the budget is small).
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(store.capacity / 8, 16, 4096));
   chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
@@ -174,24 +180,57 @@ std::size_t Renderer::Impl::memory_bytes() const {
   // What the renderer holds, counted from the buffers themselves (memory_required() adds
   // up the same from the settings alone; tests/test_fast_allocations.cpp checks both
   // against the bytes create() takes from operator new).
-  std::size_t n = sizeof(Renderer) + sizeof(Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(pool->threads());
-  n += store_arena_bytes + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
+  std::size_t n = kRendererBytes + sizeof(Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(pool->threads());
+  n += store_arena.bytes() + bins.memory_bytes() + chunks.bytes();
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
-  n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
-  n += store_cursors.capacity() * sizeof(StoreCursor);
-  n += vertex_caches.capacity() * sizeof(VertexCache) + vertex_cache_owner.capacity() * sizeof(std::uint64_t);
+  n += depth.bytes() + tile_epoch.bytes() + tile_counts.bytes();
+  n += store_cursors.bytes();
+  n += vertex_caches.bytes() + vertex_cache_owner.bytes();
   return n;
 }
 
-Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Renderer::~Renderer() = default;
+namespace {
+
+// An Impl from `heap`, which it keeps for its buffers.
+Owned<Renderer::Impl> make_impl(const Heap& heap) {
+  Owned<Renderer::Impl> impl = Owned<Renderer::Impl>::make(heap);
+  impl->heap = heap;
+  return impl;
+}
+
+// Gives an Impl and its buffers back to the heap it came from.
+void destroy_impl(Renderer::Impl* impl) noexcept {
+  if (!impl) return;
+  const Heap heap = impl->heap;
+  impl->~Impl();
+  heap.release(impl, sizeof(Renderer::Impl), kHeapAlignment);
+}
+
+}  // namespace
+
+Renderer::Renderer(Impl* impl) : impl_(impl) {}
+Renderer::~Renderer() { destroy_impl(impl_); }
+
+// The renderer object sits behind the Heap it came from (kRendererPrefix bytes), so that
+// delete, which passes only the pointer, can give the block back to the caller's allocator.
+void Renderer::operator delete(void* p) noexcept {
+  if (!p) return;
+  std::byte* raw = static_cast<std::byte*>(p) - kRendererPrefix;
+  Heap* stored = std::launder(reinterpret_cast<Heap*>(raw));
+  const Heap heap = *stored;
+  stored->~Heap();
+  heap.release(raw, kRendererBytes, kHeapAlignment);
+}
 
 Status Renderer::create(const RendererSettings& settings, std::unique_ptr<Renderer>& out) {
   return guard_allocation(settings, [&] {
-    auto impl = std::make_unique<Impl>();
+    const Heap heap(settings.allocator);
+    Owned<Impl> impl = make_impl(heap);
     Status st = impl->configure(settings);
     if (!st.ok()) return st;
-    out.reset(new Renderer(std::move(impl)));
+    void* raw = heap.allocate(kRendererBytes, kHeapAlignment);  // the last allocation: nothing can fail after it
+    ::new (raw) Heap(heap);
+    out.reset(::new (static_cast<std::byte*>(raw) + kRendererPrefix) Renderer(impl.release()));
     return Status::success();
   });
 }
@@ -202,9 +241,9 @@ Status Renderer::reserve(const RendererSettings& settings) {
   // of both states' memory at once while it runs). The worker pool is handed over when
   // the thread count stays, and handed back on failure.
   Impl& current = *impl_;
-  std::unique_ptr<Impl> fresh;
+  Owned<Impl> fresh;
   const Status st = guard_allocation(settings, [&] {
-    fresh = std::make_unique<Impl>();
+    fresh = make_impl(Heap(settings.allocator));
     if (current.pool && settings.threads == current.settings.threads) {
       fresh->pool = std::move(current.pool);
       fresh->settings.threads = settings.threads;
@@ -215,7 +254,8 @@ Status Renderer::reserve(const RendererSettings& settings) {
     if (fresh && !current.pool) current.pool = std::move(fresh->pool);
     return st;
   }
-  impl_ = std::move(fresh);
+  destroy_impl(impl_);
+  impl_ = fresh.release();
   return Status::success();
 }
 

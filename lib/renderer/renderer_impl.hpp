@@ -6,6 +6,7 @@
 #include <memory>
 #include <vector>
 
+#include "base/heap.hpp"
 #include "binning/tile_bins.hpp"
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
@@ -33,14 +34,15 @@ struct alignas(64) StoreCursor {
 };
 
 struct Renderer::Impl {
+  pipeline::Heap heap;  // where every buffer below comes from (settings.allocator)
   RendererSettings settings;
   Isa isa = Isa::scalar;
   const pipeline::IsaKernels* kernels = nullptr;  // the row for `isa`, chosen by configure()
-  std::unique_ptr<pipeline::WorkerPool> pool;
+  pipeline::Owned<pipeline::WorkerPool> pool;
 
   // Triangle store: raster records (AoS) + shade data (SoA), carved from `store_arena` per
   // frame for the frame's shading mode (lay_out_store).
-  std::unique_ptr<std::byte[]> store_arena;
+  pipeline::Buffer<std::byte> store_arena;
   std::size_t store_arena_bytes = 0;
   int store_planes = -1;  // the mode's plane count the store is laid out for
   pipeline::TriangleStore store;
@@ -51,24 +53,24 @@ struct Renderer::Impl {
   // thread (store_cursors), so chunks of mostly culled triangles leave no gaps.
   std::uint32_t store_block = 0, store_blocks = 0;
   std::atomic<std::uint32_t> store_blocks_taken{0};
-  std::vector<StoreCursor> store_cursors;  // per pool thread
+  pipeline::Buffer<StoreCursor> store_cursors;  // per pool thread
   pipeline::TileBins bins;
-  std::vector<GeometryChunk> chunks;
-  std::vector<pipeline::LocalBins> local_bins;  // one per chunk of a wave
+  pipeline::Buffer<GeometryChunk> chunks;
+  pipeline::Buffer<pipeline::LocalBins> local_bins;  // one per chunk of a wave
 
   // Tile state across flushes: tile-major 1/z, and the frame in which each tile was cleared.
-  std::vector<float> depth;
-  std::vector<std::uint32_t> tile_epoch;
-  std::vector<pipeline::TileCounts> tile_counts;
+  pipeline::Buffer<float> depth;
+  pipeline::Buffer<std::uint32_t> tile_epoch;
+  pipeline::Buffer<pipeline::TileCounts> tile_counts;
   std::uint32_t epoch = 0;
 
   // One vertex cache per pool thread (fixed size: nothing grows with the scene). Entries
   // are keyed by position index and hold the same bits whichever chunk computed them, so a
   // thread reuses its cache across the chunks it runs.
-  std::vector<pipeline::VertexCache> vertex_caches;
+  pipeline::Buffer<pipeline::VertexCache> vertex_caches;
   // What each cache's entries belong to, (epoch << 32) | instance: cleared only when the
   // thread moves to another instance or frame.
-  std::vector<std::uint64_t> vertex_cache_owner;
+  pipeline::Buffer<std::uint64_t> vertex_cache_owner;
 
   Status configure(const RendererSettings& s);
   // Lays the store out for `planes` attribute planes (0 flat, 1 Gouraud, 3 Phong), and
