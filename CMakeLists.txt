@@ -93,7 +93,8 @@ facet_require(xsimd libxsimd-dev)
 facet_require(TBB libtbb-dev)
 facet_library(facet facet
   FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer
-  HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp tasking.hpp quality.hpp)
+  HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp tasking.hpp quality.hpp
+    prepared_scene.hpp allocator.hpp)
 # No public header includes oneTBB or xsimd, so both are private; a static library still
 # passes oneTBB on to the final link ($<LINK_ONLY:TBB::tbb> in the export), while header-only
 # xsimd stays out of the export altogether.

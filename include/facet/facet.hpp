@@ -7,6 +7,7 @@
 
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"

@@ -16,9 +16,11 @@
 #include <cstdint>
 #include <memory>
 
+#include "facet/allocator.hpp"
 #include "facet/framebuffer.hpp"
 #include "facet/isa.hpp"
 #include "facet/quality.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/scene.hpp"
 #include "facet/shading.hpp"
 #include "facet/tasking.hpp"
@@ -42,6 +44,10 @@ struct RendererSettings {
   // tasking, the caller's included: Tasking::caller gets at most `threads` jobs a loop.
   Tasking tasking = Tasking::automatic;
   CallerPool caller_pool;  // Tasking::caller only
+  // Where the renderer's memory comes from: the caller's aligned allocation callbacks, or
+  // (unset) operator new. Everything create() and reserve() allocate goes through it,
+  // memory_required() bytes in all; oneTBB's arena internals do not (threads > 1).
+  AllocatorCallbacks allocator;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -74,21 +80,41 @@ class Renderer {
   // Tasking::caller without caller_pool.run), unsupported (a forced ISA this CPU lacks,
   // Tasking::onetbb in a build without oneTBB), out_of_memory (an allocation or a worker
   // thread failed; nothing is kept).
+  // The renderer, like all its memory, comes from settings.allocator when given; deleting
+  // it (std::unique_ptr does) gives it back there.
   static Status create(const RendererSettings& settings, std::unique_ptr<Renderer>& out);
+  // The bytes a renderer created with `settings` holds (what memory_bytes() will report),
+  // without creating one: its buffers and the renderer and pool objects, all taken by
+  // create() from settings.allocator (or operator new). Not counted: what oneTBB allocates
+  // inside the pool's arena and the worker threads' stacks (threads > 1 only). Errors:
+  // create()'s invalid_argument; a forced ISA is not checked.
+  static Status memory_required(const RendererSettings& settings, std::size_t& bytes);
   ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+  // Gives the renderer's block back to the allocator create() took it from.
+  static void operator delete(void* p) noexcept;
 
-  // Re-sizes the buffers between frames (allocates). Same errors as create(); on error the
+  // Re-sizes the buffers between frames (allocates, from settings.allocator: the old
+  // buffers go back to the allocator they came from). Same errors as create(); on error the
   // renderer is left as it was. While it runs, the old and the new buffers coexist.
   Status reserve(const RendererSettings& settings);
 
   // Renders `scene` into `color` (and 1/z into `depth`, instance index + 1 into `ids`,
-  // when given; same size as color). Errors: capacity_exceeded when the view is larger
-  // than max_width x max_height or the scene has more than 16 point or 16 directional
-  // lights; invalid_argument for a malformed view. Nothing is written on error, except
-  // out_of_memory, which only the first frame can meet (oneTBB's warm-up). The scene
-  // must have passed validate(). Cost: O(triangles + covered pixels) / threads; no heap
+  // when given; same size as color). Any scene may be passed: it is validated first, as
+  // validate() does (invalid_scene, naming the model, triangle, instance or light), so
+  // nothing out of range or non-finite reaches the pipeline. Other errors:
+  // capacity_exceeded when the view is larger than max_width x max_height or the scene
+  // has more than 16 point or 16 directional lights; invalid_argument for a malformed
+  // view. Nothing is written on error, except out_of_memory, which only the first frame
+  // can meet (oneTBB's warm-up). Cost: O(triangles + covered pixels) / threads, plus the
+  // validation, O(positions + normals + triangles) on the calling thread; no heap
   // allocation after the renderer's first frame.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+  // The same pixels for a scene validated once (PreparedScene::prepare): no per-frame
+  // validation, and normals made unit once per scene instead of per frame.
+  Status render(const PreparedScene& scene, Shading shading, const ColorView& color,
                 const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
 
   const RendererSettings& settings() const;
@@ -104,8 +130,10 @@ class Renderer {
   struct Impl;
 
  private:
-  explicit Renderer(std::unique_ptr<Impl> impl);
-  std::unique_ptr<Impl> impl_;
+  explicit Renderer(Impl* impl);
+  Status render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading, const ColorView& color,
+                        const DepthView& depth, const IdView& ids, FrameStats* stats);
+  Impl* impl_;  // from the renderer's allocator, destroyed by ~Renderer
 };
 
 }  // namespace facet

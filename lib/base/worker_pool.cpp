@@ -51,7 +51,7 @@ namespace {
 // run, so that threads() is the number of threads that really work. The other backends
 // run as many threads as asked; 0 means the same cores oneTBB would count.
 int resolve_threads(int threads, Tasking tasking) {
-  const int wanted = threads > 0 ? threads : available_cores();
+  const int wanted = std::min(threads > 0 ? threads : available_cores(), kMaxPoolThreads);
 #if FACET_USE_ONETBB
   if (tasking == Tasking::onetbb) {
     const int limit = int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
@@ -64,29 +64,45 @@ int resolve_threads(int threads, Tasking tasking) {
 
 }  // namespace
 
+int WorkerPool::threads_for(int threads, Tasking tasking) { return resolve_threads(threads, resolve_tasking(tasking)); }
+
 WorkerPool::WorkerPool(int threads, Tasking tasking, CallerPool pool)
     : tasking_(resolve_tasking(tasking)), caller_(pool) {
   threads_ = resolve_threads(threads, tasking_);
   if (threads_ == 1) return;
-  ranges_ = std::make_unique<Range[]>(std::size_t(threads_));
 #if FACET_USE_ONETBB
   if (tasking_ == Tasking::onetbb) {
-    arena_ = std::make_unique<tbb::task_arena>(threads_);
+    arena_.emplace(threads_);
     arena_->initialize();
     return;
   }
 #endif
-  if (tasking_ == Tasking::std_threads)
-    for (int t = 1; t < threads_; ++t) workers_.emplace_back([this, t] { worker_loop(t); });
+  if (tasking_ == Tasking::std_threads) {
+    // A thread that fails to start throws; the ones started stop in the destructor.
+    struct StopOnThrow {
+      WorkerPool* pool;
+      ~StopOnThrow() {
+        if (pool) pool->stop_workers();
+      }
+    } guard{this};
+    for (int t = 1; t < threads_; ++t) {
+      workers_[t - 1] = std::thread([this, t] { worker_loop(t); });
+      ++worker_count_;
+    }
+    guard.pool = nullptr;
+  }
 }
 
-WorkerPool::~WorkerPool() {
+WorkerPool::~WorkerPool() { stop_workers(); }
+
+void WorkerPool::stop_workers() {
   {
     std::lock_guard lock(mutex_);
     stopping_.store(true);
   }
   wake_.notify_all();
-  for (std::thread& w : workers_) w.join();
+  for (int t = 0; t < worker_count_; ++t) workers_[t].join();
+  worker_count_ = 0;
 }
 
 namespace {
@@ -128,7 +144,7 @@ void WorkerPool::worker_loop(int worker) {
     lock.unlock();
     drain(worker);
     lock.lock();
-    if (finished_.fetch_add(1) + 1 == int(workers_.size())) done_.notify_all();
+    if (finished_.fetch_add(1) + 1 == worker_count_) done_.notify_all();
   }
 }
 
@@ -143,7 +159,7 @@ void WorkerPool::run_on_threads(int count, ErasedBody fn, const void* body) {
   }
   wake_.notify_all();
   drain(0);
-  const int workers = int(workers_.size());
+  const int workers = worker_count_;
   if (spin_until([&] { return finished_.load(std::memory_order_acquire) == workers; })) {
     // The last worker may still hold the lock it reported under: take it once, so the
     // next loop's writes under the lock cannot overtake that worker's unlock.

@@ -25,11 +25,11 @@
 
 #include <atomic>
 #include <condition_variable>
+#include <cstddef>
 #include <cstdint>
-#include <memory>
 #include <mutex>
+#include <optional>
 #include <thread>
-#include <vector>
 
 #include "facet/tasking.hpp"
 
@@ -52,11 +52,21 @@ Tasking resolve_tasking(Tasking tasking);
 // The cores this process may run on (its affinity mask), at least 1.
 int available_cores();
 
+// The most threads a pool runs (a larger request gets this many): its per-thread state is
+// inline, so that building a pool allocates nothing of facet's own.
+constexpr int kMaxPoolThreads = 256;
+
 class WorkerPool {
  public:
   // threads <= 0: all cores. With oneTBB, at most the threads oneTBB lets the process run.
   // `tasking` must be available (tasking_available); caller needs pool.run.
   explicit WorkerPool(int threads, Tasking tasking = Tasking::automatic, CallerPool pool = {});
+  // The threads() a pool made with `threads` and `tasking` runs, without making one.
+  static int threads_for(int threads, Tasking tasking = Tasking::automatic);
+  // What the constructor takes from operator new itself: nothing (the arena object, the
+  // thread handles and the ranges are members). Not counted: what oneTBB allocates inside
+  // its arena, what libstdc++ allocates to start a std::thread, thread stacks.
+  static std::size_t heap_bytes_for(int) { return 0; }
   ~WorkerPool();
   WorkerPool(const WorkerPool&) = delete;
   WorkerPool& operator=(const WorkerPool&) = delete;
@@ -104,12 +114,14 @@ class WorkerPool {
   void run_on_threads(int count, ErasedBody fn, const void* body);
   void run_on_caller_pool(int count, ErasedBody fn, const void* body);
   void worker_loop(int worker);
+  void stop_workers();
 
   int threads_;
   Tasking tasking_;
   CallerPool caller_;
   // std_threads: threads_ - 1 workers; the caller takes part in every loop.
-  std::vector<std::thread> workers_;
+  std::thread workers_[kMaxPoolThreads - 1];
+  int worker_count_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_, done_;
   // Atomics: workers spin on generation_ and the caller on finished_ before blocking
@@ -126,9 +138,9 @@ class WorkerPool {
   };
   void split(int count);
   void drain(int worker);
-  std::unique_ptr<Range[]> ranges_;
+  Range ranges_[kMaxPoolThreads];
 #if FACET_USE_ONETBB
-  std::unique_ptr<tbb::task_arena> arena_;
+  std::optional<tbb::task_arena> arena_;  // inline: no allocation of facet's own for it
 #endif
 };
 

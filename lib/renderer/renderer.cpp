@@ -53,14 +53,64 @@ bool same_pool(const RendererSettings& a, const RendererSettings& b) {
 
 }  // namespace
 
-Status Renderer::Impl::configure(const RendererSettings& s) {
+namespace {
+
+// The renderer object is allocated behind the Heap it came from, one cache line before it
+// (Renderer::operator delete reads it back).
+constexpr std::size_t kRendererPrefix = kHeapAlignment;
+static_assert(sizeof(Heap) <= kRendererPrefix && alignof(Heap) <= kRendererPrefix);
+static_assert(alignof(Renderer) <= kHeapAlignment);
+constexpr std::size_t kRendererBytes = kRendererPrefix + sizeof(Renderer);
+
+// The sizes of every buffer for settings `s`, computed without allocating: configure()
+// allocates exactly these, memory_required() adds them up.
+struct Sizing {
+  int threads = 1, max_tiles = 0;
+  std::size_t blocks = 0, block_bytes = 0, store_arena_bytes = 0;
+  std::uint32_t max_chunks = 0;
+};
+
+Sizing sizing_for(const RendererSettings& s) {
+  Sizing z;
+  z.threads = WorkerPool::threads_for(s.threads, s.tasking);
+  z.max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
+  // Budget split: an eighth for bin blocks (at least one block per tile plus one, so any
+  // single triangle can be binned after a flush), the rest for triangle records. Records
+  // are what flushes are made of: on the built-in scenes the blocks fill far less than their
+  // eighth while the records fill the rest (docs/performance.md, "Flushes"); a scene that runs
+  // the pool dry is flushed like one that fills the store.
+  const std::size_t min_blocks = std::size_t(z.max_tiles) + 1;
+  z.blocks = std::max(min_blocks, s.bin_budget_bytes / 8 / sizeof(BinBlock));
+  z.block_bytes = z.blocks * sizeof(BinBlock);
+  // Whole records of the cheapest layout (flat), so that every layout's arrays fit.
+  z.store_arena_bytes =
+      s.bin_budget_bytes > z.block_bytes ? (s.bin_budget_bytes - z.block_bytes) / record_bytes(0) * record_bytes(0) : 0;
+  // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
+  // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
+  z.max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(z.threads), 64);
+  return z;
+}
+
+// Everything memory_bytes() counts, from the sizes alone.
+std::size_t bytes_for(const Sizing& z) {
+  const std::size_t tiles = std::size_t(z.max_tiles), threads = std::size_t(z.threads);
+  std::size_t n = kRendererBytes + sizeof(Renderer::Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(z.threads);
+  n += z.store_arena_bytes + z.block_bytes + 2 * tiles * sizeof(std::uint32_t);  // store, TileBins
+  n += z.max_chunks * (sizeof(GeometryChunk) + sizeof(LocalBins) + 3 * tiles * sizeof(std::uint32_t));
+  n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(TileCounts));
+  n += threads * (sizeof(StoreCursor) + sizeof(VertexCache) + sizeof(std::uint64_t));
+  return n;
+}
+
+// Settings create() refuses, whatever the machine.
+Status check_settings(const RendererSettings& s) {
   if (s.max_width < 1 || s.max_height < 1 || s.max_width > kMaxFramebufferSize || s.max_height > kMaxFramebufferSize)
     return Status::error(StatusCode::invalid_argument,
                          "max_width and max_height must be in [1, " + std::to_string(kMaxFramebufferSize) + "], got " +
                              std::to_string(s.max_width) + "x" + std::to_string(s.max_height));
   if (s.threads < 0 || s.threads > kMaxThreads)
-    return Status::error(StatusCode::invalid_argument,
-                         "threads must be in [0, " + std::to_string(kMaxThreads) + "], got " + std::to_string(s.threads));
+    return Status::error(StatusCode::invalid_argument, "threads must be in [0, " + std::to_string(kMaxThreads) +
+                                                           "], got " + std::to_string(s.threads));
   if (s.tasking > Tasking::caller)
     return Status::error(StatusCode::invalid_argument,
                          "tasking must be a Tasking value, got " + std::to_string(int(s.tasking)));
@@ -77,50 +127,53 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
     return Status::error(StatusCode::invalid_argument, "quality: pow " + std::to_string(int(s.quality.pow)) +
                                                            " or inv_sqrt " + std::to_string(int(s.quality.inv_sqrt)) +
                                                            " is not a SpecularPow / InvSqrt value");
+  const Sizing z = sizing_for(s);
+  const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
+  if (s.bin_budget_bytes < z.block_bytes + min_records * kTriangleRecordBytes)
+    return Status::error(StatusCode::invalid_argument,
+                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) +
+                             " is too small: " + std::to_string(z.max_tiles) + " tiles need at least " +
+                             std::to_string(z.block_bytes + min_records * kTriangleRecordBytes));
+  return Status::success();
+}
+
+}  // namespace
+
+Status Renderer::memory_required(const RendererSettings& settings, std::size_t& bytes) {
+  if (Status st = check_settings(settings); !st.ok()) return st;
+  bytes = bytes_for(sizing_for(settings));
+  return Status::success();
+}
+
+Status Renderer::Impl::configure(const RendererSettings& s) {
+  if (Status st = check_settings(s); !st.ok()) return st;
   Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
   if (!isa_supported(chosen))
     return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
+  const Sizing z = sizing_for(s);
+  const int max_tiles = z.max_tiles;
 
-  const int max_tiles = tiles_for(s.max_width) * tiles_for(s.max_height);
-  // Budget split: an eighth for bin blocks (at least one block per tile plus one, so any
-  // single triangle can be binned after a flush), the rest for triangle records. Records
-  // are what flushes are made of: on the built-in scenes the blocks fill far less than their
-  // eighth while the records fill the rest (docs/performance.md, "Flushes"); a scene that runs
-  // the pool dry is flushed like one that fills the store.
-  const std::size_t min_blocks = std::size_t(max_tiles) + 1;
-  const std::size_t blocks = std::max(min_blocks, s.bin_budget_bytes / 8 / sizeof(BinBlock));
-  const std::size_t block_bytes = blocks * sizeof(BinBlock);
-  const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
-  if (s.bin_budget_bytes < block_bytes + min_records * kTriangleRecordBytes)
-    return Status::error(StatusCode::invalid_argument,
-                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) + " is too small: " +
-                             std::to_string(max_tiles) + " tiles need at least " +
-                             std::to_string(block_bytes + min_records * kTriangleRecordBytes));
-
-  if (!pool || !same_pool(s, settings)) pool = std::make_unique<WorkerPool>(s.threads, s.tasking, s.caller_pool);
+  if (!pool || !same_pool(s, settings)) pool = Owned<WorkerPool>::make(heap, s.threads, s.tasking, s.caller_pool);
   settings = s;
   isa = chosen;
   kernels = &kernels_for(chosen);
   shade = &kernels->at(s.quality);
 
-  // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
-  // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
-  max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(pool->threads()), 64);
-  store_cursors.assign(std::size_t(pool->threads()), StoreCursor{});
-  // Whole records of the cheapest layout (flat), so that every layout's arrays fit.
-  store_arena_bytes = (s.bin_budget_bytes - block_bytes) / record_bytes(0) * record_bytes(0);
-  store_arena = std::make_unique<std::byte[]>(store_arena_bytes);  // zeroed: touched now, not in a frame
+  max_chunks = z.max_chunks;
+  store_cursors.assign(heap, std::size_t(pool->threads()), StoreCursor{});
+  store_arena_bytes = z.store_arena_bytes;
+  store_arena.assign(heap, store_arena_bytes, std::byte{0});  // zeroed: touched now, not in a frame
   store_planes = -1;
   lay_out_store(ShadeStore::kPlanes);
-  bins.allocate(blocks, max_tiles);
-  chunks.assign(max_chunks, GeometryChunk{});
-  local_bins.resize(max_chunks);
-  for (LocalBins& lb : local_bins) lb.allocate(max_tiles);
-  vertex_caches = std::vector<VertexCache>(std::size_t(pool->threads()));
-  vertex_cache_owner.assign(std::size_t(pool->threads()), ~std::uint64_t(0));
-  depth.assign(std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
-  tile_epoch.assign(std::size_t(max_tiles), 0u);
-  tile_counts.assign(std::size_t(max_tiles), TileCounts{});
+  bins.allocate(heap, z.blocks, max_tiles);
+  chunks.assign(heap, max_chunks, GeometryChunk{});
+  local_bins.assign(heap, max_chunks);
+  for (LocalBins& lb : local_bins) lb.allocate(heap, max_tiles);
+  vertex_caches.assign(heap, std::size_t(pool->threads()));
+  vertex_cache_owner.assign(heap, std::size_t(pool->threads()), ~std::uint64_t(0));
+  depth.assign(heap, std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
+  tile_epoch.assign(heap, std::size_t(max_tiles), 0u);
+  tile_counts.assign(heap, std::size_t(max_tiles), TileCounts{});
   epoch = 0;
   return Status::success();
 }
@@ -128,7 +181,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
 void Renderer::Impl::lay_out_store(int planes) {
   if (planes == store_planes) return;
   store_planes = planes;
-  store = lay_out_triangle_store(store_arena.get(), store_arena_bytes, planes);
+  store = lay_out_triangle_store(store_arena.data(), store_arena_bytes, planes);
   // Chunks of 4096 triangles (fewer when the budget is small).
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(store.capacity / 8, 16, 4096));
   chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
@@ -153,24 +206,60 @@ std::uint64_t Renderer::Impl::chunks_sure_to_fit() const {
 }
 
 std::size_t Renderer::Impl::memory_bytes() const {
-  std::size_t n = sizeof(Impl);
-  n += store_arena_bytes + bins.memory_bytes() + chunks.capacity() * sizeof(GeometryChunk);
+  // What the renderer holds, counted from the buffers themselves (memory_required() adds
+  // up the same from the settings alone; tests/test_fast_allocations.cpp checks both
+  // against the bytes create() takes from operator new).
+  std::size_t n = kRendererBytes + sizeof(Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(pool->threads());
+  n += store_arena.bytes() + bins.memory_bytes() + chunks.bytes();
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
-  n += depth.capacity() * sizeof(float) + tile_epoch.capacity() * 4 + tile_counts.capacity() * sizeof(TileCounts);
-  n += store_cursors.capacity() * sizeof(StoreCursor);
-  n += vertex_caches.capacity() * sizeof(VertexCache) + vertex_cache_owner.capacity() * sizeof(std::uint64_t);
+  n += depth.bytes() + tile_epoch.bytes() + tile_counts.bytes();
+  n += store_cursors.bytes();
+  n += vertex_caches.bytes() + vertex_cache_owner.bytes();
   return n;
 }
 
-Renderer::Renderer(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-Renderer::~Renderer() = default;
+namespace {
+
+// An Impl from `heap`, which it keeps for its buffers.
+Owned<Renderer::Impl> make_impl(const Heap& heap) {
+  Owned<Renderer::Impl> impl = Owned<Renderer::Impl>::make(heap);
+  impl->heap = heap;
+  return impl;
+}
+
+// Gives an Impl and its buffers back to the heap it came from.
+void destroy_impl(Renderer::Impl* impl) noexcept {
+  if (!impl) return;
+  const Heap heap = impl->heap;
+  impl->~Impl();
+  heap.release(impl, sizeof(Renderer::Impl), kHeapAlignment);
+}
+
+}  // namespace
+
+Renderer::Renderer(Impl* impl) : impl_(impl) {}
+Renderer::~Renderer() { destroy_impl(impl_); }
+
+// The renderer object sits behind the Heap it came from (kRendererPrefix bytes), so that
+// delete, which passes only the pointer, can give the block back to the caller's allocator.
+void Renderer::operator delete(void* p) noexcept {
+  if (!p) return;
+  std::byte* raw = static_cast<std::byte*>(p) - kRendererPrefix;
+  Heap* stored = std::launder(reinterpret_cast<Heap*>(raw));
+  const Heap heap = *stored;
+  stored->~Heap();
+  heap.release(raw, kRendererBytes, kHeapAlignment);
+}
 
 Status Renderer::create(const RendererSettings& settings, std::unique_ptr<Renderer>& out) {
   return guard_allocation(settings, [&] {
-    auto impl = std::make_unique<Impl>();
+    const Heap heap(settings.allocator);
+    Owned<Impl> impl = make_impl(heap);
     Status st = impl->configure(settings);
     if (!st.ok()) return st;
-    out.reset(new Renderer(std::move(impl)));
+    void* raw = heap.allocate(kRendererBytes, kHeapAlignment);  // the last allocation: nothing can fail after it
+    ::new (raw) Heap(heap);
+    out.reset(::new (static_cast<std::byte*>(raw) + kRendererPrefix) Renderer(impl.release()));
     return Status::success();
   });
 }
@@ -181,9 +270,9 @@ Status Renderer::reserve(const RendererSettings& settings) {
   // of both states' memory at once while it runs). The worker pool is handed over when
   // the thread count stays, and handed back on failure.
   Impl& current = *impl_;
-  std::unique_ptr<Impl> fresh;
+  Owned<Impl> fresh;
   const Status st = guard_allocation(settings, [&] {
-    fresh = std::make_unique<Impl>();
+    fresh = make_impl(Heap(settings.allocator));
     if (current.pool && same_pool(settings, current.settings)) {
       fresh->pool = std::move(current.pool);
       fresh->settings = current.settings;  // for configure's same_pool
@@ -194,7 +283,8 @@ Status Renderer::reserve(const RendererSettings& settings) {
     if (fresh && !current.pool) current.pool = std::move(fresh->pool);
     return st;
   }
-  impl_ = std::move(fresh);
+  destroy_impl(impl_);
+  impl_ = fresh.release();
   return Status::success();
 }
 
@@ -217,6 +307,21 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
 
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats) {
+  // The pipeline indexes the caller's arrays with the scene's own indices and converts
+  // its floats to integers: only a scene that passed validate() is known to stay in
+  // range (docs/design.md section 11). validate() allocates nothing on success.
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = validate(scene); !st.ok()) return st;
+  return render_trusted(scene, nullptr, shading, color, depth, ids, stats);
+}
+
+Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
+                        const IdView& ids, FrameStats* stats) {
+  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats);
+}
+
+Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
+                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats) {
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
@@ -237,7 +342,7 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   // its task pools), so only it can meet an allocation failure, after pixels were written.
   const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, shading, lights, color, ids);
+    FrameRun frame(m, scene, prepared, shading, lights, color, ids);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(depth);
     if (stats) *stats = frame.stats;
