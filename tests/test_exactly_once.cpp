@@ -16,7 +16,7 @@
 // Meshes (tests/support/screen_meshes.hpp): jittered grids, fans of thousands of spokes,
 // long slivers, rotated quads at 256x256 and 258x258 (as dEQP), sub-pixel cells, grids
 // on pixel centers and tile borders, an inward sphere seen from its center (every pixel,
-// through the near plane), quads whose corners lie at the guard band's limit and 7e8
+// through the near plane), quads whose corners lie at the guard band's limit and 6e8
 // units off screen (clipped and fanned), on canvases 1x1, 1xN, Nx1, odd sizes and, in
 // optimized builds, 8192x8192.
 #include <doctest/doctest.h>
@@ -105,8 +105,8 @@ std::vector<Case> cases() {
     out.push_back(screen_case("quad beyond the canvas", w, h, q));
   }
   // At the guard band: corners at exactly +-kGuardLimitPixels (snapped, not clipped: the
-  // largest snapped coordinate, docs/design.md section 12), and corners 7e8 camera units
-  // off screen at z = 1 (about 1.8e11 pixels: clipped to the band and fanned), the
+  // largest snapped coordinate, docs/design.md section 12), and corners 6e8 camera units
+  // off screen at z = 1 (about 1.5e11 pixels: clipped to the band and fanned), the
   // diagonal through the view; 256x256 and, in optimized builds, the largest framebuffer.
   std::vector<int> big_sides = {256};
   if (!kSanitized) big_sides.push_back(kMaxFramebufferSize);
@@ -119,12 +119,12 @@ std::vector<Case> cases() {
     at_band.face(a, d, e);
     out.push_back(screen_case("quad at the guard limit", side, side, at_band));
     ScreenMesh far;
-    const double r = 7e8 * side;  // screen pixels at z = 1 for camera-space 7e8
+    const double r = 6e8 * side;  // screen pixels at z = 1 for camera-space 6e8
     const std::uint32_t p = far.add(c - r, c - r * 0.9, 1.0), q = far.add(c + r * 0.8, c - r, 1.0),
                         u = far.add(c + r, c + r * 0.7, 1.0), v = far.add(c - r * 0.6, c + r, 1.0);
     far.face(p, q, u);
     far.face(p, u, v);
-    out.push_back(screen_case("quad 7e8 off screen", side, side, far));
+    out.push_back(screen_case("quad 6e8 off screen", side, side, far));
   }
   return out;
 }

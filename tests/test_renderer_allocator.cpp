@@ -14,6 +14,7 @@
 #include <new>
 #include <string>
 
+#include "base/worker_pool.hpp"
 #include "facet/builtin_scenes.hpp"
 #include "facet/renderer.hpp"
 #include "support/describe.hpp"
@@ -102,10 +103,12 @@ TEST_CASE("every byte comes from the callbacks and goes back to them") {
     const RendererSettings bigger = settings_with(other, 640, 480, threads);
     REQUIRE(r->reserve(bigger).ok());
     CHECK(r->memory_bytes() == required(bigger));
-    // The renderer object stays where create() put it (from `arena`); the rest moved.
+    // The renderer object stays where create() put it (from `arena`), and so does the
+    // worker pool, handed over since the threads stay (its per-thread state is inline:
+    // kMaxPoolThreads ranges and thread handles); the rest moved.
     const std::int64_t object_bytes = arena.live_bytes;
     CHECK(object_bytes > 0);
-    CHECK(object_bytes < 1024);
+    CHECK(object_bytes < std::int64_t(1024 + sizeof(facet::pipeline::WorkerPool)));
     CHECK(other.live_bytes + object_bytes == std::int64_t(r->memory_bytes()));
     FrameBuffers big(640, 480);
     render_spheres(*r, big);
