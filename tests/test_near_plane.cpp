@@ -15,9 +15,11 @@
 #include <limits>
 #include <string>
 
+#include "facet/builtin_scenes.hpp"
 #include "facet/reference.hpp"
 #include "reference_test_helpers.hpp"
 #include "support/describe.hpp"
+#include "support/screen_meshes.hpp"
 
 using namespace facet;
 using facet::test::describe;
@@ -159,4 +161,63 @@ TEST_CASE("near plane: a corner exactly on z = 1 next to one behind the camera")
 TEST_CASE("near plane: a corner one ulp in front of z = 1 next to one behind the camera") {
   check_against_reference(std::nextafter(1.0f, 2.0f));
   check_against_reference(1.0f + 4 * std::numeric_limits<float>::epsilon());
+}
+
+// The camera inside a closed mesh: a sphere of radius 5 around the camera, faces turned
+// inward, lit by a point light inside it. Every pixel is covered, most triangles at the
+// sides cross the near plane, and the fast path must match the reference with the bars of
+// tests/test_fast_accuracy.cpp: coverage identical, at least 99.9% of pixels within 1
+// level, and none more than 4 levels off the reference's 3x3 neighbourhood (flat
+// triangles' colours jump at their shared edges, where a pixel centre within the snap of
+// an edge may fall to the other triangle).
+TEST_CASE("camera inside a closed mesh: the fast path matches the reference, every mode and ISA") {
+  Scene scene = scene_of({facet::test::inward_sphere(24)}, 20);
+  scene.instances[0].scale = 5;
+  scene.width = kWidth, scene.height = kHeight;
+  scene.lights = {{LightType::ambient, 0.2f, {}}, {LightType::point, 0.6f, {1.0f, 1.5f, 2.0f}},
+                  {LightType::directional, 0.2f, {0.3f, -1.0f, 0.4f}}};
+  REQUIRE(validate(scene).ok());
+  for (const Shading mode : kModes) {
+    FrameBuffers ref(kWidth, kHeight);
+    ReferenceStats ref_stats;
+    REQUIRE(render_reference(scene, mode, ref.color_view(), ref.depth_view(), ref.id_view(), &ref_stats).ok());
+    CHECK(ref_stats.triangles_clipped > 0);
+    for (const Isa isa : kIsas) {
+      if (!isa_supported(isa)) continue;
+      FrameBuffers fast(kWidth, kHeight);
+      FrameStats stats;
+      REQUIRE(render_fast(scene, mode, isa, fast, &stats).ok());
+      int covered = 0, mismatch = 0, within_1 = 0, worst = 0;
+      for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x) {
+          covered += ref.covered(x, y);
+          if (ref.covered(x, y) != fast.covered(x, y)) {
+            ++mismatch;
+            continue;
+          }
+          const auto q = fast.pixel(x, y);
+          auto error_to = [&](int u, int v) {
+            const auto p = ref.pixel(u, v);
+            int e = 0;
+            for (int k = 0; k < 3; ++k) e = std::max(e, std::abs(p[k] - q[k]));
+            return e;
+          };
+          within_1 += error_to(x, y) <= 1;
+          int nearest = error_to(x, y);
+          for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+              const int u = x + dx, v = y + dy;
+              if (u >= 0 && v >= 0 && u < kWidth && v < kHeight) nearest = std::min(nearest, error_to(u, v));
+            }
+          worst = std::max(worst, nearest);
+        }
+      INFO(std::string(to_string(mode)), " isa ", std::string(to_string(isa)), ": ", covered, " covered, mismatch ", mismatch, ", within 1 ",
+           within_1, ", worst (3x3) ", worst, ", clipped ", stats.triangles_clipped);
+      CHECK(covered == kWidth * kHeight);
+      CHECK(stats.triangles_clipped > 0);
+      CHECK(mismatch == 0);
+      CHECK(within_1 >= kMinShareWithin1 * covered);
+      CHECK(worst <= kMaxAbsError);
+    }
+  }
 }
