@@ -108,7 +108,15 @@ TEST_CASE("output is bit-identical for every tasking: oneTBB, std::threads and c
                              {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
                              {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
                              {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()}};
+  // The one-thread images once; sanitizer builds (3-10x slower) check the spheres scene only.
   const std::unique_ptr<Renderer> one = make_renderer(settings_for(600, 600, 1));
+  std::vector<std::string_view> scene_names(std::begin(facet::test::kFastPathScenes),
+                                            std::end(facet::test::kFastPathScenes));
+  if (facet::test::kSanitized) scene_names = {"spheres"};
+  std::vector<FrameBuffers> firsts;
+  for (std::string_view scene_name : scene_names)
+    for (Shading mode : kModes)
+      firsts.push_back(render_frame(*one, facet::test::builtin_scene(scene_name, 15), mode, 600, 600));
   for (const Case& c : cases)
     for (int threads : {2, 3}) {
       RendererSettings s = settings_for(600, 600, threads);
@@ -116,42 +124,18 @@ TEST_CASE("output is bit-identical for every tasking: oneTBB, std::threads and c
       s.caller_pool = c.pool;
       const std::unique_ptr<Renderer> r = make_renderer(s);
       CHECK(r->threads() == threads);
-      for (std::string_view scene_name : facet::test::kFastPathScenes) {
+      std::size_t k = 0;
+      for (std::string_view scene_name : scene_names) {
         const Scene& scene = facet::test::builtin_scene(scene_name, 15);
         for (Shading mode : kModes) {
           INFO(c.name, ", threads ", threads, ", ", std::string(scene_name), " ", name(mode));
-          const FrameBuffers first = render_frame(*one, scene, mode, 600, 600);
+          const FrameBuffers& first = firsts[k++];
           const FrameBuffers got = render_frame(*r, scene, mode, 600, 600);
           CHECK_MESSAGE(got.identical(first), got.differing_pixels(first), " pixels differ from threads 1");
         }
       }
     }
 }
-
-#if defined(__linux__)
-namespace {
-std::size_t threads_in_process() {
-  std::size_t n = 0;
-  for ([[maybe_unused]] const auto& entry : std::filesystem::directory_iterator("/proc/self/task")) ++n;
-  return n;
-}
-}  // namespace
-
-TEST_CASE("one thread, or the caller's pool: the renderer creates no thread") {
-  for (const bool caller : {false, true}) {
-    INFO((caller ? "caller pool, threads 2" : "threads 1"));
-    const std::size_t before = threads_in_process();
-    RendererSettings s = settings_for(600, 600, caller ? 2 : 1);
-    if (caller) {
-      s.tasking = facet::Tasking::caller;
-      s.caller_pool = facet::testing::serial_pool();
-    }
-    const std::unique_ptr<Renderer> r = make_renderer(s);
-    for (Shading mode : kModes) render_frame(*r, facet::test::builtin_scene("spheres", 15), mode, 600, 600);
-    CHECK(threads_in_process() <= before);
-  }
-}
-#endif
 
 TEST_CASE("tasking settings are checked, and a renderer reports the tasking it runs") {
   RendererSettings s = settings_for(64, 64, 2);

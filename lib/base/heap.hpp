@@ -5,12 +5,24 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <cstdlib>
 #include <new>
 #include <utility>
 
 #include "facet/allocator.hpp"
 
 namespace facet::pipeline {
+
+// An allocation that cannot be made: std::bad_alloc, which the API boundary turns into
+// out_of_memory; built without exceptions (FACET_NO_EXCEPTIONS) the program ends instead
+// (docs/design.md section 11).
+[[noreturn]] inline void allocation_failed() {
+#if defined(__cpp_exceptions)
+  throw std::bad_alloc();
+#else
+  std::abort();
+#endif
+}
 
 class Heap {
  public:
@@ -23,7 +35,7 @@ class Heap {
   void* allocate(std::size_t bytes, std::size_t alignment) const {
     if (!callbacks_.allocate) return ::operator new(bytes, std::align_val_t(alignment));
     void* p = callbacks_.allocate(bytes, alignment, callbacks_.user);
-    if (!p) throw std::bad_alloc();
+    if (!p) allocation_failed();
     return p;
   }
   void release(void* p, std::size_t bytes, std::size_t alignment) const noexcept {
@@ -85,7 +97,7 @@ class Buffer {
   void allocate(const Heap& heap, std::size_t n) {
     reset();
     if (n == 0) return;
-    if (n > std::size_t(-1) / sizeof(T)) throw std::bad_alloc();
+    if (n > std::size_t(-1) / sizeof(T)) allocation_failed();
     data_ = static_cast<T*>(heap.allocate(n * sizeof(T), kHeapAlignment));
     heap_ = heap;
     bytes_ = n * sizeof(T);
@@ -117,12 +129,16 @@ class Owned {
   static Owned make(const Heap& heap, Args&&... args) {
     void* raw = heap.allocate(sizeof(T), kHeapAlignment);
     Owned o;
+#if defined(__cpp_exceptions)
     try {
       o.p_ = ::new (raw) T(std::forward<Args>(args)...);
     } catch (...) {
       heap.release(raw, sizeof(T), kHeapAlignment);
       throw;
     }
+#else
+    o.p_ = ::new (raw) T(std::forward<Args>(args)...);
+#endif
     o.heap_ = heap;
     return o;
   }

@@ -10,7 +10,9 @@ namespace facet {
 
 Status PreparedScene::prepare(Scene scene, PreparedScene& out) {
   if (Status st = validate(scene); !st.ok()) return st;
+#if defined(__cpp_exceptions)
   try {
+#endif
     std::size_t total = 0;
     for (const Model& m : scene.models) total += m.normals.size();
     PreparedScene fresh;
@@ -25,9 +27,11 @@ Status PreparedScene::prepare(Scene scene, PreparedScene& out) {
     }
     fresh.scene_ = std::move(scene);
     out = std::move(fresh);
+#if defined(__cpp_exceptions)
   } catch (const std::bad_alloc&) {
     return Status::error(StatusCode::out_of_memory, "out of memory preparing the scene");
   }
+#endif
   return Status::success();
 }
 
