@@ -40,7 +40,8 @@ class Heap {
   }
   void release(void* p, std::size_t bytes, std::size_t alignment) const noexcept {
     if (!p) return;
-    if (!callbacks_.allocate) ::operator delete(p, bytes, std::align_val_t(alignment));
+    // Unsized: clang before 19 declares sized deallocation only with -fsized-deallocation.
+    if (!callbacks_.allocate) ::operator delete(p, std::align_val_t(alignment));
     else callbacks_.deallocate(p, bytes, callbacks_.user);
   }
 
