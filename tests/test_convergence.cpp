@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "support/build_flavor.hpp"
 #include "facet/builtin_scenes.hpp"
 #include "facet/compare.hpp"
 #include "facet/raytrace.hpp"
@@ -16,17 +17,7 @@ using namespace facet;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using facet::test::kSanitized;  // support/build_flavor.hpp
 
 // 600x600 is the scene's canvas; a sanitizer build (3-10x slower) renders 300x300 and
 // skips divs 240 (115,200 triangles per mode), keeping the run short.

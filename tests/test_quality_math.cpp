@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "support/build_flavor.hpp"
 #include "facet/isa.hpp"
 #include "facet/quality.hpp"
 #include "kernels/kernels.hpp"
@@ -28,17 +29,7 @@ using namespace facet::pipeline;
 
 namespace {
 
-#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
-constexpr bool kSanitized = true;
-#elif defined(__has_feature)
-#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
-constexpr bool kSanitized = true;
-#else
-constexpr bool kSanitized = false;
-#endif
-#else
-constexpr bool kSanitized = false;
-#endif
+using facet::test::kSanitized;  // support/build_flavor.hpp
 
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
 constexpr SpecularPow kPows[] = {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast};
