@@ -20,6 +20,11 @@
 //          takes seconds to build, and the store holds every input triangle at once,
 //          ~140 bytes each: 0.4 GB at divs 700):
 //          bench_stages --benchmark_filter=all
+// Phong shade at other qualities: <name>/quality=<q>. The keyed pass 2 variants (divs 15
+//          and 150): <name>/lights=<book|directional|matte|ambient>/quality=<standard|
+//          fastest>/kernel=<keyed|general>, the scene with the point light removed, every
+//          material matte, or ambient light alone; "general" runs the general kernel on the
+//          same frame (the plain names run the frame's keyed variant, as the renderer does).
 // Examples:
 //          bench_stages --benchmark_filter='stage/raster/'
 //          bench_stages --benchmark_filter='/phong/1920x1080/divs=700/'
@@ -47,6 +52,7 @@
 #include "geometry/geometry_stage.hpp"
 #include "geometry/instance_cull.hpp"
 #include "kernels/kernels.hpp"
+#include "shading/light_key.hpp"
 #include "tile/tile_frame.hpp"
 #include "tile/tile_stage.hpp"
 #include "support/bench_main.hpp"
@@ -69,9 +75,33 @@ const char* to_string(Stage s) {
   }
 }
 
+// The scene's lights and materials: the book's (ambient, point, directional; specular
+// spheres), or with the point light removed, every material matte, or ambient light alone:
+// the cases the keyed pass 2 variants serve (docs/design.md, "Kernel variants keyed on the
+// frame").
+enum class Lighting { book, directional, matte, ambient };
+const char* to_string(Lighting l) {
+  switch (l) {
+    case Lighting::book: return "book";
+    case Lighting::directional: return "directional";
+    case Lighting::matte: return "matte";
+    default: return "ambient";
+  }
+}
+
+void apply_lighting(Scene& scene, Lighting l) {
+  if (l == Lighting::matte)
+    for (Instance& in : scene.instances) in.specular = kMatte;
+  std::erase_if(scene.lights, [l](const Light& light) {
+    return (l == Lighting::directional && light.type == LightType::point) ||
+           (l == Lighting::ambient && light.type != LightType::ambient);
+  });
+}
+
 struct Config {
   Shading shading;
   int width, height, divs;
+  Lighting lighting = Lighting::book;
   bool operator==(const Config&) const = default;
 };
 
@@ -136,7 +166,7 @@ Frame* prepare(const Config& c, std::string& error) {
   if (current && current->config == c) return current.get();
   // Keep the scene when only the mode or the size change (sphere(700) takes seconds).
   Scene kept;
-  const bool same_scene = current && current->config.divs == c.divs;
+  const bool same_scene = current && current->config.divs == c.divs && current->config.lighting == c.lighting;
   if (same_scene) kept = std::move(current->scene);
   current.reset();
   current = std::make_unique<Frame>();
@@ -148,6 +178,8 @@ Frame* prepare(const Config& c, std::string& error) {
     error = "make_builtin_scene: " + st.message;
     current.reset();
     return nullptr;
+  } else {
+    apply_lighting(f.scene, c.lighting);
   }
   f.isa = best_isa();
   f.lights = light_set_in_camera_space(f.scene);
@@ -155,7 +187,7 @@ Frame* prepare(const Config& c, std::string& error) {
                      c.height,
                      c.shading,
                      &f.lights,
-                     kernels_for(f.isa).at(kQualityStandard).light_batch,
+                     kernels_for(f.isa).at(kQualityStandard).light_batch[0],
                      kernels_for(f.isa).triangle_cull};
 
   // The visible instances, culled as Renderer::render does.
@@ -216,8 +248,10 @@ void prepare_scratch(Frame& f) {
 }
 
 // `quality`: the shading quality of the shade stage (facet/quality.hpp); the other stages
-// run at the standard one.
-void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQuality quality = kQualityStandard) {
+// run at the standard one. `keyed`: the shade stage runs the pass 2 variant of the frame's
+// light key, as the renderer does (false: the general kernel).
+void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQuality quality = kQualityStandard,
+                 bool keyed = true) {
   std::string error;
   Frame* frame = prepare(c, error);
   if (!frame) {
@@ -267,7 +301,10 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQ
     }
     case Stage::shade: {
       prepare_scratch(f);
-      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade;
+      bool any_specular = false;
+      for (const Instance& in : f.scene.instances) any_specular = any_specular || in.specular != kMatte;
+      const simd::LightKey key = simd::light_key_for(f.lights, any_specular);
+      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade[ShadeKernels::tile_index(c.shading, key, keyed)];
       for (auto _ : state) {
         TileCounts counts;
         for (int tile = 0; tile < tiles; ++tile) shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
@@ -313,6 +350,19 @@ void register_matrix() {
               bench_stage(s, Stage::shade, c, q);
             })->Unit(benchmark::kMillisecond);
           }
+          // The keyed variants against the general kernel, per lighting, at the keyed levels.
+          if (divs == 700) continue;
+          for (Lighting l : {Lighting::book, Lighting::directional, Lighting::matte, Lighting::ambient})
+            for (ShadingQuality q : {kQualityStandard, kQualityFastest})
+              for (bool keyed : {true, false}) {
+                Config lc = c;
+                lc.lighting = l;
+                const std::string named = std::string(name) + "/lights=" + to_string(l) +
+                                          "/quality=" + facet::to_string(q) + (keyed ? "/kernel=keyed" : "/kernel=general");
+                benchmark::RegisterBenchmark(named.c_str(), [lc, q, keyed](benchmark::State& s) {
+                  bench_stage(s, Stage::shade, lc, q, keyed);
+                })->Unit(benchmark::kMillisecond);
+              }
         }
 }
 

@@ -55,8 +55,8 @@ TEST_CASE("kernel table: one row per ISA, automatic is the best supported") {
   }
   CHECK((kernels_for(Isa::scalar).triangle_cull == &triangle_cull_scalar));
   // Distinct builds: a row reusing another's functions would test that build twice.
-  CHECK((kernels_for(Isa::avx2).at(kQualityStandard).tile != kernels_for(Isa::avx512).at(kQualityStandard).tile));
+  CHECK((kernels_for(Isa::avx2).at(kQualityStandard).tile[0] != kernels_for(Isa::avx512).at(kQualityStandard).tile[0]));
   CHECK((kernels_for(Isa::sse4_2).triangle_cull != kernels_for(Isa::avx2).triangle_cull));
-  CHECK((kernels_for(Isa::avx512).at(kQualityStandard).light_batch ==
-         kernels_for(Isa::avx2).at(kQualityStandard).light_batch));
+  CHECK((kernels_for(Isa::avx512).at(kQualityStandard).light_batch[0] ==
+         kernels_for(Isa::avx2).at(kQualityStandard).light_batch[0]));
 }

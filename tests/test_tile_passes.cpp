@@ -43,7 +43,7 @@ struct BinnedFrame {
 
   BinnedFrame(const Scene& scene, Shading mode, int width, int height, Isa isa) {
     lights = light_set_in_camera_space(scene);
-    const ViewSetup view{width, height, mode, &lights, kernels_for(isa).at(kQualityStandard).light_batch};
+    const ViewSetup view{width, height, mode, &lights, kernels_for(isa).at(kQualityStandard).light_batch[0]};
     std::size_t capacity = 1024;
     for (const Instance& inst : scene.instances) capacity += scene.models[inst.model].triangles.size() + 64;
     const int planes = attribute_planes(mode);
@@ -112,7 +112,7 @@ TEST_CASE("rasterize then shade equals the tile kernel, bit for bit, on every su
                         {"close-light", 60, 333, 257}};
   for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
     if (!isa_supported(isa)) continue;
-    const TileKernel kernel = kernels_for(isa).at(kQualityStandard).tile;
+    const TileKernel kernel = kernels_for(isa).at(kQualityStandard).tile[0];
     const TilePasses passes = kernels_for(isa).passes(kQualityStandard);
     for (const Cell& c : cells) {
       const Scene& scene = facet::test::builtin_scene(c.scene, c.divs);

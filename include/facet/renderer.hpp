@@ -40,6 +40,12 @@ struct RendererSettings {
   // arithmetic of tests/golden/fast_path.txt; kQualityExact, kQualityFast and
   // kQualityFastest trade speed for error with the bounds that header states.
   ShadingQuality quality = kQualityStandard;
+  // Kernels keyed on the frame (docs/design.md, "Kernel variants keyed on the frame"): at
+  // kQualityStandard and kQualityFastest, Phong's per-pixel shading and batch lighting run
+  // a variant built for the frame's light types and materials (no light loop for one point
+  // light, no specular math for matte scenes, ...). The same pixels either way; false runs
+  // the general kernel (tests, and measuring what the variants save).
+  bool keyed_kernels = true;
   // How parallel loops run (facet/tasking.hpp). threads is the pool's size for every
   // tasking, the caller's included: Tasking::caller gets at most `threads` jobs a loop.
   Tasking tasking = Tasking::automatic;

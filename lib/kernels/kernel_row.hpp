@@ -3,6 +3,9 @@
 // SIMD rows also include geometry/triangle_cull_impl.hpp, which needs xsimd lanes.)
 #pragma once
 
+#include <cstddef>
+#include <utility>
+
 #include "kernels/kernels.hpp"
 #include "shading/batch_lighting_impl.hpp"
 #include "simd/fast_math.hpp"
@@ -15,9 +18,9 @@ inline namespace FACET_ISA {
 // The row's own batch lighting (every row but AVX-512's, which names the AVX2 build).
 template <class Ops>
 struct OwnLightBatch {
-  template <ShadingQuality Q>
+  template <ShadingQuality Q, simd::LightKey K>
   static constexpr LightBatchFn fn() {
-    return &BatchLightingImpl<Ops, Q>::run;
+    return &BatchLightingImpl<Ops, Q, K>::run;
   }
 };
 
@@ -33,11 +36,24 @@ void inv_sqrt_probe(const float* x, float* out, int n) {
     Ops::store(out + i, simd::inv_sqrt<Ops, Q.inv_sqrt>(Ops::load(x + i)));
 }
 
+// Entry k of a setting's variants: key k of simd::kLightKeyTable at a keyed level, the
+// general kernel elsewhere (kernels/kernels.hpp).
+template <ShadingQuality Q, std::size_t k>
+inline constexpr simd::LightKey kVariantKey = has_keyed_variants(Q) ? simd::kLightKeyTable[k] : simd::kGeneralLightKey;
+
+template <class Ops, class LightBatchOf, ShadingQuality Q, std::size_t... k>
+constexpr ShadeKernels shade_kernels(std::index_sequence<k...>) {
+  using Tile = TileKernelImpl<Ops>;
+  return {{&Tile::template run<Q, kVariantKey<Q, k>>...},
+          {&Tile::template shade_tile<Q, kVariantKey<Q, k>>...},
+          {LightBatchOf::template fn<Q, kVariantKey<Q, k>>()...},
+          &pow_probe<Ops, Q>,
+          &inv_sqrt_probe<Ops, Q>};
+}
+
 template <class Ops, class LightBatchOf, ShadingQuality Q>
 constexpr ShadeKernels shade_kernels() {
-  using Tile = TileKernelImpl<Ops>;
-  return {&Tile::template run<Q>, &Tile::template shade_tile<Q>, LightBatchOf::template fn<Q>(), &pow_probe<Ops, Q>,
-          &inv_sqrt_probe<Ops, Q>};
+  return shade_kernels<Ops, LightBatchOf, Q>(std::make_index_sequence<simd::kLightKeys>());
 }
 
 template <class Ops, class LightBatchOf, SpecularPow P>

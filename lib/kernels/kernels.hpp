@@ -14,6 +14,7 @@
 #include "facet/quality.hpp"
 #include "geometry/triangle_cull.hpp"
 #include "shading/batch_lighting.hpp"
+#include "shading/light_key.hpp"
 #include "tile/tile_stage.hpp"
 
 namespace facet::pipeline {
@@ -23,14 +24,31 @@ namespace facet::pipeline {
 using PowProbeFn = void (*)(const float* x, const float* s, float* out, int n);
 using InvSqrtProbeFn = void (*)(const float* x, float* out, int n);
 
-// What one shading quality setting changes in a row.
+// What one shading quality setting changes in a row. The tile passes and batch lighting
+// come in variants keyed on the frame, indexed by simd::light_key_index() (index 0: the
+// general kernel). Only the levels in kKeyedQualities have variants of their own; at every
+// other setting each entry is the general kernel (docs/design.md, "Kernel variants keyed
+// on the frame").
 struct ShadeKernels {
-  TileKernel tile;           // both tile passes, scratch on the stack
-  TileShadeFn shade;         // tile pass 2 alone
-  LightBatchFn light_batch;  // flat triangles and Gouraud corners, many at a time
+  std::array<TileKernel, simd::kLightKeys> tile;            // both tile passes, scratch on the stack
+  std::array<TileShadeFn, simd::kLightKeys> shade;          // tile pass 2 alone
+  std::array<LightBatchFn, simd::kLightKeys> light_batch;   // flat triangles and Gouraud corners
   PowProbeFn pow;
   InvSqrtProbeFn inv_sqrt;
+
+  // The variant index for a frame: its key's, or the general kernel's when `keyed` is
+  // false. Pass 2's variants are Phong kernels: other modes take index 0 there
+  // (tile_index); batch lighting (flat, Gouraud) takes light_batch_index.
+  static int tile_index(Shading shading, const simd::LightKey& key, bool keyed) {
+    return keyed && shading == Shading::phong ? simd::light_key_index(key) : 0;
+  }
+  static int light_batch_index(const simd::LightKey& key, bool keyed) {
+    return keyed ? simd::light_key_index(key) : 0;
+  }
 };
+
+// The levels whose kernels have the keyed variants (the two a user picks for speed).
+inline constexpr bool has_keyed_variants(const ShadingQuality& q) { return q == kQualityStandard || q == kQualityFastest; }
 
 struct IsaKernels {
   Isa isa;
@@ -40,8 +58,9 @@ struct IsaKernels {
   TriangleCullFn triangle_cull;   // a cached chunk's triangles, many at a time
 
   const ShadeKernels& at(const ShadingQuality& q) const { return shading[int(q.pow)][int(q.inv_sqrt)]; }
-  // The two tile passes one by one (benchmarks, tests).
-  TilePasses passes(const ShadingQuality& q) const { return {rasterize, at(q).shade}; }
+  // The two tile passes one by one (benchmarks, tests); `variant` indexes the keyed pass 2
+  // (ShadeKernels; 0: the general kernel).
+  TilePasses passes(const ShadingQuality& q, int variant = 0) const { return {rasterize, at(q).shade[variant]}; }
 };
 
 // The row for `isa` (scalar, sse4_2, avx2 or avx512; automatic: best_isa()). The caller
@@ -60,17 +79,29 @@ extern const IsaKernels kScalarKernels, kSse42Kernels, kAvx2Kernels, kAvx512Kern
   X(exact, newton) X(exact, estimate) X(polynomial, exact) X(polynomial, newton) X(polynomial, estimate) \
       X(fast, exact) X(fast, newton) X(fast, estimate)
 
-// The AVX2 build of batch lighting at each quality, which the AVX-512 row uses too
+// The keyed variants' indices in simd::kLightKeyTable past the general kernel's 0, as X(k).
+#define FACET_EACH_KEYED_VARIANT(X) X(1) X(2) X(3) X(4) X(5) X(6) X(7) X(8) X(9) X(10)
+static_assert(simd::kLightKeys == 11, "FACET_EACH_KEYED_VARIANT lists every key but the general one");
+
+// The AVX2 build of batch lighting at each quality and key, which the AVX-512 row uses too
 // (kernels_avx512.cpp). Defined in kernels_avx2.cpp as explicit specializations: ordinary
 // symbols, where an instantiation would be a weak one outside the ISA's namespace
-// (tools/check_isa_symbols.sh).
-template <ShadingQuality Q>
+// (tools/check_isa_symbols.sh). Every quality has the general key; the keyed levels
+// (has_keyed_variants) have every key.
+template <ShadingQuality Q, simd::LightKey K>
 void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, LightBatch& batch);
-#define FACET_DECLARE_LIGHT_BATCH_AVX2(P, R)                                                                      \
-  template <>                                                                                                     \
-  void light_batch_avx2<ShadingQuality{SpecularPow::P, InvSqrt::R}>(const simd::LightSet& lights, float specular, \
-                                                                    float cut, LightBatch& batch);
+#define FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(Q, K) \
+  template <>                                   \
+  void light_batch_avx2<Q, K>(const simd::LightSet& lights, float specular, float cut, LightBatch& batch);
+#define FACET_DECLARE_LIGHT_BATCH_AVX2(P, R) \
+  FACET_DECLARE_LIGHT_BATCH_AVX2_KEY((ShadingQuality{SpecularPow::P, InvSqrt::R}), simd::kGeneralLightKey)
 FACET_EACH_QUALITY(FACET_DECLARE_LIGHT_BATCH_AVX2)
+#define FACET_DECLARE_LIGHT_BATCH_AVX2_STANDARD(k) FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(kQualityStandard, simd::kLightKeyTable[k])
+#define FACET_DECLARE_LIGHT_BATCH_AVX2_FASTEST(k) FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(kQualityFastest, simd::kLightKeyTable[k])
+FACET_EACH_KEYED_VARIANT(FACET_DECLARE_LIGHT_BATCH_AVX2_STANDARD)
+FACET_EACH_KEYED_VARIANT(FACET_DECLARE_LIGHT_BATCH_AVX2_FASTEST)
+#undef FACET_DECLARE_LIGHT_BATCH_AVX2_STANDARD
+#undef FACET_DECLARE_LIGHT_BATCH_AVX2_FASTEST
 #undef FACET_DECLARE_LIGHT_BATCH_AVX2
 
 }  // namespace facet::pipeline

@@ -10,21 +10,28 @@
 
 namespace facet::pipeline {
 
-#define FACET_DEFINE_LIGHT_BATCH_AVX2(P, R)                                                                       \
+#define FACET_DEFINE_LIGHT_BATCH_AVX2_KEY(Q, K)                                                                  \
   template <>                                                                                                     \
-  void light_batch_avx2<ShadingQuality{SpecularPow::P, InvSqrt::R}>(const simd::LightSet& lights, float specular, \
-                                                                    float cut, LightBatch& batch) {               \
-    BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, ShadingQuality{SpecularPow::P, InvSqrt::R}>::run( \
-        lights, specular, cut, batch);                                                                            \
+  void light_batch_avx2<Q, K>(const simd::LightSet& lights, float specular, float cut, LightBatch& batch) {       \
+    BatchLightingImpl<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, Q, K>::run(lights, specular, cut, batch);          \
   }
+#define FACET_DEFINE_LIGHT_BATCH_AVX2(P, R) \
+  FACET_DEFINE_LIGHT_BATCH_AVX2_KEY((ShadingQuality{SpecularPow::P, InvSqrt::R}), simd::kGeneralLightKey)
 FACET_EACH_QUALITY(FACET_DEFINE_LIGHT_BATCH_AVX2)
+#define FACET_DEFINE_LIGHT_BATCH_AVX2_STANDARD(k) FACET_DEFINE_LIGHT_BATCH_AVX2_KEY(kQualityStandard, simd::kLightKeyTable[k])
+#define FACET_DEFINE_LIGHT_BATCH_AVX2_FASTEST(k) FACET_DEFINE_LIGHT_BATCH_AVX2_KEY(kQualityFastest, simd::kLightKeyTable[k])
+FACET_EACH_KEYED_VARIANT(FACET_DEFINE_LIGHT_BATCH_AVX2_STANDARD)
+FACET_EACH_KEYED_VARIANT(FACET_DEFINE_LIGHT_BATCH_AVX2_FASTEST)
+#undef FACET_DEFINE_LIGHT_BATCH_AVX2_STANDARD
+#undef FACET_DEFINE_LIGHT_BATCH_AVX2_FASTEST
 #undef FACET_DEFINE_LIGHT_BATCH_AVX2
+#undef FACET_DEFINE_LIGHT_BATCH_AVX2_KEY
 
 namespace {
 struct Avx2LightBatch {
-  template <ShadingQuality Q>
+  template <ShadingQuality Q, simd::LightKey K>
   static constexpr LightBatchFn fn() {
-    return &light_batch_avx2<Q>;
+    return &light_batch_avx2<Q, K>;
   }
 };
 }  // namespace

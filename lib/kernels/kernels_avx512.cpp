@@ -21,9 +21,9 @@ namespace facet::pipeline {
 // AVX-512 flags under the same names as the AVX2 row's (simd/isa_namespace.hpp).
 namespace {
 struct Avx2LightBatch {
-  template <ShadingQuality Q>
+  template <ShadingQuality Q, simd::LightKey K>
   static constexpr LightBatchFn fn() {
-    return &light_batch_avx2<Q>;
+    return &light_batch_avx2<Q, K>;
   }
 };
 }  // namespace

@@ -18,6 +18,13 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
+// Over every instance, drawn or culled: the key holds for each of the frame's flushes.
+simd::LightKey frame_light_key(const Scene& scene, const simd::LightSet& lights) {
+  bool any_specular = false;
+  for (const Instance& in : scene.instances) any_specular = any_specular || in.specular != kMatte;
+  return simd::light_key_for(lights, any_specular);
+}
+
 }  // namespace
 
 FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
@@ -25,7 +32,13 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
     : m_(renderer),
       scene_(scene),
       prepared_(prepared),
-      view_{color.width, color.height, shading, &lights, renderer.shade->light_batch, renderer.kernels->triangle_cull},
+      key_(frame_light_key(scene, lights)),
+      view_{color.width,
+            color.height,
+            shading,
+            &lights,
+            renderer.shade->light_batch[ShadeKernels::light_batch_index(key_, renderer.settings.keyed_kernels)],
+            renderer.kernels->triangle_cull},
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
                              shading, lights, scene.background)),
@@ -153,9 +166,11 @@ void FrameRun::run_tiles(bool final_pass) {
   if (!final_pass && m_.bins.empty()) return;
   const auto t0 = Clock::now();
   for (int i = 0; i < tile_count_; ++i) m_.tile_counts[std::size_t(i)] = TileCounts{};
+  const TileKernel tile_kernel =
+      m_.shade->tile[ShadeKernels::tile_index(tiles_.shading, key_, m_.settings.keyed_kernels)];
   m_.pool->for_each(tile_count_, [&](int tile) {
     if (!final_pass && m_.bins.tile_empty(tile)) return;
-    m_.shade->tile(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
+    tile_kernel(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
   });
   for (int i = 0; i < tile_count_; ++i) {
     stats.fragments_shaded += m_.tile_counts[std::size_t(i)].fragments;

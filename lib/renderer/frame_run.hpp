@@ -12,6 +12,7 @@
 #include "facet/renderer.hpp"
 #include "geometry/geometry_stage.hpp"
 #include "renderer/renderer_impl.hpp"
+#include "shading/light_key.hpp"
 #include "tile/tile_stage.hpp"
 
 namespace facet::pipeline {
@@ -50,6 +51,10 @@ class FrameRun {
   Renderer::Impl& m_;
   const Scene& scene_;
   const PreparedScene* prepared_;
+  // The frame's light key (shading/light_key.hpp), chosen once: its lights and whether any
+  // instance's material is specular. Picks the keyed kernel variants (kernels/kernels.hpp)
+  // unless RendererSettings::keyed_kernels is false.
+  simd::LightKey key_;
   ViewSetup view_;
   TileFrame tiles_;
   int tile_count_;

@@ -5,6 +5,7 @@
 #include "facet/scene.hpp"
 #include "shading/batch_lighting.hpp"
 #include "shading/illuminate.hpp"
+#include "shading/light_key.hpp"
 #include "simd/isa_namespace.hpp"
 #include "simd/ops.hpp"
 
@@ -12,8 +13,8 @@ namespace facet::pipeline {
 inline namespace FACET_ISA {
 
 // Q: the shading quality (facet/quality.hpp) of illuminate(); the normals are made unit
-// with IEEE sqrt and divide at every quality.
-template <class Ops, ShadingQuality Q>
+// with IEEE sqrt and divide at every quality. K: the frame's light key (shading/light_key.hpp).
+template <class Ops, ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
 struct BatchLightingImpl {
   static void run(const simd::LightSet& lights, float specular, float cut, LightBatch& b) {
     using F = typename Ops::F;
@@ -34,7 +35,7 @@ struct BatchLightingImpl {
       const F len = Ops::sqrt(simd::dot3<Ops>(n, n));
       const F inv = Ops::select(len > F(0.0f), F(1.0f) / len, F(0.0f));
       for (auto& c : n) c = c * inv;
-      const F intensity = simd::illuminate<Ops, Q>(lights, p, n, F(specular), F(cut), specular != kMatte);
+      const F intensity = simd::illuminate<Ops, Q, K>(lights, p, n, F(specular), F(cut), specular != kMatte);
       Ops::store(b.out + i, intensity);
     }
   }

@@ -7,6 +7,7 @@
 #include <cstdint>
 
 #include "facet/quality.hpp"
+#include "shading/light_key.hpp"
 #include "shading/light_set.hpp"
 #include "simd/fast_math.hpp"
 #include "simd/isa_namespace.hpp"
@@ -16,18 +17,24 @@ namespace facet::simd {
 inline namespace FACET_ISA {
 
 // I at point p with unit normal n, viewer vector v = -p, specular exponent s.
-// `specular` false skips the specular math for a whole batch (all lanes matte).
+// `specular_batch` false skips the specular math for a whole batch (all lanes matte).
 // `cut` = specular_cut(s): where cos(R, V) <= cut, (cos)^s < 2^-24 and the term is taken
 // as 0 (an error below 1e-5 of a level), so batches far from every highlight skip the
 // power entirely; matte materials have cut = 2 and are never lit.
 // With v = -p and unit N: <R, V> = 2 <N, L> <N, V> - <L, V> = <L, P> - 2 <N, L> <N, P>
 // (one fnma, no negations), |R| = |L|.
 // Q picks the approximations (include/facet/quality.hpp); kQualityStandard is the default.
-template <class Ops, ShadingQuality Q>
+// K is the frame's light key (shading/light_key.hpp): a count it fixes at 0 or 1 replaces
+// the loop over that light type (p is not read when it fixes no point light and no
+// specular term), and K.specular false drops the specular math at compile time. The
+// arithmetic, and its order, is the general kernel's: the same bits for every key that
+// describes `lights`.
+template <class Ops, ShadingQuality Q, LightKey K = kGeneralLightKey>
 [[gnu::always_inline]] inline typename Ops::F illuminate(const LightSet& lights, const typename Ops::F p[3],
                                                          const typename Ops::F n[3], typename Ops::F s,
-                                                         typename Ops::F cut, bool specular) {
+                                                         typename Ops::F cut, bool specular_batch) {
   using F = typename Ops::F;
+  const bool specular = K.specular && specular_batch;
   F intensity(lights.ambient);
   F inv_v(1.0f), n_dot_p(0.0f);
   if (specular) {
@@ -48,12 +55,14 @@ template <class Ops, ShadingQuality Q>
       }
     }
   };
-  for (int i = 0; i < lights.points; ++i) {
+  const int points = K.points == kAnyLights ? lights.points : K.points;
+  const int directionals = K.directionals == kAnyLights ? lights.directionals : K.directionals;
+  for (int i = 0; i < points; ++i) {
     const F l[3] = {F(lights.point_pos[i][0]) - p[0], F(lights.point_pos[i][1]) - p[1],
                     F(lights.point_pos[i][2]) - p[2]};
     add_light(l, inv_sqrt<Ops, Q.inv_sqrt>(dot3<Ops>(l, l)), lights.point_intensity[i]);
   }
-  for (int i = 0; i < lights.directionals; ++i) {
+  for (int i = 0; i < directionals; ++i) {
     const float* d = lights.dir_vec[i];
     const F l[3] = {F(d[0]), F(d[1]), F(d[2])};
     const float len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];

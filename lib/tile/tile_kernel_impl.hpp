@@ -62,11 +62,12 @@ struct TileKernelImpl {
 
   // Both passes with the scratch on the stack (64 KiB, no allocation): the renderer's entry.
   // Q is the shading quality (facet/quality.hpp): pass 2 only, one build per setting.
-  template <ShadingQuality Q>
+  // K: the frame's light key (shading/light_key.hpp), pass 2 only.
+  template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
   static void run(const TileFrame& f, int tile, TileCounts& counts) {
     TileScratch scratch;
     rasterize(f, tile, scratch);
-    shade_tile<Q>(f, tile, scratch, counts);
+    shade_tile<Q, K>(f, tile, scratch, counts);
   }
 
   // Smallest (triangle, tile) rectangle, in pixels, that takes the block level. With up to
@@ -504,9 +505,19 @@ struct TileKernelImpl {
   }
 
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
-  // Phong's approximations (the normal's 1/sqrt, and those of illuminate()).
-  template <ShadingQuality Q>
+  // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
+  // frame's light key: the general key draws every mode; any other is a Phong variant
+  // (the kernel table gives it to Phong frames only) that leaves out what its frame cannot
+  // need: with no point light and no specular term, P (and 1/iz) is never recovered; with
+  // no directed light at all, neither is the normal (the pixel is ambient); without a
+  // specular material, the exponent and cut are never gathered. The same bits as the
+  // general kernel (tests/test_frame_kernels.cpp).
+  template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
   static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
+    constexpr bool kGeneral = K == simd::kGeneralLightKey;
+    constexpr bool kDirected = K.points != 0 || K.directionals != 0;
+    constexpr bool kNeedP = K.points != 0 || K.specular;
+    const Shading mode = kGeneral ? f.shading : Shading::phong;
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     if (cx1 < 0) return;
     const std::uint32_t* winner = scratch.winner;
@@ -542,8 +553,10 @@ struct TileKernelImpl {
         };
         const I material = fetch(s.rgba);
         I rgba;
-        if (f.shading == Shading::flat) {
+        if (mode == Shading::flat) {
           rgba = material;
+        } else if (!kDirected) {
+          rgba = shade(material, F(lights.ambient));
         } else {
           const F px = Ops::to_float(I(ox + i) + lane);
           const F iz = Ops::load(depth + j * T + i);
@@ -553,18 +566,27 @@ struct TileKernelImpl {
           auto plane = [&](int k) {
             return Ops::as_float(Ops::select(valid, Ops::as_int(Ops::load(scratch.plane[k] + j * T + i)), I(0)));
           };
-          if (f.shading == Shading::gouraud) {
+          if (mode == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
           } else {
-            const F z = F(1.0f) / iz;
-            const F p[3] = {(px + F(x_bias)) * F(inv_h) * z, F(view_y) * z, z};
+            F p[3] = {F(0.0f), F(0.0f), F(0.0f)};
+            if constexpr (kNeedP) {
+              const F z = F(1.0f) / iz;
+              p[0] = (px + F(x_bias)) * F(inv_h) * z;
+              p[1] = F(view_y) * z;
+              p[2] = z;
+            }
             F n[3] = {plane(0), plane(1), plane(2)};
             const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
             for (auto& c : n) c = c * inv_len;
-            const F spec = fetch(s.specular);
-            const F cut = fetch(s.specular_cut);
-            const bool specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
-            rgba = shade(material, simd::illuminate<Ops, Q>(lights, p, n, spec, cut, specular));
+            F spec(-1.0f), cut(2.0f);
+            bool specular = false;
+            if constexpr (K.specular) {
+              spec = fetch(s.specular);
+              cut = fetch(s.specular_cut);
+              specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
+            }
+            rgba = shade(material, simd::illuminate<Ops, Q, K>(lights, p, n, spec, cut, specular));
           }
         }
         if (i + W <= w) {
