@@ -506,18 +506,20 @@ struct TileKernelImpl {
 
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
   // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
-  // frame's light key: the general key draws every mode; any other is a Phong variant
-  // (the kernel table gives it to Phong frames only) that leaves out what its frame cannot
+  // frame's light key: the general key draws every mode; any other is a variant for Phong
+  // frames (the kernel table gives it to those only) that leaves out what its frame cannot
   // need: with no point light and no specular term, P (and 1/iz) is never recovered; with
   // no directed light at all, neither is the normal (the pixel is ambient); without a
   // specular material, the exponent and cut are never gathered. The same bits as the
   // general kernel (tests/test_frame_kernels.cpp).
   template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
   static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
-    constexpr bool kGeneral = K == simd::kGeneralLightKey;
     constexpr bool kDirected = K.points != 0 || K.directionals != 0;
     constexpr bool kNeedP = K.points != 0 || K.specular;
-    const Shading mode = kGeneral ? f.shading : Shading::phong;
+    // The mode stays a run-time value in the variants too, although they draw Phong only:
+    // with it folded to Phong, GCC 12 allocated the pixel loop's registers worse and the
+    // `spheres` variant ran 0.78x the general kernel (bench_stages, lights=book).
+    const Shading mode = f.shading;
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     if (cx1 < 0) return;
     const std::uint32_t* winner = scratch.winner;
