@@ -506,12 +506,13 @@ struct TileKernelImpl {
 
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
   // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
-  // frame's light key: the general key draws every mode; any other is a variant for Phong
-  // frames (the kernel table gives it to those only) that leaves out what its frame cannot
-  // need: with no point light and no specular term, P (and 1/iz) is never recovered; with
-  // no directed light at all, neither is the normal (the pixel is ambient); without a
-  // specular material, the exponent and cut are never gathered. The same bits as the
-  // general kernel (tests/test_frame_kernels.cpp).
+  // frame's light key: the general key is the general kernel; any other is a variant for
+  // Phong frames (the kernel table gives it to those only; flat and Gouraud pixels come out
+  // as the general kernel's) that leaves out what its frame cannot need: with no point
+  // light and no specular term, P (and 1/iz) is never recovered; with no directed light at
+  // all, neither is the normal (the pixel is ambient); without a specular material, the
+  // exponent and cut are never gathered. The same bits as the general kernel
+  // (tests/test_frame_kernels.cpp).
   template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
   static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
     constexpr bool kDirected = K.points != 0 || K.directionals != 0;
@@ -557,7 +558,7 @@ struct TileKernelImpl {
         I rgba;
         if (mode == Shading::flat) {
           rgba = material;
-        } else if (!kDirected) {
+        } else if (!kDirected && mode == Shading::phong) {
           rgba = shade(material, F(lights.ambient));
         } else {
           const F px = Ops::to_float(I(ox + i) + lane);
