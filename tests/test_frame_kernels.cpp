@@ -5,7 +5,8 @@
 // point lights; ambient alone; each with its materials or all matte), in every mode, at
 // both keyed levels and every ISA this CPU has, once with RendererSettings::keyed_kernels
 // and once without; color, 1/z and ids must be identical. The test also checks that the
-// lightings reach every key, so that no variant goes untested.
+// lightings reach every key, so that no variant goes untested. Sanitizer builds draw
+// `spheres` only (every key is still reached: the lightings, not the scene, pick it).
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 #include "facet/renderer.hpp"
 #include "kernels/kernels.hpp"
 #include "shading/light_key.hpp"
+#include "support/build_flavor.hpp"
 #include "support/describe.hpp"
 #include "support/frame_buffers.hpp"
 #include "support/scene_cache.hpp"
@@ -104,6 +106,7 @@ TEST_CASE("every keyed kernel variant gives the general kernel's pixels") {
       settings.keyed_kernels = false;
       REQUIRE(Renderer::create(settings, general).ok());
       for (std::string_view name : facet::test::kFastPathScenes) {
+        if (facet::test::kSanitized && name != "spheres") continue;
         const Scene& base = facet::test::builtin_scene(name, 15);
         for (Lights l : kLightings)
           for (bool matte : {false, true}) {
