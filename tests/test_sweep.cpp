@@ -212,6 +212,33 @@ TEST_CASE("tessellation axes: each sphere mesh and floor grid is its own series;
   CHECK(contains(file.err, "apply to built-in scenes only"));
 }
 
+TEST_CASE("the icosphere is a series of its own, at about the rings' triangle count; its Phong error falls") {
+  TempFolder folder("sweep");
+  const ProgramRun run = run_program(
+      folder, FACET_CLI, "sweep --shading phong --divs 15,30 --rings y,icosphere --sizes 64x64 --min-ms 1 --out s");
+  INFO(run.err);
+  REQUIRE(run.exit_code == 0);
+  std::vector<std::string> header;
+  const std::vector<Row> rows = read_csv(slurp(folder.path / "s.csv"), header);
+  REQUIRE(rows.size() == 4);
+  // Rows: rings y divs 15, 30, then the icosphere at divs 15 (frequency 5), 30 (frequency 9).
+  CHECK(rows[2].at("rings") == "icosphere");
+  CHECK(rows[3].at("rings") == "icosphere");
+  CHECK(number(rows[2], "triangles") == 3 * 20 * 5 * 5 + 2);
+  CHECK(number(rows[3], "triangles") == 3 * 20 * 9 * 9 + 2);
+  for (int k = 0; k < 2; ++k) {  // within 15% of the rings' count at the same divs
+    const double ratio = number(rows[std::size_t(k + 2)], "triangles") / number(rows[std::size_t(k)], "triangles");
+    CHECK(ratio > 0.85);
+    CHECK(ratio < 1.15);
+  }
+  CHECK(number(rows[3], "rt_all_rmse") < number(rows[2], "rt_all_rmse"));
+  CHECK(contains(run.out, "phong icosphere"));
+  CHECK(contains(slurp(folder.path / "s.gp"), "facet phong icosphere"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(folder.path / "s.json"));
+  CHECK(j["points"][2]["rings"] == "icosphere");
+  CHECK(j["summary"].size() == 2);
+}
+
 TEST_CASE("quality axis: one series per mode and quality, standard first, each measured against standard") {
   TempFolder folder("sweep");
   const ProgramRun run = run_program(

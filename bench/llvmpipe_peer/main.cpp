@@ -49,7 +49,9 @@ Status load_scene(const PeerOptions& o, facet::Scene& scene) {
   if (is_builtin(o.scene)) {
     facet::BuiltinSceneOptions tessellation;
     tessellation.divs = o.divs;
-    tessellation.rings = o.rings == "angle" ? facet::SphereRings::even_in_angle : facet::SphereRings::even_in_y;
+    tessellation.rings = o.rings == "angle"       ? facet::SphereRings::even_in_angle
+                         : o.rings == "icosphere" ? facet::SphereRings::icosphere
+                                                  : facet::SphereRings::even_in_y;
     tessellation.floor_divs = o.floor_divs;
     if (Status s = facet::make_builtin_scene(o.scene, tessellation, scene); !s.ok()) return s;
   } else if (o.rings != "y" || o.floor_divs != 1) {
@@ -173,9 +175,10 @@ int main(int argc, char** argv) {
   app.add_option("--divs", o.divs, "sphere tessellation (3..4096)")
       ->capture_default_str()
       ->check(CLI::Range(3, 4096).description(""));
-  app.add_option("--rings", o.rings, "built-in spheres' rings: y (the book's) or angle (even in latitude)")
+  app.add_option("--rings", o.rings,
+                 "built-in spheres' mesh: y (the book's rings), angle (even in latitude) or icosphere")
       ->capture_default_str()
-      ->check(CLI::IsMember({"y", "angle"}).description(""));
+      ->check(CLI::IsMember({"y", "angle", "icosphere"}).description(""));
   app.add_option("--floor-divs", o.floor_divs, "the spheres floor as an N x N grid of quads, 1..1024")
       ->capture_default_str()
       ->check(CLI::Range(1, 1024).description(""));

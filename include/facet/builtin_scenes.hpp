@@ -13,16 +13,30 @@
 
 namespace facet {
 
-// How make_sphere places its rings of latitude (docs/design.md section 3).
+// Which mesh make_sphere builds for a tessellation `divs` (docs/design.md section 3).
 enum class SphereRings : std::uint8_t {
   even_in_y,      // the book's: y = (2/divs)(d - divs/2); coarse near the poles
   even_in_angle,  // y = -cos(pi d/divs), radius sin(pi d/divs): even in latitude
+  icosphere,      // not rings: make_icosphere(icosphere_frequency(divs)), about as many triangles
 };
 
 // The book's sphere generator (docs/design.md section 3): (divs + 1) rings of `divs`
 // vertices, normal = vertex, 2 * divs^2 triangles, the pole ones degenerate. divs >= 3.
-// `rings` moves the rings only; vertices, indices and triangles are laid out the same.
+// `rings` even_in_angle moves the rings only; vertices, indices and triangles are laid out
+// the same. `rings` icosphere returns make_icosphere(icosphere_frequency(divs), color).
 Model make_sphere(int divs, Color8 color, SphereRings rings = SphereRings::even_in_y);
+
+// The unit icosphere of frequency n (docs/design.md section 3): each of the icosahedron's 20
+// faces cut into n^2 triangles by n - 1 lines parallel to each side, every grid point pushed
+// out to the sphere. 10 n^2 + 2 vertices (shared, so the mesh is closed), 20 n^2 triangles
+// facing outward, normal = vertex (the exact sphere normal). Frequency 2^L has the triangle
+// count of L rounds of the usual midpoint subdivision. n is clamped to 1..kMaxIcosphereFrequency.
+constexpr int kMaxIcosphereFrequency = 1296;
+Model make_icosphere(int frequency, Color8 color);
+
+// The frequency whose 20 n^2 triangles come closest to the 2 divs^2 of make_sphere(divs)
+// (n near divs / sqrt(10)), at least 1. divs 15 -> 5 (500 triangles against 450).
+int icosphere_frequency(int divs);
 
 // The book's cube: 8 vertices, 12 triangles, one normal per face, six colors.
 Model make_cube();

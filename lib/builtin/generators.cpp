@@ -7,6 +7,7 @@
 namespace facet {
 
 Model make_sphere(int divs, Color8 color, SphereRings rings) {
+  if (rings == SphereRings::icosphere) return make_icosphere(icosphere_frequency(divs), color);
   Model m;
   m.name = "sphere";
   const double step = 2.0 / divs;

@@ -55,10 +55,11 @@ void add_scene_options(CLI::App& app, SceneOptions& options) {
           ->capture_default_str()
           ->check(CLI::Range(3, 4096).description(""));
   app.add_option("--rings", options.rings,
-                 "built-in spheres' rings: y (the book's, even in y) or angle (even in latitude)")
-      ->type_name("y|angle")
+                 "built-in spheres' mesh: y (the book's rings, even in y), angle (rings even in latitude) or "
+                 "icosphere (a geodesic sphere of about as many triangles as --divs gives the rings)")
+      ->type_name("y|angle|icosphere")
       ->capture_default_str()
-      ->check(CLI::IsMember({"y", "angle"}).description(""));
+      ->check(CLI::IsMember({"y", "angle", "icosphere"}).description(""));
   app.add_option("--floor-divs", options.floor_divs,
                  "the spheres scene's floor as an N x N grid of quads (1 = the book's two triangles), 1..1024")
       ->type_name("N")
@@ -77,10 +78,18 @@ void add_scene_options(CLI::App& app, SceneOptions& options) {
 std::optional<SphereRings> parse_rings(const std::string& name) {
   if (name == "y") return SphereRings::even_in_y;
   if (name == "angle") return SphereRings::even_in_angle;
+  if (name == "icosphere") return SphereRings::icosphere;
   return std::nullopt;
 }
 
-const char* rings_name(SphereRings rings) { return rings == SphereRings::even_in_y ? "y" : "angle"; }
+const char* rings_name(SphereRings rings) {
+  switch (rings) {
+    case SphereRings::even_in_y: return "y";
+    case SphereRings::even_in_angle: return "angle";
+    case SphereRings::icosphere: return "icosphere";
+  }
+  return "y";
+}
 
 Status resolve_scene(const SceneOptions& options, Scene& out) {
   BuiltinSceneOptions tessellation;

@@ -16,12 +16,12 @@ struct SceneOptions {
   std::string scene = "spheres";  // a built-in name, else a path to a JSON scene file
   int divs = 15;                  // sphere tessellation of the built-ins
   std::string size;               // "WxH"; empty: the scene's own canvas
-  std::string rings = "y";        // the built-ins' sphere rings: y (the book's) or angle
+  std::string rings = "y";        // the built-ins' sphere mesh: y (the book's rings), angle or icosphere
   int floor_divs = 1;             // the `spheres` floor as an N x N grid
   CLI::Option* divs_option = nullptr;
 };
 
-// "y" -> even_in_y, "angle" -> even_in_angle; nothing for another name.
+// "y" -> even_in_y, "angle" -> even_in_angle, "icosphere" -> icosphere; nothing for another name.
 std::optional<SphereRings> parse_rings(const std::string& name);
 const char* rings_name(SphereRings rings);
 

@@ -375,11 +375,12 @@ Command add_sweep_command(CLI::App& parent) {
                        ->delimiter(',')
                        ->capture_default_str();
   app->add_option("--rings", o.rings,
-                  "sphere meshes, comma-separated: y (the book's rings) and/or angle (even in latitude)")
+                  "sphere meshes, comma-separated, each a series: y (the book's rings), angle (rings even in "
+                  "latitude), icosphere (the frequency giving about as many triangles as the rings)")
       ->type_name("LIST")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"y", "angle"}).description(""));
+      ->check(CLI::IsMember({"y", "angle", "icosphere"}).description(""));
   app->add_option("--floor-divs", o.floor_divs,
                   "the spheres floor as N x N quads, comma-separated, each 1..1024 (1: the book's two triangles)")
       ->type_name("LIST")

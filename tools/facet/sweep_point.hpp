@@ -33,7 +33,7 @@ struct SweepPoint {
   std::string scene;
   Shading shading = Shading::phong;
   int divs = 0;
-  std::string rings = "y";  // sphere rings: y (the book's) or angle
+  std::string rings = "y";  // sphere mesh: y (the book's rings), angle or icosphere
   int floor_divs = 1;       // the floor as an N x N grid
   std::string quality;      // facet's shading quality (facet/quality.hpp); empty for llvmpipe
   int width = 0, height = 0;

@@ -66,7 +66,7 @@ std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_s
 }  // namespace
 
 const char* const kSweepColumns = R"(CSV (one row per point; the JSON's "points" hold the same figures):
-  renderer (facet or llvmpipe), scene, shading, divs, rings (y or angle), floor_divs,
+  renderer (facet or llvmpipe), scene, shading, divs, rings (y, angle or icosphere), floor_divs,
   quality (facet's shading quality; empty for llvmpipe), width, height, triangles
   (scene), frames (timed, after one warm-up), median_ms, min_ms, then for R in rt
   (against the ray tracer), ref (against the reference rasterizer) and std (against
@@ -106,7 +106,8 @@ Machine describe_machine(int threads, const std::string& isa) {
 
 std::string series_name(Shading mode, const std::string& rings, int floor_divs, const std::string& quality) {
   std::string name = to_string(mode);
-  if (rings != "y") name += " rings-" + rings;
+  if (rings == "icosphere") name += " icosphere";
+  else if (rings != "y") name += " rings-" + rings;
   if (floor_divs != 1) name += " floor-" + std::to_string(floor_divs);
   if (!quality.empty() && quality != "standard") name += " quality-" + quality;
   return name;

@@ -25,7 +25,8 @@ struct Machine {
 Machine describe_machine(int threads, const std::string& isa);
 
 // A series' name: the mode, with the tessellation when it is not the book's and the
-// quality when it is not the standard one ("phong rings-angle floor-16 quality-fast").
+// quality when it is not the standard one ("phong rings-angle floor-16 quality-fast",
+// "gouraud icosphere").
 std::string series_name(Shading mode, const std::string& rings, int floor_divs, const std::string& quality);
 
 // The summary of one series (renderer, size, shading, tessellation, quality): indices into the points.
