@@ -12,6 +12,8 @@ option(FACET_BUILD_TOOLS "Build the facet command line and the llvmpipe peer (ne
        ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_TESTS "Build the tests (needs FACET_BUILD_TOOLS)" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_VIEWER "Build facet_viewer, the interactive SDL2 example (with the tools; skipped without SDL2)"
+       ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
 option(FACET_INSTALL "Generate install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_NO_EXCEPTIONS "Build the core library facet with -fno-exceptions -fno-rtti" OFF)
@@ -184,6 +186,20 @@ if(FACET_BUILD_TOOLS)
   else()
     message(STATUS "facet: OSMesa not found (Debian package libosmesa6-dev): facet_llvmpipe_peer not built")
   endif()
+
+  # The interactive viewer, an example of embedding (README.md, "An interactive viewer").
+  # Optional: built when SDL2 is found (Debian package libsdl2-dev).
+  if(FACET_BUILD_VIEWER)
+    pkg_check_modules(SDL2 QUIET IMPORTED_TARGET sdl2)
+  endif()
+  if(SDL2_FOUND)
+    file(GLOB FACET_VIEWER_SOURCES CONFIGURE_DEPENDS tools/viewer/*.cpp)
+    add_executable(facet_viewer ${FACET_VIEWER_SOURCES})
+    target_link_libraries(facet_viewer PRIVATE facet facet_reference facet_io CLI11::CLI11 PkgConfig::SDL2)
+    message(STATUS "facet: SDL2 ${SDL2_VERSION} found, building facet_viewer")
+  elseif(FACET_BUILD_VIEWER)
+    message(STATUS "facet: SDL2 not found (Debian package libsdl2-dev): facet_viewer not built")
+  endif()
 endif()
 
 # --- tests: each tests/test_*.cpp is one doctest program, run by ctest ---------------
@@ -203,6 +219,13 @@ if(FACET_BUILD_TESTS)
     list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
     add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
     set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
+  endif()
+  # The viewer's test runs it under a virtual X server (Debian packages xvfb, xauth).
+  find_program(FACET_XVFB_RUN xvfb-run)
+  if(NOT TARGET facet_viewer OR NOT FACET_XVFB_RUN)
+    list(FILTER FACET_TESTS EXCLUDE REGEX "test_viewer\\.cpp$")
+    add_test(NAME test_viewer COMMAND ${CMAKE_COMMAND} -E echo "skipped: facet_viewer (SDL2) or xvfb-run missing")
+    set_tests_properties(test_viewer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: facet_viewer" LABELS viewer)
   endif()
   if(FACET_NO_EXCEPTIONS)  # it checks out_of_memory, which a core without exceptions cannot return
     list(FILTER FACET_TESTS EXCLUDE REGEX "test_out_of_memory\\.cpp$")
@@ -225,6 +248,12 @@ if(FACET_BUILD_TESTS)
       add_dependencies(${test_name} facet_cli)
     endif()
     add_test(NAME ${test_name} COMMAND ${test_name})
+    if(test_name STREQUAL "test_viewer")
+      target_compile_definitions(${test_name} PRIVATE FACET_VIEWER="$<TARGET_FILE:facet_viewer>"
+                                 FACET_XVFB_RUN="${FACET_XVFB_RUN}")
+      add_dependencies(${test_name} facet_viewer)
+      set_tests_properties(${test_name} PROPERTIES LABELS viewer)
+    endif()
     # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
     if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
       set_tests_properties(${test_name} PROPERTIES LABELS threads)

@@ -9,6 +9,7 @@ packages=(
   doctest-dev libbenchmark-dev
   nlohmann-json3-dev libtinyobjloader-dev libstb-dev libcli11-dev
   gnuplot-nox libosmesa6-dev
+  libsdl2-dev xvfb xauth  # the interactive viewer (tools/viewer) and its test under a virtual X server
   clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh); the build itself is GCC
 )
 
