@@ -252,7 +252,7 @@ if(FACET_BUILD_TESTS)
       target_compile_definitions(${test_name} PRIVATE FACET_VIEWER="$<TARGET_FILE:facet_viewer>"
                                  FACET_XVFB_RUN="${FACET_XVFB_RUN}")
       add_dependencies(${test_name} facet_viewer)
-      set_tests_properties(${test_name} PROPERTIES LABELS viewer)
+      set_tests_properties(${test_name} PROPERTIES LABELS viewer TIMEOUT 120)
     endif()
     # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
     if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")

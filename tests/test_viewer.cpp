@@ -19,7 +19,11 @@ namespace {
 
 // SDL's X11 and video-driver libraries keep allocations past exit, which LeakSanitizer
 // (CI's ASan stage) would report as the viewer's; the rest of ASan and UBSan stay on.
-const std::string kNoLeakCheck = "export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1";
+// SDL's software renderer, so that the test does not depend on the X server's OpenGL (Mesa
+// under Xvfb, JIT-compiled, slow to start under a sanitizer); the texture upload and the
+// read-back are the same calls either way.
+const std::string kSetup =
+    "export ASAN_OPTIONS=detect_leaks=0:abort_on_error=1 SDL_VIDEODRIVER=x11 SDL_RENDER_DRIVER=software";
 
 std::string viewer(const std::string& args) { return std::string("-a '") + FACET_VIEWER + "' " + args; }
 
@@ -30,7 +34,7 @@ void check_screenshot(const std::string& scene_name, double min_lit) {
   TempFolder folder("viewer");
   const ProgramRun run = run_program(
       folder, FACET_XVFB_RUN,
-      viewer("--scene " + scene_name + " --size 320x240 --divs 15 --screenshot shot.png --frames 8"), kNoLeakCheck);
+      viewer("--scene " + scene_name + " --size 320x240 --divs 15 --screenshot shot.png --frames 8"), kSetup);
   INFO(run.err);
   REQUIRE(run.exit_code == 0);
   const nlohmann::json state = nlohmann::json::parse(run.out);
