@@ -16,7 +16,7 @@ constexpr int kGlyphWidth = 3, kGlyphHeight = 5;
 int text_width(std::string_view text, int scale);
 constexpr int text_height(int scale) { return kGlyphHeight * scale; }
 
-// Draws `text` with its top-left corner at (x, y) in `color` (RGBA8) in color (r, g, b).
+// Draws `text` into the RGBA8 view `color` in (r, g, b), its top-left corner at (x, y).
 // Characters the font lacks are blank; whatever falls outside the view is clipped.
 void draw_text(const ColorView& color, int x, int y, int scale, std::string_view text, std::uint8_t r, std::uint8_t g,
                std::uint8_t b);
