@@ -333,6 +333,42 @@ TEST_CASE("frames 2..N make no heap allocation") {
     CHECK(m.max_flushes > 10);
     record("spheres divs 700 phong 600x600 threads 2, 1 MiB bin budget", m, frames);
   }
+
+  // The other pixel formats and 16-bit depth (docs/design.md, "Pixel formats and bands"):
+  // drawing into the renderer's RGBA8 frame and converting it allocate nothing either, also
+  // when the frame is flushed in parts.
+  for (PixelFormat format : {PixelFormat::bgra8, PixelFormat::rgb565, PixelFormat::rgb565_dither}) {
+    RendererSettings s;
+    s.max_width = s.max_height = 600;
+    s.threads = 2;
+    s.bin_budget_bytes = std::size_t(1) << 20;
+    s.any_pixel_format = true;
+    std::unique_ptr<Renderer> r;
+    REQUIRE(Renderer::create(s, r).ok());
+    std::vector<std::uint8_t> pixels(std::size_t(600) * 600 * 4);
+    std::vector<std::uint16_t> depth16(std::size_t(600) * 600);
+    const ColorView color{pixels.data(), 600, 600, 600 * bytes_per_pixel(format), format};
+    const DepthView depth{nullptr, 600, 600, 0, depth16.data(), 600};
+    const Scene& scene = facet::test::builtin_scene("spheres", 150);
+    int failed = 0;
+    FrameStats stats;
+    (void)count_during([&] { failed += r->render(scene, Shading::phong, color, depth, {}, &stats).ok() ? 0 : 1; });
+    Counts rest;
+    for (int i = 1; i < kFrames; ++i) {
+      const Counts c =
+          count_during([&] { failed += r->render(scene, Shading::phong, color, depth, {}, &stats).ok() ? 0 : 1; });
+      rest.allocations += c.allocations;
+      rest.deallocations += c.deallocations;
+    }
+    INFO(to_string(format));
+    CHECK(failed == 0);
+    CHECK(stats.flushes > 0);
+    CHECK(rest.allocations == 0);
+    CHECK(rest.deallocations == 0);
+    report += std::string("spheres divs 150 phong 600x600 threads 2, 1 MiB bin budget, ") + to_string(format) +
+              " + 16-bit depth: frames 2.." + std::to_string(kFrames) + ": " + std::to_string(rest.allocations) +
+              " allocations\n";
+  }
   MESSAGE("heap allocations counted by malloc/operator new replacement:\n", report);
 }
 
@@ -370,8 +406,10 @@ TEST_CASE("memory_required() is exact") {
   struct Sized {
     int width, height, threads;
     std::size_t budget;
+    bool any_pixel_format = false;
   };
-  const Sized cases[] = {{600, 600, 1, RendererSettings{}.bin_budget_bytes},
+  const Sized cases[] = {{600, 600, 1, RendererSettings{}.bin_budget_bytes, true},
+                         {1920, 1080, 2, RendererSettings{}.bin_budget_bytes, true},{600, 600, 1, RendererSettings{}.bin_budget_bytes},
                          {1920, 1080, 1, RendererSettings{}.bin_budget_bytes},
                          {3840, 2160, 1, std::size_t(16) << 20},
                          {64, 64, 1, std::size_t(8) << 10},
@@ -386,8 +424,10 @@ TEST_CASE("memory_required() is exact") {
     s.max_height = c.height;
     s.threads = c.threads;
     s.bin_budget_bytes = c.budget;
+    s.any_pixel_format = c.any_pixel_format;
     const std::string label = std::to_string(c.width) + "x" + std::to_string(c.height) + " threads " +
-                              std::to_string(c.threads) + " budget " + std::to_string(c.budget);
+                              std::to_string(c.threads) + " budget " + std::to_string(c.budget) +
+                              (c.any_pixel_format ? " any_pixel_format" : "");
     CAPTURE(label);
     std::size_t required = 0;
     const Status sized = Renderer::memory_required(s, required);

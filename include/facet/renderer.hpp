@@ -48,6 +48,11 @@ struct RendererSettings {
   // (unset) operator new. Everything create() and reserve() allocate goes through it,
   // memory_required() bytes in all; oneTBB's arena internals do not (threads > 1).
   AllocatorCallbacks allocator;
+  // Whether render() takes color views of every PixelFormat (facet/framebuffer.hpp), not
+  // only rgba8: the renderer then holds an RGBA8 frame of max_width x max_height (4 bytes a
+  // pixel, counted by memory_required()) that the tile stage draws into and the resolve
+  // converts from, tile by tile. 16-bit depth needs no such frame.
+  bool any_pixel_format = false;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -106,7 +111,7 @@ class Renderer {
   // nothing out of range or non-finite reaches the pipeline. Other errors:
   // capacity_exceeded when the view is larger than max_width x max_height or the scene
   // has more than 16 point or 16 directional lights; invalid_argument for a malformed
-  // view. Nothing is written on error, except out_of_memory, which only the first frame
+  // view, or one not rgba8 without settings().any_pixel_format. Nothing is written on error, except out_of_memory, which only the first frame
   // can meet (oneTBB's warm-up). Cost: O(triangles + covered pixels) / threads, plus the
   // validation, O(positions + normals + triangles) on the calling thread; no heap
   // allocation after the renderer's first frame.

@@ -93,7 +93,7 @@ class ImageTracer {
 
 Status raytrace(const Scene& scene, const RaytraceOptions& options, const ColorView& color,
                 const DepthView& depth, const IdView& ids) {
-  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = check_rgba8_views(color, depth, ids, "the ray tracer"); !st.ok()) return st;
   if (Status st = validate_options(options); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
   try {

@@ -78,7 +78,7 @@ struct Target {
 Status render_reference_unguarded(const Scene& scene, Shading shading, const ColorView& color,
                                   const DepthView& depth, const IdView& ids, ReferenceStats* stats_out) {
   if (Status s = validate(scene); !s.ok()) return s;
-  if (Status s = check_views(color, depth, ids); !s.ok()) return s;
+  if (Status s = check_rgba8_views(color, depth, ids, "the reference renderer"); !s.ok()) return s;
 
   const int width = color.width, height = color.height;
   clear(scene, color, ids);

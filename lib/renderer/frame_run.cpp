@@ -29,6 +29,7 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
                              shading, lights, scene.background)),
+      drawn_(color),
       tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)) {}
 
 void FrameRun::draw_instance(std::size_t index) {
@@ -166,14 +167,13 @@ void FrameRun::run_tiles(bool final_pass) {
   stats.tile_ms += ms_since(t0);
 }
 
-void FrameRun::finish(const DepthView& depth) {
+void FrameRun::finish(const ColorView& color, const DepthView& depth) {
   run_tiles(true);
   stats.flushes = passes_ - 1;
-  if (!depth.inv_z) return;
+  const ResolveSource src{m_.depth.data(), drawn_.pixels, drawn_.pitch_bytes, kTileSize, tiles_.tiles_x, 0, 0};
+  if (!resolve_needed(src, color, depth)) return;
   const auto t0 = Clock::now();
-  m_.pool->for_each(tile_count_, [&](int tile) {
-    resolve_depth_tile(m_.depth.data(), kTileSize, tiles_.tiles_x, tile, depth);
-  });
+  m_.pool->for_each(tile_count_, [&](int tile) { resolve_tile(src, tile, color, depth); });
   stats.resolve_ms += ms_since(t0);
 }
 

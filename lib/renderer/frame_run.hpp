@@ -25,8 +25,9 @@ class FrameRun {
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
   void draw_instance(std::size_t index);
-  // The last tile pass, then 1/z into `depth` when given.
-  void finish(const DepthView& depth);
+  // The last tile pass, then the resolve: depth into `depth` when given, and the RGBA8
+  // frame converted into `color` when that is not the view the tiles were drawn into.
+  void finish(const ColorView& color, const DepthView& depth);
 
   FrameStats stats;
 
@@ -52,6 +53,7 @@ class FrameRun {
   const PreparedScene* prepared_;
   ViewSetup view_;
   TileFrame tiles_;
+  ColorView drawn_;  // where the tile stage writes RGBA8
   int tile_count_;
   std::uint32_t passes_ = 0;
 };

@@ -68,6 +68,7 @@ struct Sizing {
   int threads = 1, max_tiles = 0;
   std::size_t blocks = 0, block_bytes = 0, store_arena_bytes = 0;
   std::uint32_t max_chunks = 0;
+  std::size_t staging_bytes = 0;
 };
 
 Sizing sizing_for(const RendererSettings& s) {
@@ -88,6 +89,7 @@ Sizing sizing_for(const RendererSettings& s) {
   // Up to 16 chunks per thread in a wave (threads idle at the wave's end for about half a
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
   z.max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(z.threads), 64);
+  z.staging_bytes = s.any_pixel_format ? std::size_t(4) * std::size_t(s.max_width) * std::size_t(s.max_height) : 0;
   return z;
 }
 
@@ -99,6 +101,7 @@ std::size_t bytes_for(const Sizing& z) {
   n += z.max_chunks * (sizeof(GeometryChunk) + sizeof(LocalBins) + 3 * tiles * sizeof(std::uint32_t));
   n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(TileCounts));
   n += threads * (sizeof(StoreCursor) + sizeof(VertexCache) + sizeof(std::uint64_t));
+  n += z.staging_bytes;
   return n;
 }
 
@@ -174,6 +177,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   depth.assign(heap, std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
   tile_epoch.assign(heap, std::size_t(max_tiles), 0u);
   tile_counts.assign(heap, std::size_t(max_tiles), TileCounts{});
+  staging.assign(heap, z.staging_bytes);  // zeroed: touched now, not in a frame
   epoch = 0;
   return Status::success();
 }
@@ -215,6 +219,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   n += depth.bytes() + tile_epoch.bytes() + tile_counts.bytes();
   n += store_cursors.bytes();
   n += vertex_caches.bytes() + vertex_cache_owner.bytes();
+  n += staging.bytes();
   return n;
 }
 
@@ -332,6 +337,15 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
                          "view " + std::to_string(color.width) + "x" + std::to_string(color.height) +
                              " exceeds the renderer's capacity max_width x max_height = " +
                              std::to_string(m.settings.max_width) + "x" + std::to_string(m.settings.max_height));
+  if (color.format != PixelFormat::rgba8 && !m.settings.any_pixel_format)
+    return Status::error(StatusCode::invalid_argument,
+                         std::string("color view format ") + to_string(color.format) +
+                             " needs a renderer created with RendererSettings::any_pixel_format");
+  // The tile stage writes RGBA8: into the caller's view when that is its format, into the
+  // renderer's frame otherwise, which the resolve converts.
+  const ColorView drawn = color.format == PixelFormat::rgba8
+                              ? color
+                              : ColorView{m.staging.data(), color.width, color.height, 4 * std::ptrdiff_t(color.width)};
   const simd::LightSet lights = light_set_in_camera_space(scene);
   if (lights.overflow)
     return Status::error(StatusCode::capacity_exceeded,
@@ -342,9 +356,9 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   // its task pools), so only it can meet an allocation failure, after pixels were written.
   const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, prepared, shading, lights, color, ids);
+    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
-    frame.finish(depth);
+    frame.finish(color, depth);
     if (stats) *stats = frame.stats;
   };
 #if defined(__cpp_exceptions)

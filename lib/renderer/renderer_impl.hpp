@@ -64,6 +64,9 @@ struct Renderer::Impl {
   pipeline::Buffer<std::uint32_t> tile_epoch;
   pipeline::Buffer<pipeline::TileCounts> tile_counts;
   std::uint32_t epoch = 0;
+  // settings.any_pixel_format only: the RGBA8 frame (max_width x max_height, tight rows) the
+  // tile stage draws into when the caller's view is another format.
+  pipeline::Buffer<std::uint8_t> staging;
 
   // One vertex cache per pool thread (fixed size: nothing grows with the scene). Entries
   // are keyed by position index and hold the same bits whichever chunk computed them, so a
