@@ -92,9 +92,9 @@ facet_require(xtl xtl-dev)  # Debian's xsimd target links `xtl` without finding 
 facet_require(xsimd libxsimd-dev)
 facet_require(TBB libtbb-dev)
 facet_library(facet facet
-  FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer
+  FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer capi
   HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp tasking.hpp quality.hpp
-    prepared_scene.hpp allocator.hpp)
+    prepared_scene.hpp allocator.hpp facet.h)
 # No public header includes oneTBB or xsimd, so both are private; a static library still
 # passes oneTBB on to the final link ($<LINK_ONLY:TBB::tbb> in the export), while header-only
 # xsimd stays out of the export altogether.
@@ -224,6 +224,10 @@ if(FACET_BUILD_TESTS)
       target_compile_definitions(${test_name} PRIVATE FACET_CLI="$<TARGET_FILE:facet_cli>")
       add_dependencies(${test_name} facet_cli)
     endif()
+    if(test_text MATCHES "FACET_C_EXAMPLE")
+      target_compile_definitions(${test_name} PRIVATE FACET_C_EXAMPLE="$<TARGET_FILE:facet_c_example>")
+      add_dependencies(${test_name} facet_c_example)
+    endif()
     add_test(NAME ${test_name} COMMAND ${test_name})
     # Tests of threaded code also run under ThreadSanitizer in CI (.ci/run, -L threads).
     if(test_name MATCHES "^test_(fast_determinism|raytrace|worker_pool)$")
@@ -236,6 +240,19 @@ if(FACET_BUILD_TESTS)
       set_tests_properties(${test_name} PROPERTIES LABELS stress)
     endif()
   endforeach()
+
+  # The C API (include/facet/facet.h): its example, a C program that links the core only
+  # (tests/test_capi.cpp compares its image with the C++ API's), and the header compiled
+  # as strict C99 on its own.
+  enable_language(C)
+  add_executable(facet_c_example examples/c/render_spheres.c)
+  set_target_properties(facet_c_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                        LINKER_LANGUAGE CXX)
+  target_compile_options(facet_c_example PRIVATE -pedantic -Wall -Wextra -Werror)
+  target_link_libraries(facet_c_example PRIVATE facet m)
+  add_test(NAME test_capi_header_c99
+           COMMAND ${CMAKE_C_COMPILER} -std=c99 -pedantic -Werror -Wall -Wextra -fsyntax-only
+                   -I${PROJECT_SOURCE_DIR}/include ${PROJECT_SOURCE_DIR}/tests/capi/header_c99.c)
 
   # The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
   # path too, once per ISA (tests/test_reference_rules.cpp; 77 = the CPU lacks the ISA).

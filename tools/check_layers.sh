@@ -27,6 +27,8 @@ declare -A allowed=(
   [resolve]="base records"
   [kernels]="base simd shading records geometry binning tile"
   [renderer]="base simd shading records geometry binning tile resolve kernels"
+  # the C API over the public C++ headers (it includes no lib/ folder)
+  [capi]=""
   # the references and tools beside the fast path: they share only the lowest layers
   [reference]="base scene"
   [raytrace]="base scene reference"
@@ -39,7 +41,7 @@ declare -A allowed=(
 libraries=(core reference io)
 declare -A folder_library=(
   [base]=core [scene]=core [simd]=core [shading]=core [records]=core [geometry]=core
-  [binning]=core [tile]=core [resolve]=core [kernels]=core [renderer]=core
+  [binning]=core [tile]=core [resolve]=core [kernels]=core [renderer]=core [capi]=core
   [builtin]=reference [reference]=reference [raytrace]=reference [compare]=reference
   [io]=io
 )
@@ -70,8 +72,8 @@ for dir in lib/*/; do
     target=$(sed -E 's/.*#include "([^"]+)".*/\1/' <<<"$text")
     case "$target" in
       facet/renderer.hpp)
-        [[ "$layer" == renderer ]] && continue
-        echo "$file:$line: includes $target: only lib/renderer may (lower layers use facet/isa.hpp and their own headers)"
+        [[ "$layer" == renderer || "$layer" == capi ]] && continue
+        echo "$file:$line: includes $target: only lib/renderer and lib/capi may (lower layers use facet/isa.hpp and their own headers)"
         status=1
         continue ;;
       facet/*)
