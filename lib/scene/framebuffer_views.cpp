@@ -23,7 +23,7 @@ Status check_views(const ColorView& color, const DepthView& depth, const IdView&
     return Status::error(StatusCode::invalid_argument,
                          "color view pitch " + std::to_string(color.pitch_bytes) + " bytes is less than " +
                              std::to_string(bpp) + " * width = " + std::to_string(bpp * std::ptrdiff_t(color.width)) +
-                             " (" + to_string(color.format) + ")");
+                             (color.format == PixelFormat::rgba8 ? "" : std::string(" (") + to_string(color.format) + ")"));
   if (depth.given()) {
     if (depth.width != color.width || depth.height != color.height)
       return Status::error(StatusCode::invalid_argument,
