@@ -133,7 +133,8 @@ typedef struct facet_renderer facet_renderer;
 facet_status_code facet_renderer_create(const facet_renderer_settings* settings, facet_renderer** out,
                                         facet_status* status);
 void facet_renderer_destroy(facet_renderer* renderer); /* NULL is a no-op */
-/* The bytes a renderer made with `settings` holds (facet::Renderer::memory_required). */
+/* The bytes a renderer made with `settings` holds: facet::Renderer::memory_required plus
+ * the C handle (a few bytes from operator new; the C API takes no allocator callbacks). */
 facet_status_code facet_memory_required(const facet_renderer_settings* settings, size_t* bytes, facet_status* status);
 
 /* ---- frames ---------------------------------------------------------------------- */
