@@ -68,8 +68,11 @@ const char* const kRenderKeys[] = {
     "scene", "divs", "width", "height", "shading", "renderer", "isa", "quality", "threads", "tasking", "frames",
     "warmup_frames", "ids", "median_ms", "p99_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
-    "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
-    "fragments_shaded", "pixels_covered", "memory_bytes", "out"};
+    "triangles_clipped", "triangles_drawn", "instances_culled", "culled_back_face", "culled_zero_area",
+    "culled_off_screen", "culled_between_centers", "tiles_rasterized", "flushes", "fragments_shaded",
+    "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",
+    "tile_pairs_whole", "blocks_accepted", "blocks_rejected", "triangles_depth_culled", "fragments_depth_rejected",
+    "pixels_covered", "memory_bytes", "out"};
 
 }  // namespace
 

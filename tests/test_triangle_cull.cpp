@@ -74,8 +74,10 @@ struct CullCase {
 
 std::int32_t clamp_snapped(std::int64_t v) { return std::int32_t(std::clamp<std::int64_t>(v, kLo, kHi)); }
 
-// The definition: snapped_visible per triangle, or kept when a corner is not projected.
-std::vector<std::uint32_t> expected(const CullCase& c, std::uint32_t begin, std::uint32_t end, int w, int h) {
+// The definition: snapped_cull_cause per triangle, or kept when a corner is not projected;
+// the dropped ones counted by cause into `causes`.
+std::vector<std::uint32_t> expected(const CullCase& c, std::uint32_t begin, std::uint32_t end, int w, int h,
+                                    bool drop_small, CullCounts& causes) {
   std::vector<std::uint32_t> keep;
   for (std::uint32_t t = begin; t < end; ++t) {
     SnappedTriangle s;
@@ -86,7 +88,17 @@ std::vector<std::uint32_t> expected(const CullCase& c, std::uint32_t begin, std:
       s.X[k] = v.X;
       s.Y[k] = v.Y;
     }
-    if (!projected || snapped_visible(s, w, h)) keep.push_back(t);
+    if (!projected) {
+      keep.push_back(t);
+      continue;
+    }
+    switch (snapped_cull_cause(s, w, h, drop_small)) {
+      case CullCause::kVisible: keep.push_back(t); break;
+      case CullCause::kBackFace: ++causes.back_face; break;
+      case CullCause::kZeroArea: ++causes.zero_area; break;
+      case CullCause::kOffScreen: ++causes.off_screen; break;
+      case CullCause::kBetweenCenters: ++causes.between_centers; break;
+    }
   }
   return keep;
 }
@@ -113,18 +125,30 @@ void check(const CullCase& c, int w, int h, const char* what) {
     for (std::uint32_t start : starts) {
       if (start >= n) continue;
       for (std::uint32_t end : {n, n - (n - start) / 3}) {
-        std::vector<std::uint32_t> got;
-        std::vector<std::uint32_t> keep(kCullKeep);
-        for (std::uint32_t block = start; block < end; block += kCullBlock) {
-          const std::uint32_t block_end = std::min(end, block + kCullBlock);
-          const std::uint32_t kept = b.fn(c.tris.data(), block, block_end, c.slots.data(), w, h, keep.data());
-          REQUIRE(kept <= block_end - block);
-          got.insert(got.end(), keep.begin(), keep.begin() + kept);
+        for (bool drop_small : {true, false}) {
+          std::vector<std::uint32_t> got;
+          std::vector<std::uint32_t> keep(kCullKeep);
+          CullCounts causes;
+          for (std::uint32_t block = start; block < end; block += kCullBlock) {
+            const std::uint32_t block_end = std::min(end, block + kCullBlock);
+            const std::uint32_t kept =
+                b.fn(c.tris.data(), block, block_end, c.slots.data(), w, h, drop_small, keep.data(), causes);
+            REQUIRE(kept <= block_end - block);
+            got.insert(got.end(), keep.begin(), keep.begin() + kept);
+          }
+          CullCounts want_causes;
+          const std::vector<std::uint32_t> want = expected(c, start, end, w, h, drop_small, want_causes);
+          INFO(what, ", ", b.name, ", triangles [", start, ", ", end, ") of ", w, "x", h, ", drop_small ", drop_small);
+          REQUIRE(got.size() == want.size());
+          CHECK(got == want);
+          // Every dropped triangle counted once, under snapped_cull_cause's cause.
+          CHECK(causes.total() == (end - start) - got.size());
+          CHECK(causes.back_face == want_causes.back_face);
+          CHECK(causes.zero_area == want_causes.zero_area);
+          CHECK(causes.off_screen == want_causes.off_screen);
+          CHECK(causes.between_centers == want_causes.between_centers);
+          if (!drop_small) CHECK(causes.between_centers == 0);
         }
-        const std::vector<std::uint32_t> want = expected(c, start, end, w, h);
-        INFO(what, ", ", b.name, ", triangles [", start, ", ", end, ") of ", w, "x", h);
-        REQUIRE(got.size() == want.size());
-        CHECK(got == want);
       }
     }
   }

@@ -27,6 +27,33 @@
 
 namespace facet {
 
+// Work the fast renderer skips because it cannot change a pixel. Every skip is on by
+// default; turning one off gives bit-identical color, depth and ids (tests/test_skips.cpp)
+// and only costs time, so that each skip's saving can be measured as a ratio in one run
+// (bench/bench_skips.cpp, `facet render --no-skip NAME`). FrameStats counts what each
+// one skipped.
+struct SkipSettings {
+  // Instances whose bounding sphere lies outside the view frustum are not transformed at
+  // all (FrameStats::instances_culled).
+  bool instance_cull = true;
+  // Triangles whose pixel box holds at most 3x3 pixel centers and that cover none of them
+  // are dropped before set-up (FrameStats::culled_between_centers).
+  bool small_triangle_cull = true;
+  // A (triangle, tile) rectangle inside all three edges takes the depth test alone, with
+  // no edge arithmetic (FrameStats::tile_pairs_whole counts those covering the tile).
+  bool accepted_rectangle = true;
+  // Large rectangles are walked in 8x8 blocks (one vector wide with 16 lanes), each
+  // rejected or accepted whole from its corners (FrameStats::blocks_accepted, _rejected).
+  bool block_level = true;
+  // Hierarchical depth: once a triangle has covered a whole tile, the tile keeps a lower
+  // bound of the 1/z it holds, and a later triangle whose largest 1/z over the tile is at
+  // most that bound is rejected before coverage (FrameStats::triangles_depth_culled).
+  bool tile_depth = true;
+  // A tile that a triangle covers whole in its first pass of the frame is not cleared to
+  // the background first: pass 2 writes every one of its pixels (FrameStats::clears_skipped).
+  bool covered_clear = true;
+};
+
 struct RendererSettings {
   int max_width = 1920;   // largest framebuffer render() accepts (<= kMaxFramebufferSize)
   int max_height = 1080;
@@ -48,6 +75,14 @@ struct RendererSettings {
   // (unset) operator new. Everything create() and reserve() allocate goes through it,
   // memory_required() bytes in all; oneTBB's arena internals do not (threads > 1).
   AllocatorCallbacks allocator;
+  // Each skip can be turned off (SkipSettings); they never change a pixel.
+  SkipSettings skips;
+  // The caller promises that the color view already holds the background (alpha 0) and
+  // the id view 0 wherever this frame covers nothing, as after a previous render() of a
+  // scene with the same background that covered no more pixels, or a fill by the caller:
+  // tiles are then never cleared, only their depth. Pixels a frame does not cover are
+  // left as they are: with a view not so cleared, they keep what it held.
+  bool view_cleared = false;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -58,14 +93,33 @@ constexpr int kMaxThreads = 256;
 // 2^30-record index range.
 constexpr std::size_t kMaxBinBudgetBytes = std::size_t(64) << 30;
 
+// Per frame. Every count is the same for any thread count, tasking and run (sums of per-chunk
+// and per-tile counts); with a bin budget that flushes, tile counts are per tile pass.
 struct FrameStats {
   std::uint64_t instances_culled = 0;    // whole instances outside the view frustum
   std::uint64_t triangles_in = 0;        // of the instances not culled
   std::uint64_t triangles_culled = 0;    // back-facing, zero-area, off-screen, or small and between pixel centers
+  // triangles_culled by cause (they add up to it):
+  std::uint64_t culled_back_face = 0;        // facing away (snapped area < 0, or in camera space)
+  std::uint64_t culled_zero_area = 0;        // snapped area 0, a degenerate plane, or clipped to a line
+  std::uint64_t culled_off_screen = 0;       // no pixel center in the view, or wholly behind the near plane
+  std::uint64_t culled_between_centers = 0;  // small, and covering none of the pixel centers in its box
   std::uint64_t triangles_clipped = 0;   // that crossed the near plane
   std::uint64_t triangles_binned = 0;
   std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)
   std::uint64_t fragments_shaded = 0;    // pixels shaded (visible after depth)
+  // Tile stage, per tile pass (flushes included):
+  std::uint64_t tiles_whole = 0;         // tiles some triangle covered whole
+  std::uint64_t tiles_partial = 0;       // tiles with binned triangles, none covering the tile
+  std::uint64_t tiles_empty = 0;         // tiles nothing was binned to all frame: only cleared
+  std::uint64_t clears_skipped = 0;      // tiles not cleared: covered whole (or view_cleared)
+  std::uint64_t tile_pairs_out = 0;      // (triangle, tile) pairs whose rectangle the edges reject
+  std::uint64_t tile_pairs_partial = 0;  // pairs rasterized with at least one edge stepped
+  std::uint64_t tile_pairs_whole = 0;    // pairs inside all three edges over their rectangle
+  std::uint64_t blocks_accepted = 0;     // block level: blocks inside all edges (depth test only)
+  std::uint64_t blocks_rejected = 0;     // block level: blocks outside an edge (skipped)
+  std::uint64_t triangles_depth_culled = 0;     // pairs rejected by the tile's hierarchical depth
+  std::uint64_t fragments_depth_rejected = 0;   // covered pixels failing the depth test in pass 1
   std::uint32_t flushes = 0;             // tile-stage passes beyond the first
   // Wall-clock stage split. Binning runs inside the geometry tasks (each chunk bins its own
   // triangles), so geometry_ms includes it; binning_ms is the serial part: splicing the

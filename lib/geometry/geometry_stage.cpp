@@ -457,6 +457,17 @@ template <Shading Mode, class Corner>
   }
 }
 
+// One culled triangle, by cause (FrameStats::culled_*).
+inline void count_cull(ChunkCounts& counts, CullCause why) {
+  ++counts.culled;
+  switch (why) {
+    case CullCause::kBackFace: ++counts.cause.back_face; break;
+    case CullCause::kZeroArea: ++counts.cause.zero_area; break;
+    case CullCause::kOffScreen: ++counts.cause.off_screen; break;
+    default: ++counts.cause.between_centers; break;
+  }
+}
+
 // A triangle with all three corners projected and inside the guard band. The snapped
 // screen area then decides facing (for corners in front of the camera its sign is that of
 // -dot(cross(v1 - v0, v2 - v0), v0), up to the 1/256 px snap) and rejects zero-area (pole)
@@ -471,8 +482,9 @@ template <Shading Mode, bool Culled>
   }
   if constexpr (Culled) {
     set_pixel_box(snapped, c.view.width, c.view.height);
-  } else if (!snapped_visible(snapped, c.view.width, c.view.height)) {
-    ++c.counts.culled;
+  } else if (const CullCause why = snapped_cull_cause(snapped, c.view.width, c.view.height, c.view.drop_small);
+             why != CullCause::kVisible) {
+    count_cull(c.counts, why);
     return;
   }
   ScreenVertex sv[3];
@@ -480,7 +492,7 @@ template <Shading Mode, bool Culled>
   corner_attributes<Mode>(c, tri, v, sv);
   PlaneSet planes;
   if (!make_planes(sv, attribute_planes(Mode), planes)) {
-    ++c.counts.culled;
+    count_cull(c.counts, CullCause::kZeroArea);
     return;
   }
   store_triangle(snapped, planes, material(c.g, tri), c.sink);
@@ -498,8 +510,8 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   const float e2[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]};
   const float cx = e1[1] * e2[2] - e1[2] * e2[1], cy = e1[2] * e2[0] - e1[0] * e2[2],
               cz = e1[0] * e2[1] - e1[1] * e2[0];
-  if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { ++c.counts.culled; return; }
-  if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { ++c.counts.culled; return; }
+  if (cx * p[0][0] + cy * p[0][1] + cz * p[0][2] >= 0) { count_cull(c.counts, CullCause::kBackFace); return; }
+  if (p[0][2] < 1.0f && p[1][2] < 1.0f && p[2][2] < 1.0f) { count_cull(c.counts, CullCause::kOffScreen); return; }
 
   ClipVertex cv[3];
   for (int k = 0; k < 3; ++k) {
@@ -515,13 +527,13 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   } else {
     for (int k = 0; k < 3; ++k) poly[k] = cv[k];
   }
-  if (n < 3) { ++c.counts.culled; return; }  // two corners on z = 1, the third behind: a line
+  if (n < 3) { count_cull(c.counts, CullCause::kZeroArea); return; }  // two corners on z = 1, the third behind: a line
   ScreenVertex sv[4];
   for (int k = 0; k < n; ++k) sv[k] = project(c.view, poly[k]);
   ScreenVertex triple[3];
   well_conditioned_triple(sv, n, triple);
   PlaneSet planes;
-  if (!make_planes(triple, attribute_planes(Mode), planes)) { ++c.counts.culled; return; }
+  if (!make_planes(triple, attribute_planes(Mode), planes)) { count_cull(c.counts, CullCause::kZeroArea); return; }
   const TriangleMaterial mat = material(c.g, tri);
   int written = 0;
   for (int k = 1; k + 1 < n; ++k) {
@@ -529,7 +541,7 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
     const double sy[3] = {sv[0].sy, sv[k].sy, sv[k + 1].sy};
     written += emit_triangle(sx, sy, planes, mat, c.view.width, c.view.height, c.sink);
   }
-  if (written == 0) ++c.counts.culled;
+  if (written == 0) count_cull(c.counts, CullCause::kOffScreen);
   else if constexpr (Mode == Shading::flat) queue_flat_light(c);
 }
 
@@ -592,16 +604,26 @@ std::uint32_t set_up_survivors(ChunkState c, std::uint32_t begin, std::uint32_t 
   std::uint32_t keep[kCullKeep];
   for (std::uint32_t block = begin; block < end; block += kCullBlock) {
     const std::uint32_t block_end = std::min(end, block + kCullBlock);
-    const std::uint32_t kept = cull(c.triangles, block, block_end, c.cache.vertex, c.view.width, c.view.height, keep);
+    CullCounts dropped;
+    const std::uint32_t kept =
+        cull(c.triangles, block, block_end, c.cache.vertex, c.view.width, c.view.height, c.view.drop_small, keep, dropped);
     if (Mode == Shading::gouraud && c.from_slots) light_kept_corners(c.view, c.g, keep, kept, c.cache);
     for (std::uint32_t i = 0; i < kept; ++i) {
       if (!sink_has_room(c.sink)) {
+        // The block's causes cover triangles the caller redoes: count only those before
+        // keep[i], one by one (rare: only when clipping made more records than planned).
         c.counts.culled += keep[i] - block - i;
+        std::uint32_t again[kCullKeep];
+        CullCounts before;
+        triangle_cull_scalar(c.triangles, block, keep[i], c.cache.vertex, c.view.width, c.view.height,
+                             c.view.drop_small, again, before);
+        c.counts.cause += before;
         return keep[i];
       }
       set_up_survivor<Mode>(c, keep[i]);
     }
     c.counts.culled += block_end - block - kept;
+    c.counts.cause += dropped;
   }
   return end;
 }

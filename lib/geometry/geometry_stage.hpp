@@ -24,6 +24,8 @@ struct ViewSetup {
   LightBatchFn light_batch;  // flat lighting, many triangles at a time
   // Culls a chunk's triangles many at a time before set-up (nullptr: the scalar build).
   TriangleCullFn triangle_cull = nullptr;
+  // SkipSettings::small_triangle_cull: drop small triangles that cover no pixel center.
+  bool drop_small = true;
 };
 
 // A model position in camera space, and when in front of the near plane and inside the
@@ -71,6 +73,7 @@ struct VertexCache {
 
 struct ChunkCounts {
   std::uint64_t culled = 0, clipped = 0;
+  CullCounts cause;  // culled, by cause: cause.total() == culled
 };
 
 // Sets up triangles [begin, end) of the instance into `sink` until fewer than

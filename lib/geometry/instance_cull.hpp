@@ -13,7 +13,9 @@ namespace facet::pipeline {
 // Instance `index` of `scene` as setup_triangles takes it, or nullopt when it is culled
 // whole for a width x height view. `unit_normals`: its model's normals already made unit
 // (a prepared scene's), or nullptr to read the model's own and make them unit per use.
+// `frustum_cull` false (SkipSettings::instance_cull off) culls only instances with no
+// triangles: the others' triangles are then culled one by one, to the same pixels.
 std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height,
-                                                 const Vec3* unit_normals = nullptr);
+                                                 const Vec3* unit_normals = nullptr, bool frustum_cull = true);
 
 }  // namespace facet::pipeline

@@ -5,7 +5,7 @@
 namespace facet::pipeline {
 
 std::uint32_t triangle_cull_scalar(const Triangle* tris, std::uint32_t begin, std::uint32_t end, const CameraVertex* slots,
-                          int width, int height, std::uint32_t* keep) {
+                                   int width, int height, bool drop_small, std::uint32_t* keep, CullCounts& culled) {
   constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
   std::uint32_t kept = 0;
   for (std::uint32_t t = begin; t < end; ++t) {
@@ -17,7 +17,17 @@ std::uint32_t triangle_cull_scalar(const Triangle* tris, std::uint32_t begin, st
       s.X[k] = v.X;
       s.Y[k] = v.Y;
     }
-    if (!projected || snapped_visible(s, width, height)) keep[kept++] = t;
+    if (!projected) {
+      keep[kept++] = t;
+      continue;
+    }
+    switch (snapped_cull_cause(s, width, height, drop_small)) {
+      case CullCause::kVisible: keep[kept++] = t; break;
+      case CullCause::kBackFace: ++culled.back_face; break;
+      case CullCause::kZeroArea: ++culled.zero_area; break;
+      case CullCause::kOffScreen: ++culled.off_screen; break;
+      case CullCause::kBetweenCenters: ++culled.between_centers; break;
+    }
   }
   return kept;
 }

@@ -14,14 +14,28 @@ namespace facet::pipeline {
 
 struct CameraVertex;
 
+// Triangles the cull dropped, by cause (FrameStats::culled_*).
+struct CullCounts {
+  std::uint64_t back_face = 0, zero_area = 0, off_screen = 0, between_centers = 0;
+  std::uint64_t total() const { return back_face + zero_area + off_screen + between_centers; }
+  CullCounts& operator+=(const CullCounts& o) {
+    back_face += o.back_face, zero_area += o.zero_area, off_screen += o.off_screen;
+    between_centers += o.between_centers;
+    return *this;
+  }
+};
+
 // Writes to keep[0, n) the indices t in [begin, end) (end - begin <= kCullBlock), in
 // increasing order, of the triangles to set up: those with a corner not projected
 // (X == kNotProjected: left to the clipping path) and those snapped_visible accepts;
-// returns n. keep must hold kCullKeep entries: the SIMD builds store whole vectors, up
+// returns n, and adds the dropped ones to `culled` by cause. `drop_small` false keeps the
+// small triangles that cover no pixel center (SkipSettings::small_triangle_cull off).
+// keep must hold kCullKeep entries: the SIMD builds store whole vectors, up
 // to kCullLanes entries past n. Position i of every corner must be in slot
 // i & (kSlots - 1) of `slots`.
 using TriangleCullFn = std::uint32_t (*)(const Triangle* tris, std::uint32_t begin, std::uint32_t end,
-                                         const CameraVertex* slots, int width, int height, std::uint32_t* keep);
+                                         const CameraVertex* slots, int width, int height, bool drop_small,
+                                         std::uint32_t* keep, CullCounts& culled);
 
 constexpr std::uint32_t kCullBlock = 4096;
 constexpr std::uint32_t kCullLanes = 16;  // the widest build's lanes
@@ -30,6 +44,7 @@ constexpr std::uint32_t kCullKeep = kCullBlock + kCullLanes;
 // One triangle at a time through snapped_visible itself: the Isa::scalar build, and the
 // reference the SIMD builds are tested against.
 std::uint32_t triangle_cull_scalar(const Triangle* tris, std::uint32_t begin, std::uint32_t end,
-                                   const CameraVertex* slots, int width, int height, std::uint32_t* keep);
+                                   const CameraVertex* slots, int width, int height, bool drop_small,
+                                   std::uint32_t* keep, CullCounts& culled);
 
 }  // namespace facet::pipeline

@@ -13,6 +13,8 @@
 //     snapped_visible, clamped to the view, all within int32.
 //   - small boxes: the same centers tested against the edges (covers_a_center), exact in
 //     int32 because small boxes bound every term.
+// The dropped triangles are counted by cause, in snapped_cull_cause's order (facing, then
+// the box, then the centers): one popcount per cause and vector.
 #pragma once
 
 #include <algorithm>
@@ -70,8 +72,8 @@ struct TriangleCullImpl {
     return n;
   }
 
-  // a d - b c > 0, exactly, for |a|, |b|, |c|, |d| < 2^23.
-  static M area_positive(I a, I d, I b, I c) {
+  // a d - b c > 0, exactly, for |a|, |b|, |c|, |d| < 2^23; `zero`: a d - b c == 0.
+  static M area_positive(I a, I d, I b, I c, M& zero) {
     const I low(4095);
     const I ah = a >> 12, dh = d >> 12, bh = b >> 12, ch = c >> 12;
     const I al = a & low, dl = d & low, bl = b & low, cl = c & low;
@@ -82,6 +84,7 @@ struct TriangleCullImpl {
     lo = lo & low;
     hi = hi + (mid >> 12);
     mid = mid & low;
+    zero = (hi == I(0)) & ((mid | lo) == I(0));
     return (hi > I(0)) | ((hi == I(0)) & ((mid | lo) != I(0)));
   }
 
@@ -123,13 +126,14 @@ struct TriangleCullImpl {
   static_assert(kStage % L == 0);
 
   static std::uint32_t run(const Triangle* tris, std::uint32_t begin, std::uint32_t end, const CameraVertex* slots,
-                           int width, int height, std::uint32_t* keep) {
+                           int width, int height, bool drop_small, std::uint32_t* keep, CullCounts& culled) {
     constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
     const I lane = Ops::lane_index();
     const I not_projected(CameraVertex::kNotProjected);
     const I zero(0), last_x(width - 1), last_y(height - 1);
     alignas(64) std::int32_t sx[3][kStage], sy[3][kStage];
     std::uint32_t kept = 0;
+    std::uint32_t back = 0, zero_area = 0, off = 0, between = 0;
     for (std::uint32_t stage = begin; stage < end; stage += kStage) {
       const std::uint32_t n = std::min(kStage, end - stage);
       for (std::uint32_t i = 0; i < n; ++i) {
@@ -152,22 +156,31 @@ struct TriangleCullImpl {
         }
         const M unprojected = (X[0] == not_projected) | (X[1] == not_projected) | (X[2] == not_projected);
         // Wrapping differences in unprojected lanes are discarded: those lanes are kept.
-        const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0]);
+        M flat;
+        const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0], flat);
         const I min_x = xsimd::min(X[0], xsimd::min(X[1], X[2])), max_x = xsimd::max(X[0], xsimd::max(X[1], X[2]));
         const I min_y = xsimd::min(Y[0], xsimd::min(Y[1], Y[2])), max_y = xsimd::max(Y[0], xsimd::max(Y[1], Y[2]));
         const I px0 = xsimd::max(zero, (min_x + I(127)) >> kSubpixelBits);
         const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
         const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
         const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
-        M covers = (px0 <= px1) & (py0 <= py1);
+        const M in_view = (px0 <= px1) & (py0 <= py1);
+        M covers = in_view;
         const M small = ((px1 - px0) < I(kSmallBoxCenters)) & ((py1 - py0) < I(kSmallBoxCenters)) &
                         ((max_x - min_x) < I(std::int32_t(kSmallBoxExtent))) &
                         ((max_y - min_y) < I(std::int32_t(kSmallBoxExtent)));
-        if (xsimd::any(small & covers & front & ~unprojected))
+        if (drop_small && xsimd::any(small & covers & front & ~unprojected))
           covers = covers & (~small | covers_a_center(X, Y, px0, py0, px1, py1));
+        const M counted = valid & ~unprojected;
+        back += std::uint32_t(__builtin_popcount(lane_bits(counted & ~front & ~flat)));
+        zero_area += std::uint32_t(__builtin_popcount(lane_bits(counted & flat)));
+        off += std::uint32_t(__builtin_popcount(lane_bits(counted & front & ~in_view)));
+        between += std::uint32_t(__builtin_popcount(lane_bits(counted & front & in_view & ~covers)));
         kept += compact(keep + kept, index, valid & (unprojected | (front & covers)));
       }
     }
+    culled.back_face += back, culled.zero_area += zero_area, culled.off_screen += off;
+    culled.between_centers += between;
     return kept;
   }
 };

@@ -131,20 +131,30 @@ inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1,
                 std::max({Y[0], Y[1], Y[2]}), width, height);
 }
 
-// True when the snapped triangle has positive area and a pixel center inside the view
-// that it may cover (then x0..y1 are set): small triangles must cover one (see above).
-// Cheap: integers only, no plane set-up.
-inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
+// Why snapped_cull_cause drops a triangle (kVisible: it does not).
+enum class CullCause { kVisible, kBackFace, kZeroArea, kOffScreen, kBetweenCenters };
+
+// kVisible when the snapped triangle has positive area and a pixel center inside the view
+// that it may cover (then x0..y1 are set): small triangles must cover one (see above),
+// unless `drop_small` is false. Cheap: integers only, no plane set-up.
+inline CullCause snapped_cull_cause(SnappedTriangle& t, int width, int height, bool drop_small = true) {
   const std::int64_t* X = t.X;
   const std::int64_t* Y = t.Y;
   const std::int64_t area = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]);
-  if (area <= 0) return false;  // back-facing or zero area after snapping
+  if (area < 0) return CullCause::kBackFace;
+  if (area == 0) return CullCause::kZeroArea;
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
   const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
   set_pixel_box(t, min_x, max_x, min_y, max_y, width, height);
-  if (t.x0 > t.x1 || t.y0 > t.y1) return false;  // no pixel center in the view
-  return !is_small_box(t.x1 - t.x0, t.y1 - t.y0, max_x - min_x, max_y - min_y) ||
-         covers_a_center(t, t.x0, t.y0, t.x1, t.y1);
+  if (t.x0 > t.x1 || t.y0 > t.y1) return CullCause::kOffScreen;  // no pixel center in the view
+  if (drop_small && is_small_box(t.x1 - t.x0, t.y1 - t.y0, max_x - min_x, max_y - min_y) &&
+      !covers_a_center(t, t.x0, t.y0, t.x1, t.y1))
+    return CullCause::kBetweenCenters;
+  return CullCause::kVisible;
+}
+
+inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
+  return snapped_cull_cause(t, width, height) == CullCause::kVisible;
 }
 
 // Stores a visible snapped triangle with its planes at sink.first + sink.count++ (inline,

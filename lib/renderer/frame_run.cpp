@@ -25,16 +25,29 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
     : m_(renderer),
       scene_(scene),
       prepared_(prepared),
-      view_{color.width, color.height, shading, &lights, renderer.shade->light_batch, renderer.kernels->triangle_cull},
+      view_{color.width,
+            color.height,
+            shading,
+            &lights,
+            renderer.shade->light_batch,
+            renderer.kernels->triangle_cull,
+            renderer.settings.skips.small_triangle_cull},
       tiles_(make_tile_frame(renderer.store, renderer.bins,
-                             TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch}, color, ids,
-                             shading, lights, scene.background)),
-      tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)) {}
+                             TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch,
+                                       renderer.settings.skips.tile_depth ? renderer.tile_far.data() : nullptr},
+                             color, ids, shading, lights, scene.background)),
+      tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)) {
+  const SkipSettings& skips = renderer.settings.skips;
+  tiles_.accepted_rectangle = skips.accepted_rectangle;
+  tiles_.block_level = skips.block_level;
+  tiles_.covered_clear = skips.covered_clear;
+  tiles_.view_cleared = renderer.settings.view_cleared;
+}
 
 void FrameRun::draw_instance(std::size_t index) {
   const auto t0 = Clock::now();
   const Vec3* unit_normals = prepared_ ? prepared_->unit_normals(scene_.instances[index].model) : nullptr;
-  const std::optional<InstanceGeometry> g = visible_instance(scene_, index, view_.width, view_.height, unit_normals);
+  const std::optional<InstanceGeometry> g = visible_instance(scene_, index, view_.width, view_.height, unit_normals, m_.settings.skips.instance_cull);
   if (!g) {
     ++stats.instances_culled;
     return;
@@ -113,6 +126,10 @@ std::uint32_t FrameRun::splice_wave(std::uint32_t nchunks) {
   for (; c < nchunks; ++c) {
     GeometryChunk& ch = m_.chunks[c];
     stats.triangles_culled += ch.counts.culled;
+    stats.culled_back_face += ch.counts.cause.back_face;
+    stats.culled_zero_area += ch.counts.cause.zero_area;
+    stats.culled_off_screen += ch.counts.cause.off_screen;
+    stats.culled_between_centers += ch.counts.cause.between_centers;
     stats.triangles_clipped += ch.counts.clipped;
     stats.triangles_binned += ch.sink.count;
     const std::uint32_t sink_end = ch.sink.first + ch.sink.count;
@@ -152,14 +169,30 @@ void FrameRun::bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_
 void FrameRun::run_tiles(bool final_pass) {
   if (!final_pass && m_.bins.empty()) return;
   const auto t0 = Clock::now();
-  for (int i = 0; i < tile_count_; ++i) m_.tile_counts[std::size_t(i)] = TileCounts{};
+  for (int i = 0; i < tile_count_; ++i) {
+    m_.tile_counts[std::size_t(i)] = TileCounts{};
+    // Nothing binned to it all frame: the final pass only clears it.
+    if (final_pass && m_.bins.tile_empty(i) && tiles_.tile_epoch[i] != tiles_.epoch) ++stats.tiles_empty;
+  }
   m_.pool->for_each(tile_count_, [&](int tile) {
     if (!final_pass && m_.bins.tile_empty(tile)) return;
     m_.shade->tile(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
   });
+  // Summed in tile order from per-tile counts: the same for any thread count.
   for (int i = 0; i < tile_count_; ++i) {
-    stats.fragments_shaded += m_.tile_counts[std::size_t(i)].fragments;
-    if (!m_.bins.tile_empty(i)) ++stats.tiles_rasterized;
+    const TileCounts& tc = m_.tile_counts[std::size_t(i)];
+    stats.fragments_shaded += tc.fragments;
+    stats.tile_pairs_out += tc.pairs_out;
+    stats.tile_pairs_partial += tc.pairs_partial;
+    stats.tile_pairs_whole += tc.pairs_whole;
+    stats.blocks_accepted += tc.blocks_accepted;
+    stats.blocks_rejected += tc.blocks_rejected;
+    stats.triangles_depth_culled += tc.depth_culled;
+    stats.fragments_depth_rejected += tc.depth_rejected;
+    stats.clears_skipped += tc.clear_skipped;
+    if (m_.bins.tile_empty(i)) continue;
+    ++stats.tiles_rasterized;
+    ++(tc.covered_whole ? stats.tiles_whole : stats.tiles_partial);
   }
   ++passes_;
   m_.bins.reset(tiles_.tiles_x, tiles_for(tiles_.height));

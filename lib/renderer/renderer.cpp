@@ -97,7 +97,8 @@ std::size_t bytes_for(const Sizing& z) {
   std::size_t n = kRendererBytes + sizeof(Renderer::Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(z.threads);
   n += z.store_arena_bytes + z.block_bytes + 2 * tiles * sizeof(std::uint32_t);  // store, TileBins
   n += z.max_chunks * (sizeof(GeometryChunk) + sizeof(LocalBins) + 3 * tiles * sizeof(std::uint32_t));
-  n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(TileCounts));
+  n += tiles * (std::size_t(kTileSize) * kTileSize * sizeof(float) + sizeof(std::uint32_t) + sizeof(float) +
+                sizeof(TileCounts));
   n += threads * (sizeof(StoreCursor) + sizeof(VertexCache) + sizeof(std::uint64_t));
   return n;
 }
@@ -173,6 +174,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   vertex_cache_owner.assign(heap, std::size_t(pool->threads()), ~std::uint64_t(0));
   depth.assign(heap, std::size_t(max_tiles) * kTileSize * kTileSize, 0.0f);
   tile_epoch.assign(heap, std::size_t(max_tiles), 0u);
+  tile_far.assign(heap, std::size_t(max_tiles), 0.0f);
   tile_counts.assign(heap, std::size_t(max_tiles), TileCounts{});
   epoch = 0;
   return Status::success();
@@ -212,7 +214,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   std::size_t n = kRendererBytes + sizeof(Impl) + sizeof(WorkerPool) + WorkerPool::heap_bytes_for(pool->threads());
   n += store_arena.bytes() + bins.memory_bytes() + chunks.bytes();
   for (const LocalBins& lb : local_bins) n += sizeof(LocalBins) + lb.memory_bytes();
-  n += depth.bytes() + tile_epoch.bytes() + tile_counts.bytes();
+  n += depth.bytes() + tile_epoch.bytes() + tile_far.bytes() + tile_counts.bytes();
   n += store_cursors.bytes();
   n += vertex_caches.bytes() + vertex_cache_owner.bytes();
   return n;

@@ -62,6 +62,7 @@ struct Renderer::Impl {
   // Tile state across flushes: tile-major 1/z, and the frame in which each tile was cleared.
   pipeline::Buffer<float> depth;
   pipeline::Buffer<std::uint32_t> tile_epoch;
+  pipeline::Buffer<float> tile_far;  // hierarchical depth, per tile (TileFrame::tile_far)
   pipeline::Buffer<pipeline::TileCounts> tile_counts;
   std::uint32_t epoch = 0;
 

@@ -24,6 +24,9 @@ TileFrame make_tile_frame(const TriangleStore& store, const TileBins& bins, cons
   tf.shading = shading;
   tf.lights = &lights;
   tf.background = background_rgba(background);
+  tf.tile_far = depth.tile_far;
+  tf.accepted_rectangle = tf.block_level = tf.covered_clear = true;
+  tf.view_cleared = false;
   return tf;
 }
 

@@ -17,6 +17,7 @@ struct TileDepth {
   float* depth;
   std::uint32_t* tile_epoch;
   std::uint32_t epoch;  // tiles whose tile_epoch differs are cleared on first touch
+  float* tile_far = nullptr;  // per tile, TileFrame::tile_far (nullptr: no hierarchical depth)
 };
 
 // The scene's background as the tile stage writes it: RGBA8 with alpha 0 (not covered).
@@ -24,6 +25,7 @@ constexpr std::uint32_t background_rgba(const Color8& c) {
   return std::uint32_t(c.r) | std::uint32_t(c.g) << 8 | std::uint32_t(c.b) << 16;
 }
 
+// Every skip on (TileFrame's flags), the view not cleared by the caller.
 TileFrame make_tile_frame(const TriangleStore& store, const TileBins& bins, const TileDepth& depth,
                           const ColorView& color, const IdView& ids, Shading shading, const simd::LightSet& lights,
                           const Color8& background);

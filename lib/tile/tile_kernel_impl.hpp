@@ -51,8 +51,8 @@ struct TileKernelImpl {
            I(std::int32_t(0xff000000u));
   }
 
-  static void clear_tile(const TileFrame& f, float* depth, int ox, int oy, int w, int h) {
-    std::memset(depth, 0, sizeof(float) * T * T);
+  // The tile's pixels of the caller's views to the background (alpha 0) and id 0.
+  static void clear_view(const TileFrame& f, int ox, int oy, int w, int h) {
     for (int j = 0; j < h; ++j) {
       auto* row = reinterpret_cast<std::uint32_t*>(f.color + (oy + j) * f.color_pitch) + ox;
       for (int i = 0; i < w; ++i) row[i] = f.background;
@@ -66,6 +66,7 @@ struct TileKernelImpl {
   static void run(const TileFrame& f, int tile, TileCounts& counts) {
     TileScratch scratch;
     rasterize(f, tile, scratch);
+    counts += scratch.counts;
     shade_tile<Q>(f, tile, scratch, counts);
   }
 
@@ -123,17 +124,63 @@ struct TileKernelImpl {
   // registers a const local that an inlined call builds in place (SRA: "a store to a
   // read-only decl"), so it stays in memory, and a box in memory loses its bounds
   // (x1, y1 <= 63) by the block level, which then does not unroll its row loops.
+  //
+  // On the tile's first touch in the frame its depth is cleared at once, and its color and
+  // ids at the end of the pass (pass 1 does not read them), unless a triangle covered the
+  // whole tile (SkipSettings::covered_clear): then every pixel has a winner of this pass,
+  // since the tile's 1/z started at 0 and a covering triangle's 1/z > 0 passes wherever
+  // nothing nearer came first, and pass 2 writes every pixel.
   template <int kPlanes>
   static void rasterize_planes(const TileFrame& f, int tile, TileScratch& s) {
     TilePlace at = tile_origin_and_size(f, tile);
     float* depth = f.depth + std::size_t(tile) * T * T;
-    if (f.tile_epoch[tile] != f.epoch) {
-      clear_tile(f, depth, at.ox, at.oy, at.w, at.h);
+    TileCounts& tc = s.counts;
+    tc = TileCounts{};
+    const bool fresh = f.tile_epoch[tile] != f.epoch;
+    if (fresh) {
+      std::memset(depth, 0, sizeof(float) * T * T);
+      if (f.tile_far) f.tile_far[tile] = 0.0f;
       f.tile_epoch[tile] = f.epoch;
     }
     int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;  // rectangle of possibly changed pixels
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
-    if (f.bins->tile_empty(tile)) return;
+    if (!f.bins->tile_empty(tile)) rasterize_bin<kPlanes>(f, tile, s, at, depth);
+    if (fresh) {
+      if (f.view_cleared || (f.covered_clear && tc.covered_whole)) tc.clear_skipped = 1;
+      else clear_view(f, at.ox, at.oy, at.w, at.h);
+    }
+  }
+
+  // 1/z bounds of a record's plane over a rectangle, widened to hold every value pass 1
+  // stores there. Pass 1 stores float(fma(float(dx), i, float(z_row))) for i < 64 columns
+  // from the rectangle's first vector, z_row the plane in double at that vector: each of
+  // the three roundings moves the value by at most 2^-24 of |c| + |dx| (|x| + 64) + |dy| |y|
+  // (x, y the offsets from the record's corner; |dx| 64 for float(dx) over 64 columns),
+  // a fourth without FMA; 2^-18 of it is a bound with room to spare.
+  struct ZRange {
+    double lo, hi;
+  };
+  [[gnu::always_inline]] static ZRange z_range(const RasterRecord& r, const TilePlace& at, const Rect& box) {
+    const double xa = double(at.ox + box.x0 - r.x0) + 0.5, xb = double(at.ox + box.x1 - r.x0) + 0.5;
+    const double ya = double(at.oy + box.y0 - r.y0) + 0.5, yb = double(at.oy + box.y1 - r.y0) + 0.5;
+    const double dxa = r.inv_z_dx * xa, dxb = r.inv_z_dx * xb, dya = r.inv_z_dy * ya, dyb = r.inv_z_dy * yb;
+    const double slack = (std::abs(r.inv_z_c) + std::abs(r.inv_z_dx) * (std::max(std::abs(xa), std::abs(xb)) + 2 * T) +
+                          std::abs(r.inv_z_dy) * std::max(std::abs(ya), std::abs(yb))) *
+                         0x1p-18;
+    return {r.inv_z_c + std::min(dxa, dxb) + std::min(dya, dyb) - slack,
+            r.inv_z_c + std::max(dxa, dxb) + std::max(dya, dyb) + slack};
+  }
+
+  // The bin's records in submission order. Hierarchical depth (TileFrame::tile_far): once
+  // a triangle has covered the whole tile, every pixel's 1/z is at least that triangle's
+  // smallest over the tile (ZRange::lo), and stays so (1/z only grows); a later record
+  // whose largest 1/z over its rectangle (ZRange::hi) is at most that bound fails the
+  // strict depth test at every pixel, so it is skipped before coverage: same pixels.
+  template <int kPlanes>
+  static void rasterize_bin(const TileFrame& f, int tile, TileScratch& s, TilePlace at, float* depth) {
+    TileCounts& tc = s.counts;
+    int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;
+    float far = f.tile_far ? f.tile_far[tile] : 0.0f;
     const I lane = Ops::lane_index();
     TileTargets tt{at, reinterpret_cast<std::int32_t*>(depth), s.winner, lane, Ops::to_float(lane)};
 
@@ -146,15 +193,35 @@ struct TileKernelImpl {
         }
         const RasterRecord& r = f.raster[t];
         Rect box = clip_to_tile(r, at);
-        if (box.empty()) continue;
+        if (box.empty()) {
+          ++tc.pairs_out;
+          continue;
+        }
         Edges ed = classify_edges(r, at, box);
-        if (ed.reject) continue;
+        if (ed.reject) {
+          ++tc.pairs_out;
+          continue;
+        }
+        const bool accepted = ed.all_accepted();
+        const bool whole = accepted && box.x0 == 0 && box.y0 == 0 && box.x1 == at.w - 1 && box.y1 == at.h - 1;
+        tc.covered_whole |= std::uint32_t(whole);
+        if (far > 0.0f && z_range(r, at, box).hi <= double(far)) {
+          ++tc.depth_culled;
+          continue;
+        }
+        ++(accepted ? tc.pairs_whole : tc.pairs_partial);
         reset_winner_rows(tt.winner, box, cy0, cy1);
         cx0 = std::min(cx0, box.x0);
         cx1 = std::max(cx1, box.x1);
         rasterize_rectangle<kPlanes>(f, s, t, r, tt, box, ed);
+        if (whole && f.tile_far) {
+          // Rounded down to float: (1 - 2^-20) lo is at least 2^-24 of it below lo.
+          const double lo = z_range(r, at, box).lo * (1.0 - 0x1p-20);
+          if (lo > double(far)) far = float(lo);
+        }
       }
     }
+    if (f.tile_far) f.tile_far[tile] = far;
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
   }
 
@@ -248,23 +315,28 @@ struct TileKernelImpl {
       return float(r.inv_z_c + r.inv_z_dy * y + r.inv_z_dx * x);
 #endif
     };
-    const bool all_accepted = ed.all_accepted();
+    // SkipSettings::accepted_rectangle off: accepted edges (a = b = q = 0) are stepped too.
+    const bool all_accepted = ed.all_accepted() && f.accepted_rectangle;
+    TileCounts& tc = s.counts;
     // Rectangles inside one vector with a stepped edge take the short path; accepted ones
     // (rare there) keep the span path, which gives the same bits.
     if (x1 < xs + W && !all_accepted) {
-      rasterize_one_vector<kPlanes>(f, s, t, ed.ea, ed.eb, ed.eq, ox, oy, xs, x0, x1, y0, y1, tt.lane, tt.lane_f,
-                                    float(r.inv_z_dx), row_z, tt.depth_bits, tt.winner);
+      tc.depth_rejected += rasterize_one_vector<kPlanes>(f, s, t, ed.ea, ed.eb, ed.eq, ox, oy, xs, x0, x1, y0, y1,
+                                                         tt.lane, tt.lane_f, float(r.inv_z_dx), row_z, tt.depth_bits,
+                                                         tt.winner);
       return;
     }
     Span<kPlanes> sp = make_span<kPlanes>(f, s, t, r, tt, box, ed);
+    std::uint32_t rejected = 0;
     if (all_accepted) {
       // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
-      for (int j = y0; j <= y1; ++j) sp.template row<false>(j, xs, x1, row_z(j));
-    } else if ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
-      rasterize_blocks(sp, x0, x1, y0, y1, row_z);
+      for (int j = y0; j <= y1; ++j) rejected += sp.template row<false>(j, xs, x1, row_z(j));
+    } else if (f.block_level && (x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
+      rejected += rasterize_blocks(sp, x0, x1, y0, y1, row_z, tc);
     } else {
-      for (int j = y0; j <= y1; ++j) sp.template row<true>(j, xs, x1, row_z(j));
+      for (int j = y0; j <= y1; ++j) rejected += sp.template row<true>(j, xs, x1, row_z(j));
     }
+    tc.depth_rejected += rejected;
   }
 
   // A rectangle inside one vector (x0..x1 within [xs, xs + W)): most records of a finely
@@ -273,8 +345,9 @@ struct TileKernelImpl {
   // the column set up once: the column mask, the edge values stepped by b per row (the
   // same wrapping int32 sums as q + b dj + a lane), the planes' fma(dx, X, c) (X is the
   // same in every row).
+  // Returns the covered pixels that failed the depth test.
   template <int kPlanes, class RowZ>
-  static void rasterize_one_vector(const TileFrame& f, TileScratch& s, std::uint32_t t, const std::int32_t (&ea)[3],
+  static std::uint32_t rasterize_one_vector(const TileFrame& f, TileScratch& s, std::uint32_t t, const std::int32_t (&ea)[3],
                                    const std::int32_t (&eb)[3], const std::int32_t (&eq)[3], int ox, int oy, int xs,
                                    int x0, int x1, int y0, int y1, I lane, F lane_f, float inv_z_dx, const RowZ& row_z,
                                    std::int32_t* depth_bits, std::uint32_t* winner) {
@@ -298,6 +371,7 @@ struct TileKernelImpl {
     }
     std::int32_t* dp = depth_bits + y0 * T + xs;
     std::uint32_t* wp = winner + y0 * T + xs;
+    std::uint32_t rejected = 0;
     for (int j = y0; j <= y1; ++j, dp += T, wp += T) {
       const auto inside = ((e0 | e1 | e2) >= I(0)) & cols;
       e0 = e0 + b0, e1 = e1 + b1, e2 = e2 + b2;
@@ -307,6 +381,7 @@ struct TileKernelImpl {
       const I zb = Ops::as_int(z);
       const I d = Ops::load(dp);
       const auto pass = inside & (zb > d);
+      rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
       Ops::store(dp, Ops::select(pass, zb, d));
       Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
       if constexpr (kPlanes > 0) {
@@ -318,6 +393,7 @@ struct TileKernelImpl {
         }
       }
     }
+    return rejected;
   }
 
   // Attribute planes of one triangle for pass 1 (kPlanes of them; none: no members).
@@ -350,8 +426,9 @@ struct TileKernelImpl {
     // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
     // three edges (a trivially accepted block): the depth test only, no edge math.
     // kMasked false: every vector lies inside [x0, x1] as well (no column mask either).
+    // Returns the covered pixels that failed the depth test.
     template <bool kEdges, bool kMasked = true>
-    void row(int j, int i_begin, int i_end, float z_row) const {
+    std::uint32_t row(int j, int i_begin, int i_end, float z_row) const {
       // Everything in locals first: the depth and winner stores are int32 stores, which
       // the compiler must otherwise assume may change this struct's ints and the edge
       // arrays it points to, and reload them after every store.
@@ -385,6 +462,7 @@ struct TileKernelImpl {
         r1 = std::int32_t(std::uint32_t(eq[1]) + std::uint32_t(eb[1]) * dj);
         r2 = std::int32_t(std::uint32_t(eq[2]) + std::uint32_t(eb[2]) * dj);
       }
+      std::uint32_t rejected = 0;
       for (int i = i_begin; i <= i_end; i += W) {
         const std::int32_t di = i - x_first;
         const I col = I(i) + lanes;
@@ -402,6 +480,7 @@ struct TileKernelImpl {
         std::int32_t* dp = drow + i;
         const I d = Ops::load(dp);
         const auto pass = inside & (zb > d);
+        rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
         Ops::store(dp, Ops::select(pass, zb, d));
         std::uint32_t* wp = wrow + i;
         Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
@@ -415,6 +494,7 @@ struct TileKernelImpl {
           }
         }
       }
+      return rejected;
     }
   };
 
@@ -470,8 +550,11 @@ struct TileKernelImpl {
   static constexpr int kBlockH = 8;
   static constexpr int kBlockW = W > 8 ? W : 8;
 
+  // Returns the covered pixels that failed the depth test; counts the blocks in `tc`.
   template <class SpanT, class RowZ>
-  static void rasterize_blocks(const SpanT sp, int x0, int x1, int y0, int y1, const RowZ& row_z) {
+  static std::uint32_t rasterize_blocks(const SpanT sp, int x0, int x1, int y0, int y1, const RowZ& row_z,
+                                        TileCounts& tc) {
+    std::uint32_t rejected = 0, blocks_in = 0, blocks_out = 0;
     float z_rows[T];
     for (int j = y0; j <= y1; ++j) z_rows[j] = row_z(j);
     for (int by = y0 & ~(kBlockH - 1); by <= y1; by += kBlockH) {
@@ -490,17 +573,24 @@ struct TileKernelImpl {
           reject = reject || hi < 0;
           accept = accept && lo >= 0;
         }
-        if (reject) continue;
+        if (reject) {
+          ++blocks_out;
+          continue;
+        }
+        blocks_in += std::uint32_t(accept);
         const int ib = std::max(bx, sp.xs);  // first vector of the block inside the rectangle's vectors
         if (accept && ib == i0 && (i1 + 1 - ib) % W == 0) {
-          for (int j = j0; j <= j1; ++j) sp.template row<false, false>(j, ib, i1, z_rows[j]);
+          for (int j = j0; j <= j1; ++j) rejected += sp.template row<false, false>(j, ib, i1, z_rows[j]);
         } else if (accept) {
-          for (int j = j0; j <= j1; ++j) sp.template row<false>(j, ib, i1, z_rows[j]);
+          for (int j = j0; j <= j1; ++j) rejected += sp.template row<false>(j, ib, i1, z_rows[j]);
         } else {
-          for (int j = j0; j <= j1; ++j) sp.template row<true>(j, ib, i1, z_rows[j]);
+          for (int j = j0; j <= j1; ++j) rejected += sp.template row<true>(j, ib, i1, z_rows[j]);
         }
       }
     }
+    tc.blocks_accepted += blocks_in;
+    tc.blocks_rejected += blocks_out;
+    return rejected;
   }
 
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks

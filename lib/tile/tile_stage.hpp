@@ -35,10 +35,31 @@ struct TileFrame {
   Shading shading;
   const simd::LightSet* lights;
   std::uint32_t background;   // RGBA8, alpha 0
+  // Hierarchical depth (SkipSettings::tile_depth): per tile, 0 or a lower bound of every
+  // 1/z the tile holds, reset when the tile is cleared; nullptr: off.
+  float* tile_far;
+  // SkipSettings, as the tile stage reads them (make_tile_frame: all on).
+  bool accepted_rectangle, block_level, covered_clear;
+  bool view_cleared;          // RendererSettings::view_cleared: clear depth only
 };
 
+// What one tile pass did (FrameStats' tile counters): pass 1 counts into
+// TileScratch::counts, pass 2 adds `fragments`.
 struct TileCounts {
-  std::uint64_t fragments = 0;
+  std::uint64_t fragments = 0;          // pixels shaded
+  std::uint64_t pairs_out = 0, pairs_partial = 0, pairs_whole = 0;
+  std::uint64_t blocks_accepted = 0, blocks_rejected = 0;
+  std::uint64_t depth_culled = 0;       // pairs rejected by the tile's hierarchical depth
+  std::uint64_t depth_rejected = 0;     // covered pixels that failed the depth test
+  std::uint32_t covered_whole = 0;      // 1: a triangle covered the whole tile in this pass
+  std::uint32_t clear_skipped = 0;      // 1: the tile's first touch this frame left color and ids alone
+  TileCounts& operator+=(const TileCounts& o) {
+    fragments += o.fragments, pairs_out += o.pairs_out, pairs_partial += o.pairs_partial;
+    pairs_whole += o.pairs_whole, blocks_accepted += o.blocks_accepted, blocks_rejected += o.blocks_rejected;
+    depth_culled += o.depth_culled, depth_rejected += o.depth_rejected;
+    covered_whole |= o.covered_whole, clear_skipped |= o.clear_skipped;
+    return *this;
+  }
 };
 
 // Pass 1's output and pass 2's input for one tile: the winning triangle per pixel and the
@@ -54,6 +75,7 @@ struct TileScratch {
   alignas(64) std::uint32_t winner[kTileSize * kTileSize];
   alignas(64) float plane[ShadeStore::kPlanes][kTileSize * kTileSize];
   int cx0, cx1, cy0, cy1;
+  TileCounts counts;  // pass 1's counts (fragments stays 0)
 };
 
 using TileKernel = void (*)(const TileFrame& frame, int tile, TileCounts& counts);

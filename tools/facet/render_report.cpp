@@ -19,7 +19,16 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   triangles_culled (back-facing, zero-area, off-screen, or small and covering no
   pixel center), triangles_clipped (near plane), triangles_drawn (binned or
   rasterized), instances_culled,
+  culled_back_face, culled_zero_area, culled_off_screen, culled_between_centers
+  (triangles_culled by cause; they add up to it),
   tiles_rasterized, flushes, fragments_shaded (pixels shaded after the depth test),
+  what the fast renderer skipped (RendererSettings::skips; 0 for the reference), per
+  tile pass: tiles_whole (a triangle covered the tile), tiles_partial, tiles_empty
+  (nothing binned: only cleared), clears_skipped (tiles covered whole: not cleared),
+  tile_pairs_out, tile_pairs_partial, tile_pairs_whole ((triangle, tile) pairs outside
+  an edge, crossing one, inside all three), blocks_accepted, blocks_rejected (8x8
+  blocks), triangles_depth_culled (pairs rejected by the tile's hierarchical depth),
+  fragments_depth_rejected (covered pixels failing the depth test in pass 1),
   pixels_covered (non-background pixels of the image), memory_bytes (held by the
   renderer; 0 for the reference), out (file written, or null).
 With --shading all: {"runs": [one such object per mode]}.)";
@@ -84,9 +93,24 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["triangles_clipped"] = run.stats.triangles_clipped;
   j["triangles_drawn"] = run.stats.triangles_binned;
   j["instances_culled"] = run.stats.instances_culled;
+  j["culled_back_face"] = run.stats.culled_back_face;
+  j["culled_zero_area"] = run.stats.culled_zero_area;
+  j["culled_off_screen"] = run.stats.culled_off_screen;
+  j["culled_between_centers"] = run.stats.culled_between_centers;
   j["tiles_rasterized"] = run.stats.tiles_rasterized;
   j["flushes"] = run.stats.flushes;
   j["fragments_shaded"] = run.stats.fragments_shaded;
+  j["tiles_whole"] = run.stats.tiles_whole;
+  j["tiles_partial"] = run.stats.tiles_partial;
+  j["tiles_empty"] = run.stats.tiles_empty;
+  j["clears_skipped"] = run.stats.clears_skipped;
+  j["tile_pairs_out"] = run.stats.tile_pairs_out;
+  j["tile_pairs_partial"] = run.stats.tile_pairs_partial;
+  j["tile_pairs_whole"] = run.stats.tile_pairs_whole;
+  j["blocks_accepted"] = run.stats.blocks_accepted;
+  j["blocks_rejected"] = run.stats.blocks_rejected;
+  j["triangles_depth_culled"] = run.stats.triangles_depth_culled;
+  j["fragments_depth_rejected"] = run.stats.fragments_depth_rejected;
   j["pixels_covered"] = run.pixels_covered;
   j["memory_bytes"] = run.memory_bytes;
   j["out"] = run.out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(run.out);

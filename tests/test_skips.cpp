@@ -1,0 +1,279 @@
+// The fast renderer's skips (RendererSettings::skips, view_cleared) and their counters
+// (FrameStats):
+//   - every skip switched off, alone and all together, gives bit-identical color, 1/z and
+//     ids on the built-in scenes, an overdraw scene and a far sphere, in every mode;
+//   - the counters are the same for 1 and 2 threads, and agree with what the scene must
+//     produce: front-to-back overdraw of N view-filling layers rejects N-1 layers in every
+//     tile by hierarchical depth, back to front rejects none; a closed sphere far away
+//     faces about half its triangles away; causes add up to triangles_culled;
+//   - view_cleared leaves the background to the caller, and a covered tile's clear is skipped.
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "facet/builtin_scenes.hpp"
+#include "facet/renderer.hpp"
+#include "support/describe.hpp"
+#include "support/frame_buffers.hpp"
+#include "support/scene_cache.hpp"
+
+using namespace facet;
+using facet::test::describe;
+using facet::test::FrameBuffers;
+using facet::test::name;
+
+namespace {
+
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr int kW = 256, kH = 192;  // 4 x 3 tiles
+constexpr int kTiles = 12;
+
+// `layers` instances of one triangle that covers the whole view, at depths 2, 3, ...
+// (front to back) or the reverse; every layer front-facing, lit by ambient and a point light.
+Scene overdraw_scene(int layers, bool front_to_back) {
+  Scene s;
+  s.name = "overdraw";
+  s.width = kW, s.height = kH;
+  s.background = {10, 20, 30};
+  Model m;
+  m.name = "view-filling triangle";
+  // Corners (-1, -1), (-1, 3), (3, -1) cover [-1, 1]^2; at depth z with scale z that is
+  // [-z, z]^2, twice the view's half-width there. This winding faces the camera.
+  m.positions = {{-1, -1, 0}, {-1, 3, 0}, {3, -1, 0}};
+  m.normals = {{0, 0, -1}};
+  m.triangles = {Triangle{{0, 1, 2}, {0, 0, 0}, Color8{200, 120, 60}}};
+  compute_bounds(m);
+  s.models.push_back(m);
+  for (int i = 0; i < layers; ++i) {
+    const int k = front_to_back ? i : layers - 1 - i;
+    Instance in;
+    in.model = 0;
+    in.scale = float(2 + k);
+    in.position = {0, 0, double(2 + k)};
+    in.specular = 10;
+    s.instances.push_back(in);
+  }
+  s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::point, 0.6f, {1, 2, 0}}};
+  return s;
+}
+
+// One sphere of `divs` far down the view axis: it covers few pixels.
+Scene far_sphere(int divs, double distance) {
+  Scene s;
+  s.name = "far sphere";
+  s.width = kW, s.height = kH;
+  s.models.push_back(make_sphere(divs, Color8{0, 200, 0}));
+  Instance in;
+  in.position = {0, 0, distance};
+  in.specular = 50;
+  s.instances.push_back(in);
+  s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::directional, 0.6f, {1, 4, -4}}};
+  return s;
+}
+
+std::unique_ptr<Renderer> make_renderer(const RendererSettings& settings) {
+  std::unique_ptr<Renderer> r;
+  const Status st = Renderer::create(settings, r);
+  REQUIRE_MESSAGE(st.ok(), "Renderer::create: ", describe(st));
+  return r;
+}
+
+RendererSettings settings_for(int threads, const SkipSettings& skips) {
+  RendererSettings s;
+  s.max_width = 600, s.max_height = 600, s.threads = threads;
+  s.bin_budget_bytes = std::size_t(16) << 20;
+  s.skips = skips;
+  return s;
+}
+
+// Color, 1/z and ids, into buffers pre-filled with a pattern that no render writes, so
+// that a pixel a skipped clear forgets shows.
+FrameBuffers render(Renderer& r, const Scene& scene, Shading mode, FrameStats* stats = nullptr) {
+  FrameBuffers fb(scene.width, scene.height);
+  fb.fill(0x5A, -7.0f, 0xDEADBEEF);
+  const Status st = r.render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view(), stats);
+  REQUIRE_MESSAGE(st.ok(), "render(", scene.name, ", ", name(mode), "): ", describe(st));
+  return fb;
+}
+
+// Each skip off alone, then all of them off.
+struct SkipCase {
+  const char* name;
+  SkipSettings skips;
+};
+std::vector<SkipCase> skips_off() {
+  std::vector<SkipCase> out;
+  SkipSettings s;
+  s.instance_cull = false, out.push_back({"instance_cull", s}), s = {};
+  s.small_triangle_cull = false, out.push_back({"small_triangle_cull", s}), s = {};
+  s.accepted_rectangle = false, out.push_back({"accepted_rectangle", s}), s = {};
+  s.block_level = false, out.push_back({"block_level", s}), s = {};
+  s.tile_depth = false, out.push_back({"tile_depth", s}), s = {};
+  s.covered_clear = false, out.push_back({"covered_clear", s}), s = {};
+  s = SkipSettings{false, false, false, false, false, false};
+  out.push_back({"all", s});
+  return out;
+}
+
+std::vector<Scene> scenes() {
+  std::vector<Scene> out;
+  for (std::string_view n : facet::test::kFastPathScenes) out.push_back(facet::test::builtin_scene(n, 15));
+  out.push_back(overdraw_scene(8, true));
+  out.push_back(overdraw_scene(8, false));
+  out.push_back(far_sphere(150, 40));
+  // An instance behind the camera: culled whole, or (instance_cull off) triangle by triangle.
+  Scene behind = facet::test::builtin_scene("spheres", 15);
+  Instance back = behind.instances.front();
+  back.position = {0, 0, -10};
+  behind.instances.push_back(back);
+  behind.name = "spheres + one behind";
+  out.push_back(behind);
+  return out;
+}
+
+// Every counter of FrameStats but the wall-clock split.
+bool same_counts(const FrameStats& a, const FrameStats& b) {
+  return a.instances_culled == b.instances_culled && a.triangles_in == b.triangles_in &&
+         a.triangles_culled == b.triangles_culled && a.culled_back_face == b.culled_back_face &&
+         a.culled_zero_area == b.culled_zero_area && a.culled_off_screen == b.culled_off_screen &&
+         a.culled_between_centers == b.culled_between_centers && a.triangles_clipped == b.triangles_clipped &&
+         a.triangles_binned == b.triangles_binned && a.tiles_rasterized == b.tiles_rasterized &&
+         a.fragments_shaded == b.fragments_shaded && a.tiles_whole == b.tiles_whole &&
+         a.tiles_partial == b.tiles_partial && a.tiles_empty == b.tiles_empty && a.clears_skipped == b.clears_skipped &&
+         a.tile_pairs_out == b.tile_pairs_out && a.tile_pairs_partial == b.tile_pairs_partial &&
+         a.tile_pairs_whole == b.tile_pairs_whole && a.blocks_accepted == b.blocks_accepted &&
+         a.blocks_rejected == b.blocks_rejected && a.triangles_depth_culled == b.triangles_depth_culled &&
+         a.fragments_depth_rejected == b.fragments_depth_rejected && a.flushes == b.flushes;
+}
+
+}  // namespace
+
+TEST_CASE("every skip switched off gives bit-identical color, depth and ids") {
+  const std::vector<Scene> all = scenes();
+  auto on = make_renderer(settings_for(2, {}));
+  for (const SkipCase& c : skips_off()) {
+    auto off = make_renderer(settings_for(2, c.skips));
+    for (const Scene& scene : all) {
+      for (Shading mode : kModes) {
+        FrameStats on_stats, off_stats;
+        const FrameBuffers want = render(*on, scene, mode, &on_stats);
+        const FrameBuffers got = render(*off, scene, mode, &off_stats);
+        INFO(c.name, " off, ", scene.name, ", ", name(mode));
+        CHECK(got.identical(want));
+        CHECK(off_stats.fragments_shaded == on_stats.fragments_shaded);
+      }
+    }
+  }
+}
+
+TEST_CASE("counters are the same for 1 and 2 threads, and causes add up") {
+  auto one = make_renderer(settings_for(1, {}));
+  auto two = make_renderer(settings_for(2, {}));
+  for (const Scene& scene : scenes()) {
+    for (Shading mode : kModes) {
+      FrameStats a, b;
+      (void)render(*one, scene, mode, &a);
+      (void)render(*two, scene, mode, &b);
+      INFO(scene.name, ", ", name(mode));
+      CHECK(same_counts(a, b));
+      CHECK(a.culled_back_face + a.culled_zero_area + a.culled_off_screen + a.culled_between_centers ==
+            a.triangles_culled);
+      CHECK(a.tiles_whole + a.tiles_partial == a.tiles_rasterized);
+    }
+  }
+}
+
+TEST_CASE("overdraw: front to back, hierarchical depth rejects N - 1 layers in every tile") {
+  for (int n : {1, 4, 16}) {
+    auto on = make_renderer(settings_for(2, {}));
+    SkipSettings no_hiz;
+    no_hiz.tile_depth = false;
+    auto off = make_renderer(settings_for(2, no_hiz));
+    for (Shading mode : kModes) {
+      INFO("N = ", n, ", ", name(mode));
+      FrameStats f2b, b2f, plain;
+      (void)render(*on, overdraw_scene(n, true), mode, &f2b);
+      (void)render(*on, overdraw_scene(n, false), mode, &b2f);
+      (void)render(*off, overdraw_scene(n, true), mode, &plain);
+      // Every layer's one triangle covers every tile whole.
+      CHECK(f2b.tiles_whole == kTiles);
+      CHECK(f2b.tiles_partial == 0);
+      CHECK(f2b.tiles_empty == 0);
+      CHECK(f2b.clears_skipped == kTiles);  // each tile covered whole: never cleared
+      CHECK(f2b.triangles_depth_culled == std::uint64_t(n - 1) * kTiles);
+      CHECK(f2b.tile_pairs_whole == kTiles);  // only the front layer rasterized
+      CHECK(f2b.fragments_depth_rejected == 0);
+      CHECK(f2b.fragments_shaded == std::uint64_t(kW) * kH);
+      // Back to front every layer is nearer than the last: none rejected, each shaded once.
+      CHECK(b2f.triangles_depth_culled == 0);
+      CHECK(b2f.tile_pairs_whole == std::uint64_t(n) * kTiles);
+      CHECK(b2f.fragments_depth_rejected == 0);
+      // Without hierarchical depth the N - 1 hidden layers fail the depth test pixel by pixel.
+      CHECK(plain.triangles_depth_culled == 0);
+      CHECK(plain.fragments_depth_rejected == std::uint64_t(n - 1) * kW * kH);
+    }
+  }
+}
+
+TEST_CASE("a closed sphere faces about half its triangles away; culled instances are counted") {
+  auto r = make_renderer(settings_for(2, {}));
+  const Scene s = far_sphere(150, 20);
+  const std::uint64_t n = s.models[0].triangles.size();
+  FrameStats st;
+  (void)render(*r, s, Shading::gouraud, &st);
+  // Seen from 20 radii a sphere shows a cap of (1 - 1/20) / 2 of its surface, and its
+  // triangles (rings even in y, Archimedes) have equal areas: 52.5% face away, up to the
+  // zero-area poles and the silhouette's snapping.
+  CHECK(st.triangles_in == n);
+  CHECK(std::abs(double(st.culled_back_face) - 0.525 * double(n)) < 0.01 * double(n));
+  CHECK(st.culled_between_centers > 0);  // a sphere of ~8 px radius with 45k triangles
+  CHECK(st.triangles_binned < n / 10);
+
+  // The spheres of `spheres` (not its floor, which reaches past the camera) behind it.
+  Scene behind = facet::test::builtin_scene("spheres", 15);
+  std::erase_if(behind.instances, [&](const Instance& in) { return behind.models[in.model].triangles.size() <= 2; });
+  REQUIRE(behind.instances.size() == 3);
+  for (Instance& in : behind.instances) in.position.z = -in.position.z - 20;
+  FrameStats culled;
+  (void)render(*r, behind, Shading::flat, &culled);
+  CHECK(culled.instances_culled == behind.instances.size());
+  CHECK(culled.triangles_in == 0);
+  CHECK(culled.tiles_empty == std::uint64_t(((600 + 63) / 64) * ((600 + 63) / 64)));
+  SkipSettings no_cull;
+  no_cull.instance_cull = false;
+  auto r2 = make_renderer(settings_for(2, no_cull));
+  FrameStats all;
+  (void)render(*r2, behind, Shading::flat, &all);
+  CHECK(all.instances_culled == 0);
+  CHECK(all.triangles_in > 0);
+  CHECK(all.triangles_culled == all.triangles_in);  // every one behind the camera
+}
+
+TEST_CASE("view_cleared: tiles are not cleared, only their depth") {
+  const Scene scene = facet::test::builtin_scene("spheres", 15);
+  auto normal = make_renderer(settings_for(2, {}));
+  RendererSettings cleared = settings_for(2, {});
+  cleared.view_cleared = true;
+  auto precleared = make_renderer(cleared);
+  for (Shading mode : kModes) {
+    const FrameBuffers want = render(*normal, scene, mode);
+    // The caller's views already hold the background (alpha 0) and id 0.
+    FrameBuffers fb(scene.width, scene.height);
+    for (std::size_t i = 0; i < fb.color.size(); i += 4) {
+      fb.color[i] = scene.background.r, fb.color[i + 1] = scene.background.g, fb.color[i + 2] = scene.background.b;
+      fb.color[i + 3] = 0;
+    }
+    FrameStats st;
+    REQUIRE(precleared->render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view(), &st).ok());
+    INFO(name(mode));
+    CHECK(fb.identical(want));
+    CHECK(st.clears_skipped == std::uint64_t(((600 + 63) / 64) * ((600 + 63) / 64)));
+    // A view not so cleared keeps what it held where nothing is drawn.
+    const FrameBuffers stale = render(*precleared, scene, mode);
+    CHECK(stale.alpha(0, 0) == 0x5A);
+  }
+}
