@@ -1,0 +1,191 @@
+// What each skip of the fast renderer saves (RendererSettings::skips), as a ratio taken in
+// one run: every iteration renders the frame with all skips on and then with one skip
+// off, on two renderers side by side, and times each call alone, so both halves see the
+// same machine state. Counters: on_ms and off_ms (medians of the iterations), ratio =
+// off_ms / on_ms (above 1: the skip saves that factor), and what the skip skipped in the
+// frame with it on (FrameStats).
+//
+// Names:   skips/<scene>/<mode>/<W>x<H>/<skip>_off
+// Scenes:  overdraw_f2b_N, overdraw_b2f_N: N quads filling the view, front to back or back
+//          to front (N = 1, 4, 16, 64); behind_1000: 1,000 spheres behind the camera (and
+//          empty: the same renderer on a scene with no instances, skip "none"); far_sphere:
+//          a divs 700 sphere far away, covering a few hundred pixels; spheres: the book's.
+// Examples:
+//          bench_skips --benchmark_filter='overdraw_f2b'
+//          bench_skips --benchmark_filter='tile_depth_off'
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "facet/builtin_scenes.hpp"
+#include "facet/renderer.hpp"
+#include "support/bench_main.hpp"
+
+namespace {
+
+using namespace facet;
+
+constexpr const char* kDefaultFilter = "^skips/";
+
+// N quads (two triangles each) filling a 16:9 view at depths 2, 3, ...: front to back in
+// submission order, or the reverse.
+Scene overdraw(int n, bool front_to_back) {
+  Scene s;
+  s.width = 1920, s.height = 1080;
+  Model m;
+  m.positions = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
+  m.normals = {{0, 0, -1}};
+  // This winding faces a camera looking down +z.
+  m.triangles = {Triangle{{0, 2, 1}, {0, 0, 0}, Color8{200, 120, 60}}, Triangle{{0, 3, 2}, {0, 0, 0}, Color8{200, 120, 60}}};
+  compute_bounds(m);
+  s.models.push_back(m);
+  for (int i = 0; i < n; ++i) {
+    const int k = front_to_back ? i : n - 1 - i;
+    Instance in;
+    in.scale = float(2 + k);
+    in.position = {0, 0, double(2 + k)};
+    in.specular = 10;
+    s.instances.push_back(in);
+  }
+  s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::point, 0.6f, {1, 2, 0}}};
+  return s;
+}
+
+Scene spheres_behind(int n) {
+  Scene s;
+  s.width = 1920, s.height = 1080;
+  s.models.push_back(make_sphere(15, Color8{0, 0, 200}));
+  for (int i = 0; i < n; ++i) {
+    Instance in;
+    in.position = {double(i % 10) - 5, double(i / 10 % 10) - 5, -5.0 - double(i / 100)};
+    s.instances.push_back(in);
+  }
+  s.lights = {Light{LightType::ambient, 1.0f, {}}};
+  return s;
+}
+
+Scene far_sphere() {
+  Scene s;
+  s.width = 1920, s.height = 1080;
+  s.models.push_back(make_sphere(700, Color8{0, 200, 0}));
+  Instance in;
+  in.position = {0, 0, 200};
+  in.specular = 50;
+  s.instances.push_back(in);
+  s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::directional, 0.6f, {1, 4, -4}}};
+  return s;
+}
+
+struct Skip {
+  const char* name;
+  bool SkipSettings::*field;  // nullptr: nothing off (the scene against itself)
+};
+constexpr Skip kSkips[] = {{"instance_cull", &SkipSettings::instance_cull},
+                           {"small_triangle_cull", &SkipSettings::small_triangle_cull},
+                           {"accepted_rectangle", &SkipSettings::accepted_rectangle},
+                           {"block_level", &SkipSettings::block_level},
+                           {"tile_depth", &SkipSettings::tile_depth},
+                           {"covered_clear", &SkipSettings::covered_clear}};
+
+double median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[(v.size() - 1) / 2];
+}
+
+void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off_scene, Shading mode,
+                bool SkipSettings::*field) {
+  RendererSettings settings;
+  settings.max_width = on_scene.width, settings.max_height = on_scene.height, settings.threads = 2;
+  std::unique_ptr<Renderer> on, off;
+  RendererSettings off_settings = settings;
+  if (field) off_settings.skips.*field = false;
+  if (!Renderer::create(settings, on).ok() || !Renderer::create(off_settings, off).ok()) {
+    state.SkipWithError("Renderer::create failed");
+    return;
+  }
+  std::vector<std::uint8_t> pixels(std::size_t(on_scene.width) * on_scene.height * 4);
+  const ColorView color{pixels.data(), on_scene.width, on_scene.height, std::ptrdiff_t(on_scene.width) * 4};
+  FrameStats stats, off_stats;
+  if (!on->render(on_scene, mode, color, {}, {}, &stats).ok() ||
+      !off->render(off_scene, mode, color, {}, {}, &off_stats).ok()) {
+    state.SkipWithError("render failed");
+    return;
+  }
+  std::vector<double> on_ms, off_ms;
+  on_ms.reserve(1 << 14), off_ms.reserve(1 << 14);
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    const auto t0 = Clock::now();
+    (void)on->render(on_scene, mode, color, {}, {}, &stats);
+    const auto t1 = Clock::now();
+    (void)off->render(off_scene, mode, color, {}, {}, &off_stats);
+    const auto t2 = Clock::now();
+    benchmark::DoNotOptimize(pixels.data());
+    if (on_ms.size() < on_ms.capacity()) {
+      on_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+      off_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    }
+  }
+  const double a = median(on_ms), b = median(off_ms);
+  state.counters["on_ms"] = a;
+  state.counters["off_ms"] = b;
+  state.counters["ratio"] = a > 0 ? b / a : 0;
+  state.counters["instances_culled"] = double(stats.instances_culled);
+  state.counters["between_centers"] = double(stats.culled_between_centers);
+  state.counters["pairs_whole"] = double(stats.tile_pairs_whole);
+  state.counters["blocks_rejected"] = double(stats.blocks_rejected);
+  state.counters["depth_culled"] = double(stats.triangles_depth_culled);
+  state.counters["depth_rejected"] = double(stats.fragments_depth_rejected);
+  state.counters["clears_skipped"] = double(stats.clears_skipped);
+}
+
+void register_all() {
+  static std::vector<std::pair<std::string, Scene>> scenes;
+  for (int n : {1, 4, 16, 64}) {
+    scenes.emplace_back("overdraw_f2b_" + std::to_string(n), overdraw(n, true));
+    scenes.emplace_back("overdraw_b2f_" + std::to_string(n), overdraw(n, false));
+  }
+  scenes.emplace_back("behind_1000", spheres_behind(1000));
+  scenes.emplace_back("far_sphere", far_sphere());
+  Scene spheres;
+  if (make_builtin_scene("spheres", 15, spheres).ok()) {
+    spheres.width = 1920, spheres.height = 1080;
+    scenes.emplace_back("spheres", spheres);
+  }
+  static Scene empty = spheres_behind(0);
+  const Shading modes[] = {Shading::gouraud, Shading::phong};
+  for (const auto& [scene_name, scene] : scenes) {
+    for (Shading mode : modes) {
+      for (const Skip& skip : kSkips) {
+        char name[160];
+        std::snprintf(name, sizeof name, "skips/%s/%s/%dx%d/%s_off", scene_name.c_str(), to_string(mode), scene.width,
+                      scene.height, skip.name);
+        const Scene* sc = &scene;
+        const auto field = skip.field;
+        benchmark::RegisterBenchmark(name, [sc, mode, field](benchmark::State& s) { bench_skip(s, *sc, *sc, mode, field); })
+            ->UseRealTime()
+            ->Unit(benchmark::kMillisecond);
+      }
+    }
+  }
+  // 1,000 instances behind the camera against a scene with none: what the instance cull
+  // leaves (off_ms / on_ms near 1: the culled instances cost next to nothing).
+  const Scene* behind = &scenes[8].second;
+  benchmark::RegisterBenchmark("skips/behind_1000_vs_empty/gouraud/1920x1080/none_off",
+                               [behind](benchmark::State& s) { bench_skip(s, empty, *behind, Shading::gouraud, nullptr); })
+      ->UseRealTime()
+      ->Unit(benchmark::kMillisecond);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  register_all();
+  return facet::bench::run_benchmarks(argc, argv, kDefaultFilter);
+}
