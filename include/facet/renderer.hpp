@@ -37,7 +37,8 @@ struct SkipSettings {
   // all (FrameStats::instances_culled).
   bool instance_cull = true;
   // Triangles whose pixel box holds at most 3x3 pixel centers and that cover none of them
-  // are dropped before set-up (FrameStats::culled_between_centers).
+  // are dropped before set-up (counted in FrameStats::culled_between_centers, with the
+  // triangles whose box holds no pixel center at all, which are always dropped).
   bool small_triangle_cull = true;
   // A (triangle, tile) rectangle inside all three edges takes the depth test alone, with
   // no edge arithmetic (FrameStats::tile_pairs_whole counts those covering the tile).
@@ -102,8 +103,8 @@ struct FrameStats {
   // triangles_culled by cause (they add up to it):
   std::uint64_t culled_back_face = 0;        // facing away (snapped area < 0, or in camera space)
   std::uint64_t culled_zero_area = 0;        // snapped area 0, a degenerate plane, or clipped to a line
-  std::uint64_t culled_off_screen = 0;       // no pixel center in the view, or wholly behind the near plane
-  std::uint64_t culled_between_centers = 0;  // small, and covering none of the pixel centers in its box
+  std::uint64_t culled_off_screen = 0;       // pixel centers in its box, none in the view; or behind the near plane
+  std::uint64_t culled_between_centers = 0;  // no pixel center in its box, or small and covering none of them
   std::uint64_t triangles_clipped = 0;   // that crossed the near plane
   std::uint64_t triangles_binned = 0;
   std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)

@@ -13,8 +13,9 @@
 //     snapped_visible, clamped to the view, all within int32.
 //   - small boxes: the same centers tested against the edges (covers_a_center), exact in
 //     int32 because small boxes bound every term.
-// The dropped triangles are counted by cause, in snapped_cull_cause's order (facing, then
-// the box, then the centers): one popcount per cause and vector.
+// The dropped triangles are counted by cause, as snapped_cull_cause names them (facing;
+// then no pixel center in the view: between centers when the unscissored box holds none,
+// else off screen; then small and covering none): one popcount per cause and vector.
 #pragma once
 
 #include <algorithm>
@@ -160,10 +161,11 @@ struct TriangleCullImpl {
         const M front = area_positive(X[1] - X[0], Y[2] - Y[0], X[2] - X[0], Y[1] - Y[0], flat);
         const I min_x = xsimd::min(X[0], xsimd::min(X[1], X[2])), max_x = xsimd::max(X[0], xsimd::max(X[1], X[2]));
         const I min_y = xsimd::min(Y[0], xsimd::min(Y[1], Y[2])), max_y = xsimd::max(Y[0], xsimd::max(Y[1], Y[2]));
-        const I px0 = xsimd::max(zero, (min_x + I(127)) >> kSubpixelBits);
-        const I px1 = xsimd::min(last_x, (max_x - I(128)) >> kSubpixelBits);
-        const I py0 = xsimd::max(zero, (min_y + I(127)) >> kSubpixelBits);
-        const I py1 = xsimd::min(last_y, (max_y - I(128)) >> kSubpixelBits);
+        const I rx0 = (min_x + I(127)) >> kSubpixelBits, rx1 = (max_x - I(128)) >> kSubpixelBits;
+        const I ry0 = (min_y + I(127)) >> kSubpixelBits, ry1 = (max_y - I(128)) >> kSubpixelBits;
+        const I px0 = xsimd::max(zero, rx0), px1 = xsimd::min(last_x, rx1);
+        const I py0 = xsimd::max(zero, ry0), py1 = xsimd::min(last_y, ry1);
+        const M no_center = (rx0 > rx1) | (ry0 > ry1);  // between centers, wherever the box lies
         const M in_view = (px0 <= px1) & (py0 <= py1);
         M covers = in_view;
         const M small = ((px1 - px0) < I(kSmallBoxCenters)) & ((py1 - py0) < I(kSmallBoxCenters)) &
@@ -174,8 +176,9 @@ struct TriangleCullImpl {
         const M counted = valid & ~unprojected;
         back += std::uint32_t(__builtin_popcount(lane_bits(counted & ~front & ~flat)));
         zero_area += std::uint32_t(__builtin_popcount(lane_bits(counted & flat)));
-        off += std::uint32_t(__builtin_popcount(lane_bits(counted & front & ~in_view)));
-        between += std::uint32_t(__builtin_popcount(lane_bits(counted & front & in_view & ~covers)));
+        off += std::uint32_t(__builtin_popcount(lane_bits(counted & front & ~in_view & ~no_center)));
+        between += std::uint32_t(
+            __builtin_popcount(lane_bits(counted & front & ((~in_view & no_center) | (in_view & ~covers)))));
         kept += compact(keep + kept, index, valid & (unprojected | (front & covers)));
       }
     }

@@ -146,7 +146,11 @@ inline CullCause snapped_cull_cause(SnappedTriangle& t, int width, int height, b
   const std::int64_t min_x = std::min({X[0], X[1], X[2]}), max_x = std::max({X[0], X[1], X[2]});
   const std::int64_t min_y = std::min({Y[0], Y[1], Y[2]}), max_y = std::max({Y[0], Y[1], Y[2]});
   set_pixel_box(t, min_x, max_x, min_y, max_y, width, height);
-  if (t.x0 > t.x1 || t.y0 > t.y1) return CullCause::kOffScreen;  // no pixel center in the view
+  if (t.x0 > t.x1 || t.y0 > t.y1) {  // no pixel center in the view: none in the box at all, or outside the view
+    const bool no_center = floor_div256_(min_x - 128 + 255) > floor_div256_(max_x - 128) ||
+                           floor_div256_(min_y - 128 + 255) > floor_div256_(max_y - 128);
+    return no_center ? CullCause::kBetweenCenters : CullCause::kOffScreen;
+  }
   if (drop_small && is_small_box(t.x1 - t.x0, t.y1 - t.y0, max_x - min_x, max_y - min_y) &&
       !covers_a_center(t, t.x0, t.y0, t.x1, t.y1))
     return CullCause::kBetweenCenters;
