@@ -48,7 +48,7 @@ Scene overdraw(int n, bool front_to_back) {
     const int k = front_to_back ? i : n - 1 - i;
     Instance in;
     in.scale = float(2 + k);
-    in.position = {0, 0, double(2 + k)};
+    in.position = {0, 0, float(2 + k)};
     in.specular = 10;
     s.instances.push_back(in);
   }
@@ -62,7 +62,7 @@ Scene spheres_behind(int n) {
   s.models.push_back(make_sphere(15, Color8{0, 0, 200}));
   for (int i = 0; i < n; ++i) {
     Instance in;
-    in.position = {double(i % 10) - 5, double(i / 10 % 10) - 5, -5.0 - double(i / 100)};
+    in.position = {float(i % 10 - 5), float(i / 10 % 10 - 5), float(-5 - i / 100)};
     s.instances.push_back(in);
   }
   s.lights = {Light{LightType::ambient, 1.0f, {}}};

@@ -53,7 +53,7 @@ Scene overdraw_scene(int layers, bool front_to_back) {
     Instance in;
     in.model = 0;
     in.scale = float(2 + k);
-    in.position = {0, 0, double(2 + k)};
+    in.position = {0, 0, float(2 + k)};
     in.specular = 10;
     s.instances.push_back(in);
   }
@@ -68,7 +68,7 @@ Scene far_sphere(int divs, double distance) {
   s.width = kW, s.height = kH;
   s.models.push_back(make_sphere(divs, Color8{0, 200, 0}));
   Instance in;
-  in.position = {0, 0, distance};
+  in.position = {0, 0, float(distance)};
   in.specular = 50;
   s.instances.push_back(in);
   s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::directional, 0.6f, {1, 4, -4}}};

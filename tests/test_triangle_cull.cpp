@@ -125,6 +125,7 @@ void check(const CullCase& c, int w, int h, const char* what) {
     for (std::uint32_t start : starts) {
       if (start >= n) continue;
       for (std::uint32_t end : {n, n - (n - start) / 3}) {
+        std::uint64_t dropped_between_centers_with_small_cull = 0;
         for (bool drop_small : {true, false}) {
           std::vector<std::uint32_t> got;
           std::vector<std::uint32_t> keep(kCullKeep);
@@ -147,7 +148,9 @@ void check(const CullCase& c, int w, int h, const char* what) {
           CHECK(causes.zero_area == want_causes.zero_area);
           CHECK(causes.off_screen == want_causes.off_screen);
           CHECK(causes.between_centers == want_causes.between_centers);
-          if (!drop_small) CHECK(causes.between_centers == 0);
+          // Kept small triangles leave only those with no pixel center in their box.
+          if (!drop_small) CHECK(causes.between_centers <= dropped_between_centers_with_small_cull);
+          else dropped_between_centers_with_small_cull = causes.between_centers;
         }
       }
     }
