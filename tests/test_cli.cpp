@@ -385,6 +385,31 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(contains(bad.err, "--isa"));
 }
 
+TEST_CASE("render --no-skip turns skips off with the same image; a bad name is a usage error") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --size 160x120 --out on.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --size 160x120 --no-skip all --out off.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --size 160x120 --no-skip tile_depth --no-skip covered_clear --out two.png")
+              .exit_code == 0);
+  CHECK(read_image(dir / "on.png").rgba == read_image(dir / "off.png").rgba);
+  CHECK(read_image(dir / "on.png").rgba == read_image(dir / "two.png").rgba);
+  // The switch reaches the renderer: no tile is left uncleared with covered_clear off.
+  const Run on = run_facet(dir, "render --size 160x120 --frames 1 --json");
+  const Run off = run_facet(dir, "render --size 160x120 --frames 1 --json --no-skip covered_clear");
+  REQUIRE(on.exit_code == 0);
+  REQUIRE(off.exit_code == 0);
+  CHECK(nlohmann::json::parse(on.out)["clears_skipped"].get<int>() > 0);
+  CHECK(nlohmann::json::parse(off.out)["clears_skipped"].get<int>() == 0);
+  for (const char* bad : {"--no-skip depth", "--renderer reference --no-skip tile_depth"}) {
+    const Run run = run_facet(dir, std::string("render --size 32x32 --out bad.png ") + bad);
+    INFO(bad, "\n", run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, "skip"));
+    CHECK(!std::filesystem::exists(dir / "bad.png"));
+  }
+}
+
 TEST_CASE("render --quality picks the fast renderer's shading quality; a bad one is a usage error") {
   TempDir dir;
   auto quality_of = [&](const std::string& args) {

@@ -61,10 +61,16 @@ const char* const kQualityHelp =
     "the fast path's shading approximations (include/facet/quality.hpp): standard (the default), exact, fast, "
     "fastest, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
 
+const char* const kSkipNames[7] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
+                                   "tile_depth",    "covered_clear", "all"};
+
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
-                    const std::string& tasking) {
+                    const std::string& tasking, const std::vector<std::string>& no_skip) {
   if (name == "reference") {
+    if (!no_skip.empty())
+      return Status::error(StatusCode::invalid_argument,
+                           "--no-skip " + no_skip.front() + ": only the fast renderer has skips");
     if (quality != "standard")
       return Status::error(StatusCode::invalid_argument,
                            "--quality " + quality +
@@ -100,6 +106,23 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (settings.tasking == Tasking(255))
     return Status::error(StatusCode::invalid_argument,
                          "unknown tasking '" + tasking + "' (expected automatic, onetbb or std_threads)");
+  for (const std::string& skip : no_skip) {
+    SkipSettings& k = settings.skips;
+    bool* const fields[] = {&k.instance_cull, &k.small_triangle_cull, &k.accepted_rectangle, &k.block_level,
+                            &k.tile_depth, &k.covered_clear};
+    bool known = false;
+    for (int i = 0; i < 7; ++i) {
+      if (skip != kSkipNames[i]) continue;
+      known = true;
+      if (i == 6) k = SkipSettings{false, false, false, false, false, false};
+      else *fields[i] = false;
+    }
+    if (!known)
+      return Status::error(StatusCode::invalid_argument,
+                           "unknown skip '" + skip +
+                               "' (expected instance_cull, small_triangle_cull, accepted_rectangle, block_level, "
+                               "tile_depth, covered_clear or all)");
+  }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
     s.message = "cannot create the fast renderer: " + s.message +

@@ -6,6 +6,7 @@
 #include <cstddef>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "facet/framebuffer.hpp"
 #include "facet/renderer.hpp"
@@ -40,7 +41,10 @@ class RenderBackend {
 // statuses.
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
-                    const std::string& tasking = "automatic");
+                    const std::string& tasking = "automatic", const std::vector<std::string>& no_skip = {});
+
+// The names --no-skip takes: each field of SkipSettings, and `all`.
+extern const char* const kSkipNames[7];
 
 // What --quality says about the levels, for the help texts.
 extern const char* const kQualityHelp;

@@ -24,6 +24,7 @@ struct RenderOptions {
   std::string isa = "auto";
   std::string quality = "standard";
   int bin_budget_mib = 64;
+  std::vector<std::string> no_skip;
   std::string out;
   int frames = 0;
   bool json = false;
@@ -108,7 +109,7 @@ int run_render(const RenderOptions& o) {
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
   if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality,
-                              backend, o.tasking);
+                              backend, o.tasking, o.no_skip);
       !s.ok())
     return report(s);
 
@@ -169,6 +170,12 @@ Command add_render_command(CLI::App& parent) {
       ->type_name("MIB")
       ->capture_default_str()
       ->check(CLI::Range(1, int(kMaxBinBudgetBytes >> 20)).description(""));
+  app->add_option("--no-skip", options->no_skip,
+                  "turn a skip of the fast renderer off (RendererSettings::skips; same pixels, for measuring "
+                  "its saving): instance_cull, small_triangle_cull, accepted_rectangle, block_level, tile_depth, "
+                  "covered_clear or all; repeatable")
+      ->type_name("NAME")
+      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 7)).description(""));
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");
