@@ -68,8 +68,11 @@ const char* const kRenderKeys[] = {
     "scene", "divs", "width", "height", "shading", "renderer", "isa", "quality", "threads", "tasking", "frames",
     "warmup_frames", "ids", "median_ms", "p99_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
-    "triangles_clipped", "triangles_drawn", "instances_culled", "tiles_rasterized", "flushes",
-    "fragments_shaded", "pixels_covered", "memory_bytes", "out"};
+    "triangles_clipped", "triangles_drawn", "instances_culled", "culled_back_face", "culled_zero_area",
+    "culled_off_screen", "culled_between_centers", "tiles_rasterized", "flushes", "fragments_shaded",
+    "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",
+    "tile_pairs_whole", "blocks_accepted", "blocks_rejected", "triangles_depth_culled", "fragments_depth_rejected",
+    "pixels_covered", "memory_bytes", "out"};
 
 }  // namespace
 
@@ -380,6 +383,31 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(bad.exit_code == 2);
   CHECK(contains(bad.err, "facet: "));
   CHECK(contains(bad.err, "--isa"));
+}
+
+TEST_CASE("render --no-skip turns skips off with the same image; a bad name is a usage error") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --size 160x120 --out on.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --size 160x120 --no-skip all --out off.png").exit_code == 0);
+  REQUIRE(run_facet(dir, "render --size 160x120 --no-skip tile_depth --no-skip covered_clear --out two.png")
+              .exit_code == 0);
+  CHECK(read_image(dir / "on.png").rgba == read_image(dir / "off.png").rgba);
+  CHECK(read_image(dir / "on.png").rgba == read_image(dir / "two.png").rgba);
+  // The switch reaches the renderer: no tile is left uncleared with covered_clear off.
+  const Run on = run_facet(dir, "render --size 160x120 --frames 1 --json");
+  const Run off = run_facet(dir, "render --size 160x120 --frames 1 --json --no-skip covered_clear");
+  REQUIRE(on.exit_code == 0);
+  REQUIRE(off.exit_code == 0);
+  CHECK(nlohmann::json::parse(on.out)["clears_skipped"].get<int>() > 0);
+  CHECK(nlohmann::json::parse(off.out)["clears_skipped"].get<int>() == 0);
+  for (const char* bad : {"--no-skip depth", "--renderer reference --no-skip tile_depth"}) {
+    const Run run = run_facet(dir, std::string("render --size 32x32 --out bad.png ") + bad);
+    INFO(bad, "\n", run.err);
+    CHECK(run.exit_code == 2);
+    CHECK(run.err.rfind("facet: ", 0) == 0);
+    CHECK(contains(run.err, "skip"));
+    CHECK(!std::filesystem::exists(dir / "bad.png"));
+  }
 }
 
 TEST_CASE("render --quality picks the fast renderer's shading quality; a bad one is a usage error") {
