@@ -10,12 +10,45 @@ option(FACET_BUILD_REFERENCE "Build facet_reference: reference rasterizer, ray t
 option(FACET_BUILD_IO "Build facet_io: scene files, OBJ, PNG (needs FACET_BUILD_REFERENCE)" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_TOOLS "Build the facet command line and the llvmpipe peer (needs FACET_BUILD_IO)"
        ${PROJECT_IS_TOP_LEVEL})
-option(FACET_BUILD_TESTS "Build the tests (needs FACET_BUILD_TOOLS)" ${PROJECT_IS_TOP_LEVEL})
+option(FACET_BUILD_TESTS "Build the tests (needs FACET_BUILD_REFERENCE; without FACET_BUILD_IO / TOOLS, the tests of
+       those are skipped)" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_BENCHMARKS "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_BUILD_FUZZERS "Build the libFuzzer targets of tests/fuzz (clang only; tools/fuzz.sh)" OFF)
 option(FACET_INSTALL "Generate install rules and the CMake package" ${PROJECT_IS_TOP_LEVEL})
 option(FACET_NO_EXCEPTIONS "Build the core library facet with -fno-exceptions -fno-rtti" OFF)
 set(FACET_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined or thread")
+# The kernel rows built (lib/kernels/kernels_<isa>.cpp; docs/design.md section 9): scalar
+# always, plus the SIMD rows of the target's architecture. A subset (say "scalar") builds
+# for any target and makes a smaller library.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(x86_64|AMD64|amd64)$")
+  set(FACET_ISAS_DEFAULT "scalar;sse4_2;avx2;avx512")
+  set(FACET_ISAS_ALLOWED scalar sse4_2 avx2 avx512)
+elseif(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(FACET_ISAS_DEFAULT "scalar;neon")
+  set(FACET_ISAS_ALLOWED scalar neon)
+else()
+  set(FACET_ISAS_DEFAULT "scalar")
+  set(FACET_ISAS_ALLOWED scalar)
+endif()
+set(FACET_ISAS "${FACET_ISAS_DEFAULT}" CACHE STRING
+    "Kernel rows to build: scalar plus any of ${FACET_ISAS_ALLOWED} (default: all of them)")
+# How the renderer's parallel loops run (include/facet/tasking.hpp): onetbb (oneTBB, and the
+# std::thread pool and caller pools too), std_threads (no oneTBB), none (no oneTBB, and no
+# thread is ever started: one thread, or the caller's pool).
+set(FACET_TASKING onetbb CACHE STRING "Tasking built: onetbb, std_threads or none")
+set_property(CACHE FACET_TASKING PROPERTY STRINGS onetbb std_threads none)
+if(NOT FACET_TASKING MATCHES "^(onetbb|std_threads|none)$")
+  message(FATAL_ERROR "facet: FACET_TASKING must be onetbb, std_threads or none, got '${FACET_TASKING}'")
+endif()
+if(NOT "scalar" IN_LIST FACET_ISAS)
+  message(FATAL_ERROR "facet: FACET_ISAS must include scalar (the fallback row), got '${FACET_ISAS}'")
+endif()
+foreach(isa ${FACET_ISAS})
+  if(NOT isa IN_LIST FACET_ISAS_ALLOWED)
+    message(FATAL_ERROR "facet: FACET_ISAS has '${isa}', which a ${CMAKE_SYSTEM_PROCESSOR} build cannot have "
+                        "(allowed: ${FACET_ISAS_ALLOWED})")
+  endif()
+endforeach()
 
 macro(facet_needs option needed)
   if(${option} AND NOT ${needed})
@@ -24,7 +57,7 @@ macro(facet_needs option needed)
 endmacro()
 facet_needs(FACET_BUILD_IO FACET_BUILD_REFERENCE)
 facet_needs(FACET_BUILD_TOOLS FACET_BUILD_IO)
-facet_needs(FACET_BUILD_TESTS FACET_BUILD_TOOLS)
+facet_needs(FACET_BUILD_TESTS FACET_BUILD_REFERENCE)
 facet_needs(FACET_BUILD_BENCHMARKS FACET_BUILD_REFERENCE)
 facet_needs(FACET_BUILD_FUZZERS FACET_BUILD_IO)
 
@@ -90,7 +123,16 @@ endfunction()
 # --- the core library facet: the pipeline, scene validation, framebuffer views --------
 facet_require(xtl xtl-dev)  # Debian's xsimd target links `xtl` without finding it
 facet_require(xsimd libxsimd-dev)
-facet_require(TBB libtbb-dev)
+# FACET_TBB: what every target that runs the worker pool links (the pool is inline code).
+if(FACET_TASKING STREQUAL "onetbb")
+  facet_require(TBB libtbb-dev)
+  set(FACET_TBB TBB::tbb)
+elseif(FACET_TASKING STREQUAL "std_threads")
+  find_package(Threads REQUIRED)
+  set(FACET_TBB Threads::Threads)
+else()
+  set(FACET_TBB)
+endif()
 facet_library(facet facet
   FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer
   HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp tasking.hpp quality.hpp
@@ -98,7 +140,16 @@ facet_library(facet facet
 # No public header includes oneTBB or xsimd, so both are private; a static library still
 # passes oneTBB on to the final link ($<LINK_ONLY:TBB::tbb> in the export), while header-only
 # xsimd stays out of the export altogether.
-target_link_libraries(facet PRIVATE TBB::tbb $<BUILD_INTERFACE:xsimd>)
+target_link_libraries(facet PRIVATE ${FACET_TBB} $<BUILD_INTERFACE:xsimd>)
+# The tasking and the kernel rows built, for lib/base (worker_pool.hpp, isa.cpp) and for
+# the in-tree code that includes lib/ headers (tests, tools): no public header reads them.
+set(FACET_BUILD_DEFINITIONS FACET_HAS_ONETBB=$<STREQUAL:${FACET_TASKING},onetbb>
+    FACET_HAS_THREADS=$<NOT:$<STREQUAL:${FACET_TASKING},none>>)
+foreach(isa ${FACET_ISAS})
+  string(TOUPPER ${isa} ISA)
+  list(APPEND FACET_BUILD_DEFINITIONS FACET_BUILT_${ISA}=1)
+endforeach()
+target_compile_definitions(facet PUBLIC $<BUILD_INTERFACE:${FACET_BUILD_DEFINITIONS}>)
 if(FACET_NO_EXCEPTIONS)
   # The core alone: what it calls that can throw (allocation, thread start) then terminates
   # instead of returning out_of_memory (docs/design.md section 11).
@@ -107,12 +158,21 @@ endif()
 
 # Kernels are written once and compiled per ISA: lib/kernels/kernels_<isa>.cpp gets the -m
 # flags of its row in lib/base/isa_features.def, the table isa_supported() checks at run
-# time; the rest stays baseline x86-64.
+# time; the rest stays the target's baseline (x86-64, or Armv8-A with its Advanced SIMD).
+# Rows not in FACET_ISAS are left out of the library (isa_built() says which are in).
+foreach(isa sse4_2 avx2 avx512 neon)
+  if(NOT isa IN_LIST FACET_ISAS)
+    set_source_files_properties(lib/kernels/kernels_${isa}.cpp PROPERTIES HEADER_FILE_ONLY ON)
+  endif()
+endforeach()
 file(STRINGS lib/base/isa_features.def FACET_ISA_ROWS REGEX "^FACET_ISA\\(")
 foreach(row ${FACET_ISA_ROWS})
   string(REGEX REPLACE "^FACET_ISA\\(([a-z0-9_]+), \"([^\"]*)\"\\).*$" "\\1;\\2" parsed "${row}")
   list(GET parsed 0 isa)
   list(GET parsed 1 features)
+  if(NOT isa IN_LIST FACET_ISAS)
+    continue()
+  endif()
   string(REPLACE " " ";" features "${features}")
   list(TRANSFORM features PREPEND "-m")
   # Optimized in every configuration: at -O0 GCC 12 cannot compile xsimd 8.1's AVX-512BW
@@ -120,7 +180,11 @@ foreach(row ${FACET_ISA_ROWS})
   # unoptimized kernel object would emit its ISA's inline helpers out of line, where the
   # linker may pick them for baseline callers (tools/check_isa_symbols.sh). A parent
   # project's Debug build therefore still gets -O2 kernels.
-  message(STATUS "facet: kernels_${isa}.cpp built with ${features}")
+  if(features)
+    message(STATUS "facet: kernels_${isa}.cpp built with ${features}")
+  else()
+    message(STATUS "facet: kernels_${isa}.cpp built with the target's baseline flags")
+  endif()
   list(APPEND features "$<$<NOT:$<CONFIG:Release,RelWithDebInfo,MinSizeRel>>:-O2>")
   set_source_files_properties(lib/kernels/kernels_${isa}.cpp PROPERTIES COMPILE_OPTIONS "${features}")
 endforeach()
@@ -133,7 +197,7 @@ if(FACET_BUILD_REFERENCE)
     FOLDERS builtin reference raytrace compare
     HEADERS builtin_scenes.hpp compare.hpp raytrace.hpp reference.hpp)
   # oneTBB: the ray tracer runs on the core's worker pool (lib/base/worker_pool.hpp).
-  target_link_libraries(facet_reference PUBLIC facet PRIVATE TBB::tbb $<BUILD_INTERFACE:glm::glm>)
+  target_link_libraries(facet_reference PUBLIC facet PRIVATE ${FACET_TBB} $<BUILD_INTERFACE:glm::glm>)
   list(APPEND FACET_INSTALLED_TARGETS facet_reference)
 endif()
 
@@ -167,7 +231,7 @@ if(FACET_BUILD_TOOLS)
   add_executable(facet_cli ${FACET_CLI_SOURCES})
   set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
   target_include_directories(facet_cli PRIVATE lib)
-  target_link_libraries(facet_cli PRIVATE facet facet_reference facet_io TBB::tbb CLI11::CLI11
+  target_link_libraries(facet_cli PRIVATE facet facet_reference facet_io ${FACET_TBB} CLI11::CLI11
                         nlohmann_json::nlohmann_json)
   # `facet sweep` runs gnuplot when it finds it on the PATH at run time (Debian package gnuplot-nox).
 
@@ -190,7 +254,10 @@ endif()
 # Every program the tests use, with the include paths and libraries they share.
 function(facet_test_program target)
   target_include_directories(${target} PRIVATE lib tests)
-  target_link_libraries(${target} PRIVATE facet facet_reference facet_io TBB::tbb xsimd glm::glm)
+  target_link_libraries(${target} PRIVATE facet facet_reference ${FACET_TBB} xsimd glm::glm)
+  if(TARGET facet_io)
+    target_link_libraries(${target} PRIVATE facet_io)
+  endif()
 endfunction()
 
 if(FACET_BUILD_TESTS)
@@ -199,7 +266,23 @@ if(FACET_BUILD_TESTS)
   add_library(facet_test_main OBJECT tests/support/doctest_main.cpp)
   target_link_libraries(facet_test_main PUBLIC doctest::doctest)
   file(GLOB FACET_TESTS CONFIGURE_DEPENDS tests/test_*.cpp)
-  if(NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
+  # A build without the command line or facet_io (the NEON build, .ci/run) registers the
+  # tests that need them as skipped, so that the suite's list stays the same.
+  macro(facet_skip_test test_src why)
+    get_filename_component(skipped_name ${test_src} NAME_WE)
+    list(REMOVE_ITEM FACET_TESTS ${test_src})
+    add_test(NAME ${skipped_name} COMMAND ${CMAKE_COMMAND} -E echo "skipped: ${why}")
+    set_tests_properties(${skipped_name} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
+  endmacro()
+  foreach(test_src ${FACET_TESTS})
+    file(READ ${test_src} test_text)
+    if(NOT FACET_BUILD_TOOLS AND test_text MATCHES "FACET_CLI|FACET_PEER")
+      facet_skip_test(${test_src} "FACET_BUILD_TOOLS=OFF")
+    elseif(NOT FACET_BUILD_IO AND test_text MATCHES "facet/io\\.hpp|nlohmann")
+      facet_skip_test(${test_src} "FACET_BUILD_IO=OFF")
+    endif()
+  endforeach()
+  if(FACET_BUILD_TOOLS AND NOT OSMESA_FOUND)  # the peer's test needs the peer; ctest reports it skipped instead
     list(FILTER FACET_TESTS EXCLUDE REGEX "test_llvmpipe_peer\\.cpp$")
     add_test(NAME test_llvmpipe_peer COMMAND ${CMAKE_COMMAND} -E echo "skipped: OSMesa not found (libosmesa6-dev)")
     set_tests_properties(test_llvmpipe_peer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: OSMesa not found")
@@ -215,7 +298,10 @@ if(FACET_BUILD_TESTS)
     get_filename_component(test_name ${test_src} NAME_WE)
     add_executable(${test_name} ${test_src} ${FACET_TEST_SUPPORT})
     facet_test_program(${test_name})
-    target_link_libraries(${test_name} PRIVATE facet_test_main nlohmann_json::nlohmann_json)
+    target_link_libraries(${test_name} PRIVATE facet_test_main)
+    if(FACET_BUILD_IO)
+      target_link_libraries(${test_name} PRIVATE nlohmann_json::nlohmann_json)
+    endif()
     target_compile_definitions(${test_name} PRIVATE FACET_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
     # Only the tests that run the command line wait for it, so a few core tests build
     # without it (.ci/run's no-exceptions stage).
@@ -239,7 +325,9 @@ if(FACET_BUILD_TESTS)
 
   # The rasterization rules (fill, near plane, culling, depth, clearing) checked on the fast
   # path too, once per ISA (tests/test_reference_rules.cpp; 77 = the CPU lacks the ISA).
-  foreach(isa scalar sse4.2 avx2 avx512)
+  # One per row built (FACET_ISAS), named as to_string(Isa) spells it.
+  foreach(isa ${FACET_ISAS})
+    string(REPLACE "sse4_2" "sse4.2" isa ${isa})
     add_test(NAME test_fast_rules_${isa} COMMAND test_reference_rules)
     set_tests_properties(test_fast_rules_${isa} PROPERTIES ENVIRONMENT FACET_RULES_RENDERER=fast:${isa}
                          SKIP_RETURN_CODE 77)
@@ -251,6 +339,12 @@ if(FACET_BUILD_TESTS)
   foreach(fuzz_src ${FACET_FUZZ_SOURCES})
     get_filename_component(fuzz_name ${fuzz_src} NAME_WE)
     string(REGEX REPLACE "^fuzz_" "" fuzz_target ${fuzz_name})
+    file(READ ${fuzz_src} fuzz_text)
+    if(NOT FACET_BUILD_IO AND fuzz_text MATCHES "facet/io\\.hpp")
+      add_test(NAME test_fuzz_${fuzz_target} COMMAND ${CMAKE_COMMAND} -E echo "skipped: FACET_BUILD_IO=OFF")
+      set_tests_properties(test_fuzz_${fuzz_target} PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: ")
+      continue()
+    endif()
     add_executable(replay_${fuzz_target} ${fuzz_src} tests/fuzz/replay_main.cpp)
     facet_test_program(replay_${fuzz_target})
     add_test(NAME test_fuzz_${fuzz_target}
@@ -265,12 +359,20 @@ if(FACET_BUILD_TESTS)
   add_test(NAME test_layers COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_layers.sh ${PROJECT_SOURCE_DIR})
   if(NOT CMAKE_BUILD_TYPE STREQUAL "Debug")
     add_test(NAME test_isa_symbols
-             COMMAND bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh "$<TARGET_OBJECTS:facet>")
+             COMMAND ${CMAKE_COMMAND} -E env NM=${CMAKE_NM} bash ${PROJECT_SOURCE_DIR}/tools/check_isa_symbols.sh
+                     "$<TARGET_OBJECTS:facet>")
   endif()
 
-  if(OSMESA_FOUND)
+  if(FACET_BUILD_TOOLS AND OSMESA_FOUND)
     target_compile_definitions(test_llvmpipe_peer PRIVATE FACET_PEER="$<TARGET_FILE:facet_llvmpipe_peer>")
     add_dependencies(test_llvmpipe_peer facet_llvmpipe_peer)
+  endif()
+
+  # A build without oneTBB, or without threads, has nothing of them to link (FACET_TASKING).
+  if(NOT FACET_TASKING STREQUAL "onetbb")
+    add_test(NAME test_tasking_symbols
+             COMMAND ${CMAKE_COMMAND} -E env NM=${CMAKE_NM} bash ${PROJECT_SOURCE_DIR}/tools/check_tasking_symbols.sh
+                     ${FACET_TASKING} $<TARGET_FILE:facet> $<TARGET_FILE:facet_reference>)
   endif()
 
   # Every status-returning call of the public headers warns when its Status is dropped.
@@ -304,7 +406,7 @@ if(FACET_BUILD_BENCHMARKS)
     get_filename_component(bench_name ${bench_src} NAME_WE)
     add_executable(${bench_name} ${bench_src})
     target_include_directories(${bench_name} PRIVATE lib)
-    target_link_libraries(${bench_name} PRIVATE facet facet_reference benchmark::benchmark TBB::tbb xsimd glm::glm)
+    target_link_libraries(${bench_name} PRIVATE facet facet_reference benchmark::benchmark ${FACET_TBB} xsimd glm::glm)
   endforeach()
 endif()
 
@@ -325,6 +427,14 @@ if(FACET_INSTALL)
           DESTINATION ${FACET_CMAKE_DIR} COMPONENT facet_development)
   # pkg-config, for builds without CMake: the core only (facet.pc).
   file(RELATIVE_PATH FACET_PC_PREFIX_FROM_PCFILEDIR /${CMAKE_INSTALL_LIBDIR}/pkgconfig /)
+  # What a static link of the core needs besides it (FACET_TASKING).
+  set(FACET_PC_REQUIRES_PRIVATE "")
+  set(FACET_PC_LIBS_PRIVATE "")
+  if(FACET_TASKING STREQUAL "onetbb")
+    set(FACET_PC_REQUIRES_PRIVATE "Requires.private: tbb")
+  elseif(FACET_TASKING STREQUAL "std_threads")
+    set(FACET_PC_LIBS_PRIVATE "Libs.private: -pthread")
+  endif()
   configure_file(cmake/facet.pc.in ${PROJECT_BINARY_DIR}/facet.pc @ONLY)
   install(FILES ${PROJECT_BINARY_DIR}/facet.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig
           COMPONENT facet_development)

@@ -23,7 +23,7 @@ struct Canvas : FrameBuffers {
 };
 
 // The ISAs the fast path can be forced to, in the order tests report them.
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 
 // A frame rendered by the fast path with a forced ISA (one thread, 1 MiB budget: enough
 // for the small scenes these tests draw). The scene must pass validate().

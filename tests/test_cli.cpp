@@ -16,7 +16,12 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include "support/tasking_flavor.hpp"
+#if FACET_HAS_ONETBB
 #include <tbb/info.h>
+#else
+#include "base/worker_pool.hpp"
+#endif
 
 #include "facet/io.hpp"
 #include "support/build_flavor.hpp"
@@ -446,7 +451,11 @@ TEST_CASE("the README and docs/design.md give the PNG alpha the files hold") {
 
 TEST_CASE("render --threads reports the threads that really run, at most the cores") {
   TempDir dir;
+#if FACET_HAS_ONETBB
   const int cores = tbb::info::default_concurrency();
+#else
+  const int cores = facet::test::threads_run(facet::pipeline::available_cores());
+#endif
   for (int asked : {1, 64, 256}) {
     const Run run = run_facet(dir, "render --size 32x32 --threads " + std::to_string(asked) + " --json");
     INFO(asked, ": ", run.err);
@@ -457,6 +466,7 @@ TEST_CASE("render --threads reports the threads that really run, at most the cor
 }
 
 TEST_CASE("render --tasking: std_threads runs the threads asked, with oneTBB's pixels") {
+  if (!facet::test::kHasOneTbb) return;  // FACET_TASKING without oneTBB: nothing to compare
   TempDir dir;
   const Run tbb = run_facet(dir, "render --size 96x64 --threads 2 --tasking onetbb --json --out t.png");
   const Run std_threads = run_facet(dir, "render --size 96x64 --threads 3 --tasking std_threads --json --out s.png");

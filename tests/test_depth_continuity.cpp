@@ -35,7 +35,7 @@ using namespace facet::test;
 
 namespace {
 
-constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 constexpr int kSide = 256;
 // A nearer copy at relative distance 2^-16 wins every pixel, at every depth and ISA
 // (measured: 2^-17 suffices, 2^-18 does not; the printed table). Not the float 1/z

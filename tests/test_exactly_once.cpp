@@ -41,7 +41,7 @@ using namespace facet::test;
 
 namespace {
 
-constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 
 // The smallest budget create() accepts for a canvas: one bin block per tile plus one, and
 // 16 + 2 kMaxPiecesPerTriangle Phong records (lib/renderer/renderer.cpp).

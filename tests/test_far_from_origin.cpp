@@ -30,7 +30,7 @@ using namespace facet::test;
 
 namespace {
 
-constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 constexpr int kSide = 256;
 constexpr float kCenterZ = 4.0f;  // the meshes' model origin in camera space, (0, 0, 4)
 

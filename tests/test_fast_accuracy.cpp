@@ -236,7 +236,7 @@ TEST_CASE("every ISA this CPU supports meets the accuracy bar at 600x600 divs 15
   std::string table = table_header("isa"), outliers, agreement;
   std::vector<FrameBuffers> scalar_images;  // one per cell, to compare the other ISAs with
   int variants = 0;
-  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
     if (!isa_supported(isa)) {
       MESSAGE("isa ", name(isa), " not supported by this CPU: skipped");
       continue;

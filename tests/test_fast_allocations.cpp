@@ -313,11 +313,13 @@ TEST_CASE("frames 2..N make no heap allocation") {
     record("spheres divs 150 phong 600x600 threads 1", measure_frames(*r, frames, fb), frames);
   }
 
-  // The other taskings: a std::thread pool of the renderer's own, and a caller's pool
-  // that runs the jobs serially (facet's part of a caller pool: no allocation either).
+  // The other taskings: a std::thread pool of the renderer's own (in a build with threads),
+  // and a caller's pool that runs the jobs serially (facet's part of a caller pool: no
+  // allocation either).
   for (const auto& [tasking, pool, what] :
        {std::tuple{facet::Tasking::std_threads, facet::CallerPool{}, "std_threads"},
         std::tuple{facet::Tasking::caller, facet::testing::serial_pool(), "caller pool"}}) {
+    if (tasking == facet::Tasking::std_threads && !FACET_HAS_THREADS) continue;  // FACET_TASKING=none
     auto r = make_renderer(600, 600, 2, RendererSettings{}.bin_budget_bytes, tasking, pool);
     FrameBuffers fb(600, 600);
     const std::vector<Frame> frames(kFrames, Frame{&facet::test::builtin_scene("spheres", 150), Shading::phong});

@@ -13,8 +13,11 @@
 #include <string>
 #include <vector>
 
+#include "support/tasking_flavor.hpp"
+#if FACET_HAS_ONETBB
 #include <tbb/global_control.h>
 #include <tbb/info.h>
+#endif
 
 #include "facet/renderer.hpp"
 #include "support/build_flavor.hpp"
@@ -33,8 +36,10 @@ namespace {
 // A renderer runs no more threads than oneTBB lets the process run, by default its cores
 // (Renderer::threads()): the limit is raised here so that 3 and 8 threads really run on a
 // smaller machine too (oversubscribed), as they would on a bigger one.
+#if FACET_HAS_ONETBB
 const tbb::global_control kAllowEightThreads{tbb::global_control::max_allowed_parallelism,
                                              std::size_t(std::max(8, tbb::info::default_concurrency()))};
+#endif
 
 constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
 
@@ -74,7 +79,7 @@ TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") 
   std::vector<std::unique_ptr<Renderer>> renderers;
   for (int t : threads_list) {
     renderers.push_back(make_renderer(settings_for(600, 600, t)));
-    CHECK(renderers.back()->threads() == t);
+    CHECK(renderers.back()->threads() == facet::test::threads_run(t));
   }
 
   for (std::string_view scene_name : facet::test::kFastPathScenes) {
@@ -104,10 +109,12 @@ TEST_CASE("output is bit-identical for every tasking: oneTBB, std::threads and c
     facet::Tasking tasking;
     facet::CallerPool pool;
   };
-  std::vector<Case> cases = {{"std_threads", facet::Tasking::std_threads, {}},
-                             {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
-                             {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
-                             {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()}};
+  std::vector<Case> cases = {
+      {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
+      {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
+      {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()},
+      {"none", facet::Tasking::none, {}}};
+  if (facet::test::kHasThreads) cases.push_back({"std_threads", facet::Tasking::std_threads, {}});
   // The one-thread images once; sanitizer builds (3-10x slower) check the spheres scene only.
   const std::unique_ptr<Renderer> one = make_renderer(settings_for(600, 600, 1));
   std::vector<std::string_view> scene_names(std::begin(facet::test::kFastPathScenes),
@@ -123,7 +130,7 @@ TEST_CASE("output is bit-identical for every tasking: oneTBB, std::threads and c
       s.tasking = c.tasking;
       s.caller_pool = c.pool;
       const std::unique_ptr<Renderer> r = make_renderer(s);
-      CHECK(r->threads() == threads);
+      CHECK(r->threads() == (c.tasking == facet::Tasking::none ? 1 : threads));
       std::size_t k = 0;
       for (std::string_view scene_name : scene_names) {
         const Scene& scene = facet::test::builtin_scene(scene_name, 15);
@@ -146,17 +153,44 @@ TEST_CASE("tasking settings are checked, and a renderer reports the tasking it r
   CHECK(st.message.find("caller_pool.run") != std::string::npos);
   s.tasking = facet::Tasking(200);
   CHECK(Renderer::create(s, r).code == facet::StatusCode::invalid_argument);
-  s.tasking = facet::Tasking::std_threads;
+  s.tasking = facet::Tasking(int(facet::Tasking::none) + 1);
+  CHECK(Renderer::create(s, r).code == facet::StatusCode::invalid_argument);
+  // none: one thread, whatever `threads` asks, in every build.
+  s.tasking = facet::Tasking::none;
   REQUIRE(Renderer::create(s, r).ok());
-  CHECK(r->tasking() == facet::Tasking::std_threads);
+  CHECK(r->tasking() == facet::Tasking::none);
+  CHECK(r->threads() == 1);
+  s.tasking = facet::Tasking::std_threads;
+  if (facet::test::kHasThreads) {
+    REQUIRE(Renderer::create(s, r).ok());
+    CHECK(r->tasking() == facet::Tasking::std_threads);
+  } else {  // FACET_TASKING=none: refused, never started
+    st = Renderer::create(s, r);
+    CHECK(st.code == facet::StatusCode::unsupported);
+    CHECK(st.message.find("FACET_TASKING") != std::string::npos);
+    REQUIRE(r == nullptr);
+    s.tasking = facet::Tasking::none;
+    REQUIRE(Renderer::create(s, r).ok());
+  }
+  if (!facet::test::kHasOneTbb) {
+    s.tasking = facet::Tasking::onetbb;
+    std::unique_ptr<Renderer> refused;
+    st = Renderer::create(s, refused);
+    CHECK(st.code == facet::StatusCode::unsupported);
+    CHECK(st.message.find("oneTBB") != std::string::npos);
+  }
   s.tasking = facet::Tasking::automatic;
   REQUIRE(r->reserve(s).ok());  // a new pool for a new tasking
-  #if defined(__SANITIZE_THREAD__)  // oneTBB is replaced by std::threads under TSan
+#if defined(__SANITIZE_THREAD__)  // oneTBB is replaced by std::threads under TSan
   CHECK(r->tasking() == facet::Tasking::std_threads);
 #else
-  CHECK(r->tasking() == facet::Tasking::onetbb);
+  CHECK(r->tasking() == (facet::test::kHasOneTbb    ? facet::Tasking::onetbb
+                         : facet::test::kHasThreads ? facet::Tasking::std_threads
+                                                    : facet::Tasking::none));
 #endif
+  CHECK(r->threads() == facet::test::threads_run(2));
   CHECK(std::string(facet::to_string(facet::Tasking::caller)) == "caller");
+  CHECK(std::string(facet::to_string(facet::Tasking::none)) == "none");
 }
 
 TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a big budget") {
@@ -324,7 +358,7 @@ TEST_CASE("ISA: automatic and scalar always exist; a forced ISA the CPU lacks is
   CHECK(isa_supported(Isa::automatic));
   CHECK(isa_supported(Isa::scalar));
   int lacking = 0;
-  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
     RendererSettings s = settings_for(600, 600, 1);
     s.isa = isa;
     std::unique_ptr<Renderer> r;
@@ -343,7 +377,7 @@ TEST_CASE("ISA: automatic and scalar always exist; a forced ISA the CPU lacks is
   // automatic picks the best one the CPU has.
   auto best = make_renderer(settings_for(600, 600, 1));
   Isa expected = Isa::scalar;
-  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512})
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
     if (isa_supported(isa)) expected = isa;
   CHECK(best->isa() == expected);
   MESSAGE("automatic ISA on this CPU: ", name(best->isa()));
@@ -351,7 +385,7 @@ TEST_CASE("ISA: automatic and scalar always exist; a forced ISA the CPU lacks is
 
 TEST_CASE("every supported ISA is deterministic across thread counts") {
   const Scene& scene = facet::test::builtin_scene("shading", 15);
-  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
     if (!isa_supported(isa)) continue;
     RendererSettings one = settings_for(600, 600, 1), two = settings_for(600, 600, 2);
     one.isa = two.isa = isa;

@@ -26,7 +26,9 @@
 // bits and every cell is checked in both.
 #include <doctest/doctest.h>
 
+#if defined(__x86_64__)
 #include <cpuid.h>
+#endif
 
 #include <cstdint>
 #include <cstdlib>
@@ -49,7 +51,7 @@ using namespace facet;
 namespace {
 
 constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 
 struct GoldenSize {
   int width, height, divs;
@@ -60,7 +62,11 @@ constexpr GoldenSize kSizes[] = {{600, 600, 15}, {1920, 1080, 120}};
 
 std::string golden_path() { return FACET_SOURCE_DIR "/tests/golden/fast_path.txt"; }
 
+// The x86 CPU vendor; "aarch64" on AArch64, whose cells have keys of their own (isa_key).
 std::string cpu_vendor() {
+#if !defined(__x86_64__)
+  return "aarch64";
+#else
   unsigned a = 0, b = 0, c = 0, d = 0;
   if (!__get_cpuid(0, &a, &b, &c, &d)) return "unknown";
   char v[13] = {};
@@ -68,6 +74,18 @@ std::string cpu_vendor() {
   std::memcpy(v + 4, &d, 4);
   std::memcpy(v + 8, &c, 4);
   return v;
+#endif
+}
+
+// The ISA as a cell key names it. AArch64's scalar row takes its 1/sqrt estimate from
+// FRSQRTE and a Newton step (lib/simd/ops.hpp), not rsqrtss, so its cells are its own;
+// FRSQRTE is specified bit for bit (Arm ARM, FPRSqrtEstimate), so they hold on any Arm CPU
+// and under qemu, which implements that pseudocode.
+std::string isa_key(Isa isa) {
+#if defined(__aarch64__)
+  if (isa == Isa::scalar) return "scalar-aarch64";
+#endif
+  return to_string(isa);
 }
 
 // Whether an ISA's output depends on the CPU vendor (hardware reciprocal square root
@@ -121,7 +139,7 @@ void dump_planes(const std::string& dir, std::string key, const facet::test::Fra
 std::string cell_key(std::string_view scene, const GoldenSize& size, Shading mode, Isa isa) {
   std::ostringstream k;
   k << scene << ' ' << size.width << 'x' << size.height << ' ' << size.divs << ' ' << to_string(mode) << ' '
-    << to_string(isa);
+    << isa_key(isa);
   return k.str();
 }
 
@@ -213,7 +231,7 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
            "# size, divs, mode, ISA.\n"
            "# Regenerate only for a deliberate change of output, and say why in the commit:\n"
            "#   FACET_GOLDEN_UPDATE=1 build/test_golden\n"
-        << "# vendor: " << vendor << "\n";
+        << "# vendor: " << (vendor == "aarch64" ? golden.vendor : vendor) << "\n";  // the x86 cells' vendor
     for (const auto& [key, h] : golden.hashes) out << key << ' ' << h << '\n';
     REQUIRE_MESSAGE(out.good(), "could not write ", golden_path());
     MESSAGE("wrote ", golden.hashes.size(), " golden hashes to ", golden_path());

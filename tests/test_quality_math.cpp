@@ -31,7 +31,7 @@ namespace {
 
 using facet::test::kSanitized;  // support/build_flavor.hpp
 
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 constexpr SpecularPow kPows[] = {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast};
 constexpr InvSqrt kInvSqrts[] = {InvSqrt::exact, InvSqrt::newton, InvSqrt::estimate};
 

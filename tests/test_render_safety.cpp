@@ -215,7 +215,7 @@ TEST_CASE("render(PreparedScene) gives render(Scene)'s pixels bit for bit") {
       for (Vec3& n : m.normals) n = {n.x * factor, n.y * factor, n.z * factor};
     scenes.push_back(std::move(s));
   }
-  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
     if (!isa_supported(isa)) continue;
     CAPTURE(name(isa));
     RendererSettings settings;

@@ -110,7 +110,7 @@ TEST_CASE("rasterize then shade equals the tile kernel, bit for bit, on every su
   };
   const Cell cells[] = {{"spheres", 15, 600, 600}, {"spheres", 150, 1000, 700}, {"shading", 15, 640, 480},
                         {"close-light", 60, 333, 257}};
-  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
     if (!isa_supported(isa)) continue;
     const TileKernel kernel = kernels_for(isa).at(kQualityStandard).tile;
     const TilePasses passes = kernels_for(isa).passes(kQualityStandard);

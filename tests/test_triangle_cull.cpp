@@ -99,7 +99,7 @@ struct CullBuild {
 
 std::vector<CullBuild> builds() {
   std::vector<CullBuild> out{{"scalar", Isa::scalar, &triangle_cull_scalar}};
-  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512})
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
     if (isa_supported(isa)) out.push_back({to_string(isa), isa, kernels_for(isa).triangle_cull});
   return out;
 }

@@ -10,8 +10,9 @@
 
 #include "base/worker_pool.hpp"
 #include "support/caller_pools.hpp"
+#include "support/tasking_flavor.hpp"
 
-#if !FACET_TSAN
+#if FACET_USE_ONETBB
 #include <tbb/global_control.h>
 #include <tbb/info.h>
 #endif
@@ -24,14 +25,14 @@ namespace {
 // and the pool asks for no more: tests of 3 and 8 threads on a smaller machine raise the
 // limit while they run (oversubscribed, as on a machine with more cores).
 struct AllowThreads {
-#if !FACET_TSAN
+#if FACET_USE_ONETBB
   tbb::global_control control{tbb::global_control::max_allowed_parallelism,
                               std::size_t(std::max(8, tbb::info::default_concurrency()))};
 #endif
 };
 
 int thread_limit() {
-#if FACET_TSAN
+#if !FACET_USE_ONETBB
   return 1 << 30;  // std::threads, as many as asked
 #else
   return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
@@ -44,7 +45,7 @@ TEST_CASE("WorkerPool runs every iteration exactly once, for any thread count") 
   const AllowThreads allow;
   for (int threads : {1, 2, 3, 8}) {
     WorkerPool pool(threads);
-    CHECK(pool.threads() == threads);
+    CHECK(pool.threads() == facet::test::threads_run(threads));
     for (int round = 0; round < 50; ++round) {
       std::vector<int> hits(257, 0);  // each iteration writes only its own slot
       pool.for_each(int(hits.size()), [&](int i) { hits[i] += i + 1; });
@@ -114,10 +115,13 @@ struct Backend {
 };
 
 std::vector<Backend> backends() {
-  std::vector<Backend> out = {{"std_threads", facet::Tasking::std_threads, {}},
-                              {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
-                              {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
-                              {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()}};
+  std::vector<Backend> out = {
+      {"caller, serial", facet::Tasking::caller, facet::testing::serial_pool()},
+      {"caller, a thread per job", facet::Tasking::caller, facet::testing::thread_per_job_pool()},
+      {"caller, runs no job", facet::Tasking::caller, facet::testing::no_jobs_pool()},
+      {"none", facet::Tasking::none, {}}};
+  if (facet::pipeline::tasking_available(facet::Tasking::std_threads))
+    out.push_back({"std_threads", facet::Tasking::std_threads, {}});
   if (facet::pipeline::tasking_available(facet::Tasking::onetbb)) out.push_back({"onetbb", facet::Tasking::onetbb, {}});
   return out;
 }
@@ -130,7 +134,9 @@ TEST_CASE("every tasking runs every iteration exactly once, naming a worker that
     for (int threads : {2, 3, 8}) {
       INFO(b.name, ", threads ", threads);
       WorkerPool pool(threads, b.tasking, b.pool);
-      CHECK(pool.threads() == (b.tasking == facet::Tasking::onetbb ? std::min(threads, thread_limit()) : threads));
+      CHECK(pool.threads() == (b.tasking == facet::Tasking::onetbb ? std::min(threads, thread_limit())
+                               : b.tasking == facet::Tasking::none ? 1
+                                                                   : threads));
       CHECK(pool.tasking() == facet::pipeline::resolve_tasking(b.tasking));
       std::vector<std::atomic<int>> busy(std::size_t(pool.threads()));
       std::atomic<int> out_of_range{0}, overlaps{0};
@@ -178,9 +184,27 @@ TEST_CASE("a caller pool gets at most threads jobs a loop, never more than the i
   CHECK(seen.calls == 2);
 }
 
+TEST_CASE("FACET_TASKING: which taskings the build has") {
+  using facet::Tasking;
+  using facet::pipeline::resolve_tasking;
+  using facet::pipeline::tasking_available;
+  CHECK(tasking_available(Tasking::onetbb) == facet::test::kHasOneTbb);
+  CHECK(tasking_available(Tasking::std_threads) == facet::test::kHasThreads);
+  CHECK(tasking_available(Tasking::caller));
+  CHECK(tasking_available(Tasking::none));
+  CHECK(tasking_available(Tasking::automatic));
+  CHECK(resolve_tasking(Tasking::none) == Tasking::none);
+  if (!facet::test::kHasThreads) {
+    CHECK(resolve_tasking(Tasking::automatic) == Tasking::none);
+    CHECK(WorkerPool(4).threads() == 1);
+  }
+}
+
 TEST_CASE("threads 0 counts the cores this process may run on, for every tasking") {
   CHECK(facet::pipeline::available_cores() >= 1);
-  CHECK(WorkerPool(0, facet::Tasking::std_threads).threads() == facet::pipeline::available_cores());
+  if (facet::test::kHasThreads)
+    CHECK(WorkerPool(0, facet::Tasking::std_threads).threads() == facet::pipeline::available_cores());
+  CHECK(WorkerPool(0, facet::Tasking::none).threads() == 1);
   CHECK(WorkerPool(0, facet::Tasking::caller, facet::testing::serial_pool()).threads() ==
         facet::pipeline::available_cores());
 }

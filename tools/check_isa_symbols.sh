@@ -8,7 +8,9 @@
 # sanitizer builds, where it is checked all the same.
 # Usage: tools/check_isa_symbols.sh OBJECT...   (kernels_<isa>.cpp.o files; run by ctest)
 set -euo pipefail
-command -v nm >/dev/null || { echo "check_isa_symbols: needs nm (binutils)"; exit 2; }
+# NM: the target's nm (ctest passes CMAKE_NM, which a cross build sets); default nm.
+nm=${NM:-nm}
+command -v "$nm" >/dev/null || { echo "check_isa_symbols: needs nm (binutils)"; exit 2; }
 [[ $# -gt 0 ]] || { echo "usage: check_isa_symbols.sh kernels_<isa>.cpp.o..."; exit 2; }
 # ctest passes $<TARGET_OBJECTS:facet> as one ;-separated argument.
 IFS=';' read -r -a objects <<<"$(IFS=';'; echo "$*")"
@@ -24,8 +26,10 @@ for obj in "${objects[@]}"; do
     sse4_2) arch='xsimd::sse4_2\b' ;;
     avx2) arch='xsimd::fma3<xsimd::avx2>|xsimd::avx2\b' ;;
     avx512) arch='xsimd::avx512(bw|dq|cd|f)\b' ;;
+    neon) arch='xsimd::neon(64)?\b' ;;
+    *) echo "check_isa_symbols: $obj: no xsimd architecture known for row '$isa'"; exit 2 ;;
   esac
-  bad=$(nm -C --defined-only "$obj" | awk '$2 ~ /^[WVuw]$/ { $1 = ""; $2 = ""; sub(/^  /, ""); print }' |
+  bad=$("$nm" -C --defined-only "$obj" | awk '$2 ~ /^[WVuw]$/ { $1 = ""; $2 = ""; sub(/^  /, ""); print }' |
         grep -v '^DW\.ref\.__gxx_personality_v0$' | grep -vE "::isa_${isa}::" | grep -vE "$arch" || true)
   if [[ -n "$bad" ]]; then
     echo "check_isa_symbols: $obj ($isa) defines weak symbols outside its ISA namespace:"

@@ -10,6 +10,7 @@ packages=(
   nlohmann-json3-dev libtinyobjloader-dev libstb-dev libcli11-dev
   gnuplot-nox libosmesa6-dev
   clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh); the build itself is GCC
+  g++-aarch64-linux-gnu qemu-user  # the NEON build and its tests (cmake/aarch64-linux-gnu.cmake)
 )
 
 missing=()

@@ -9,11 +9,15 @@
 
 namespace facet {
 
+// Which of them a build has is the build option FACET_TASKING (README.md, "Options"):
+// onetbb builds all of them, std_threads all but onetbb, none only caller and none.
 enum class Tasking : std::uint8_t {
-  automatic,    // onetbb when facet is built with oneTBB, else std_threads
+  automatic,    // onetbb when facet is built with oneTBB, else std_threads, else none
   onetbb,       // a oneTBB task_arena the renderer owns (unsupported when built without oneTBB)
-  std_threads,  // threads - 1 std::threads the renderer owns, woken per loop
+  std_threads,  // threads - 1 std::threads the renderer owns, woken per loop (unsupported
+                // when built with FACET_TASKING=none)
   caller,       // the caller's own pool (RendererSettings::caller_pool); facet creates no thread
+  none,         // every loop on the thread that calls render(), whatever `threads` says
 };
 
 // The caller's pool, for Tasking::caller. Per parallel loop facet calls
@@ -30,7 +34,7 @@ struct CallerPool {
   void* user = nullptr;
 };
 
-// "automatic", "onetbb", "std_threads", "caller".
+// "automatic", "onetbb", "std_threads", "caller", "none".
 const char* to_string(Tasking tasking);
 
 }  // namespace facet

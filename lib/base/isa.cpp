@@ -3,7 +3,7 @@
 
 #include <string_view>
 
-#if defined(__clang__)
+#if defined(__clang__) && defined(__x86_64__)
 #include <cpuid.h>
 #endif
 
@@ -18,6 +18,7 @@ const char* to_string(Isa isa) {
     case Isa::sse4_2: return "sse4.2";
     case Isa::avx2: return "avx2";
     case Isa::avx512: return "avx512";
+    case Isa::neon: return "neon";
   }
   return "unknown";
 }
@@ -43,7 +44,10 @@ std::string_view isa_features(Isa isa) {
 #define FACET_CPU_FEATURES_COMMON(X)                                                      \
   X("sse4.2") X("popcnt") X("avx2") X("fma") X("bmi") X("bmi2") X("avx512f") X("avx512bw") \
   X("avx512dq") X("avx512vl") X("avx512cd")
-#if defined(__clang__)
+#if !defined(__x86_64__)  // __builtin_cpu_supports is x86's; no other row has features to ask
+#define FACET_CPU_FEATURES(X)
+#define FACET_CPUID_FEATURES(X)
+#elif defined(__clang__)
 #define FACET_CPU_FEATURES(X) FACET_CPU_FEATURES_COMMON(X)
 #define FACET_CPUID_FEATURES(X) X("lzcnt", 0x80000001u, 5) X("f16c", 1u, 29)
 #else
@@ -51,14 +55,14 @@ std::string_view isa_features(Isa isa) {
 #define FACET_CPUID_FEATURES(X)
 #endif
 
-#if defined(__clang__)
+#if defined(__clang__) && defined(__x86_64__)
 bool cpuid_ecx_bit(unsigned leaf, int bit) {
   unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
   return __get_cpuid(leaf, &eax, &ebx, &ecx, &edx) && ((ecx >> bit) & 1u);
 }
 #endif
 
-bool cpu_has_feature(std::string_view f) {
+bool cpu_has_feature([[maybe_unused]] std::string_view f) {  // unused where the table is empty (AArch64)
 #define FACET_CHECK(name) \
   if (f == name) return __builtin_cpu_supports(name);
   FACET_CPU_FEATURES(FACET_CHECK)
@@ -70,7 +74,7 @@ bool cpu_has_feature(std::string_view f) {
   return false;
 }
 
-bool cpu_feature_known(std::string_view f) {
+bool cpu_feature_known([[maybe_unused]] std::string_view f) {
 #define FACET_KNOWN(name) \
   if (f == name) return true;
   FACET_CPU_FEATURES(FACET_KNOWN)
@@ -84,8 +88,32 @@ bool cpu_feature_known(std::string_view f) {
 
 }  // namespace pipeline
 
+// FACET_BUILT_<ISA>: defined by CMakeLists.txt for each row of FACET_ISAS.
+bool isa_built(Isa isa) {
+  switch (isa) {
+    case Isa::automatic:
+    case Isa::scalar: return true;
+#if defined(FACET_BUILT_SSE4_2)
+    case Isa::sse4_2: return true;
+#endif
+#if defined(FACET_BUILT_AVX2)
+    case Isa::avx2: return true;
+#endif
+#if defined(FACET_BUILT_AVX512)
+    case Isa::avx512: return true;
+#endif
+#if defined(FACET_BUILT_NEON)
+    case Isa::neon: return true;
+#endif
+    default: return false;
+  }
+}
+
 bool isa_supported(Isa isa) {
+  if (!isa_built(isa)) return false;
   if (isa == Isa::automatic || isa == Isa::scalar) return true;
+  // NEON is part of AArch64's base architecture, the only target it is built for.
+  if (isa == Isa::neon) return true;
   const std::string_view features = pipeline::isa_features(isa);
   return !features.empty() && pipeline::for_each_feature(features, pipeline::cpu_has_feature);
 }

@@ -19,6 +19,7 @@ const char* to_string(Tasking tasking) {
     case Tasking::onetbb: return "onetbb";
     case Tasking::std_threads: return "std_threads";
     case Tasking::caller: return "caller";
+    case Tasking::none: return "none";
   }
   return "?";
 }
@@ -27,11 +28,15 @@ const char* to_string(Tasking tasking) {
 
 namespace facet::pipeline {
 
-bool tasking_available(Tasking tasking) { return tasking != Tasking::onetbb || FACET_HAS_ONETBB; }
+bool tasking_available(Tasking tasking) {
+  if (tasking == Tasking::onetbb) return FACET_HAS_ONETBB;
+  if (tasking == Tasking::std_threads) return FACET_HAS_THREADS;
+  return true;
+}
 
 Tasking resolve_tasking(Tasking tasking) {
   if (tasking == Tasking::automatic || tasking == Tasking::onetbb)
-    return FACET_USE_ONETBB ? Tasking::onetbb : Tasking::std_threads;
+    return FACET_USE_ONETBB ? Tasking::onetbb : FACET_HAS_THREADS ? Tasking::std_threads : Tasking::none;
   return tasking;
 }
 
@@ -51,6 +56,7 @@ namespace {
 // run, so that threads() is the number of threads that really work. The other backends
 // run as many threads as asked; 0 means the same cores oneTBB would count.
 int resolve_threads(int threads, Tasking tasking) {
+  if (tasking == Tasking::none) return 1;
   const int wanted = std::min(threads > 0 ? threads : available_cores(), kMaxPoolThreads);
 #if FACET_USE_ONETBB
   if (tasking == Tasking::onetbb) {
@@ -77,6 +83,7 @@ WorkerPool::WorkerPool(int threads, Tasking tasking, CallerPool pool)
     return;
   }
 #endif
+#if FACET_HAS_THREADS
   if (tasking_ == Tasking::std_threads) {
     // A thread that fails to start throws; the ones started stop in the destructor.
     struct StopOnThrow {
@@ -91,6 +98,7 @@ WorkerPool::WorkerPool(int threads, Tasking tasking, CallerPool pool)
     }
     guard.pool = nullptr;
   }
+#endif
 }
 
 WorkerPool::~WorkerPool() { stop_workers(); }
@@ -101,7 +109,9 @@ void WorkerPool::stop_workers() {
     stopping_.store(true);
   }
   wake_.notify_all();
+#if FACET_HAS_THREADS
   for (int t = 0; t < worker_count_; ++t) workers_[t].join();
+#endif
   worker_count_ = 0;
 }
 

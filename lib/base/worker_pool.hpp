@@ -18,8 +18,16 @@
 #define FACET_TSAN 0
 #endif
 
-#ifndef FACET_HAS_ONETBB  // the build defines it 0 when facet is built without oneTBB
+// The build defines both from FACET_TASKING (CMakeLists.txt): onetbb 1 1, std_threads
+// 0 1, none 0 0. Without threads no code path of facet starts one (tools/check_no_threads.sh).
+#ifndef FACET_HAS_ONETBB
 #define FACET_HAS_ONETBB 1
+#endif
+#ifndef FACET_HAS_THREADS
+#define FACET_HAS_THREADS 1
+#endif
+#if FACET_HAS_ONETBB && !FACET_HAS_THREADS
+#error "FACET_HAS_ONETBB needs FACET_HAS_THREADS"
 #endif
 #define FACET_USE_ONETBB (FACET_HAS_ONETBB && !FACET_TSAN)
 
@@ -42,11 +50,11 @@
 namespace facet::pipeline {
 
 // Whether this build can run `tasking` (onetbb: only with oneTBB, not under TSan, where
-// it is replaced by std_threads and reported as such).
+// it is replaced by std_threads and reported as such; std_threads: only with threads).
 bool tasking_available(Tasking tasking);
 
-// The backend `tasking` runs on in this build (automatic resolved; onetbb under TSan is
-// std_threads).
+// The backend `tasking` runs on in this build (automatic resolved: onetbb, else
+// std_threads, else none; onetbb under TSan is std_threads).
 Tasking resolve_tasking(Tasking tasking);
 
 // The cores this process may run on (its affinity mask), at least 1.
@@ -119,8 +127,10 @@ class WorkerPool {
   int threads_;
   Tasking tasking_;
   CallerPool caller_;
+#if FACET_HAS_THREADS
   // std_threads: threads_ - 1 workers; the caller takes part in every loop.
   std::thread workers_[kMaxPoolThreads - 1];
+#endif
   int worker_count_ = 0;
   std::mutex mutex_;
   std::condition_variable wake_, done_;

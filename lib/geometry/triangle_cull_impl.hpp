@@ -43,7 +43,13 @@ struct TriangleCullImpl {
     if constexpr (L == 8) return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
     else
 #endif
+#if defined(__aarch64__)
+    // No movemask on NEON: a set lane is all ones, so AND with its bit and add across.
+    const std::uint32_t lane_bit[4] = {1, 2, 4, 8};
+    return unsigned(vaddvq_u32(vandq_u32(m, vld1q_u32(lane_bit))));
+#else
     return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m)));
+#endif
   }
 
   // Writes the lanes of `index` where `m` is set to out[0, count) and returns count,

@@ -44,15 +44,16 @@ struct IsaKernels {
   TilePasses passes(const ShadingQuality& q) const { return {rasterize, at(q).shade}; }
 };
 
-// The row for `isa` (scalar, sse4_2, avx2 or avx512; automatic: best_isa()). The caller
-// checks isa_supported() first: a row of an ISA the CPU lacks would fault when called.
+// The row for `isa` (scalar, sse4_2, avx2, avx512 or neon; automatic: best_isa()). The
+// caller checks isa_supported() first: a row of an ISA the CPU lacks would fault when
+// called, and an ISA this build lacks (isa_built) gets the scalar row.
 const IsaKernels& kernels_for(Isa isa);
 
 // The widest ISA this CPU supports.
 Isa best_isa();
 
-// The rows, one defined in each kernels_<isa>.cpp.
-extern const IsaKernels kScalarKernels, kSse42Kernels, kAvx2Kernels, kAvx512Kernels;
+// The rows, one defined in each kernels_<isa>.cpp that FACET_ISAS builds.
+extern const IsaKernels kScalarKernels, kSse42Kernels, kAvx2Kernels, kAvx512Kernels, kNeonKernels;
 
 // Every shading quality setting, as X(pow, inv_sqrt).
 #define FACET_EACH_QUALITY(X)                                                                            \

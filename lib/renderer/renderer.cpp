@@ -111,12 +111,13 @@ Status check_settings(const RendererSettings& s) {
   if (s.threads < 0 || s.threads > kMaxThreads)
     return Status::error(StatusCode::invalid_argument, "threads must be in [0, " + std::to_string(kMaxThreads) +
                                                            "], got " + std::to_string(s.threads));
-  if (s.tasking > Tasking::caller)
+  if (s.tasking > Tasking::none)
     return Status::error(StatusCode::invalid_argument,
                          "tasking must be a Tasking value, got " + std::to_string(int(s.tasking)));
   if (!tasking_available(s.tasking))
-    return Status::error(StatusCode::unsupported, std::string("tasking ") + to_string(s.tasking) +
-                                                      ": this build of facet has no oneTBB");
+    return Status::error(StatusCode::unsupported,
+                         std::string("tasking ") + to_string(s.tasking) + ": this build of facet has no " +
+                             (s.tasking == Tasking::onetbb ? "oneTBB" : "threads") + " (FACET_TASKING)");
   if (s.tasking == Tasking::caller && !s.caller_pool.run)
     return Status::error(StatusCode::invalid_argument, "tasking caller needs caller_pool.run");
   if (s.bin_budget_bytes > kMaxBinBudgetBytes)
@@ -149,7 +150,9 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   if (Status st = check_settings(s); !st.ok()) return st;
   Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
   if (!isa_supported(chosen))
-    return Status::error(StatusCode::unsupported, std::string("this CPU lacks ") + to_string(chosen));
+    return Status::error(StatusCode::unsupported, isa_built(chosen) ? std::string("this CPU lacks ") + to_string(chosen)
+                                                                    : std::string("this build of facet has no ") +
+                                                                          to_string(chosen) + " kernels (FACET_ISAS)");
   const Sizing z = sizing_for(s);
   const int max_tiles = z.max_tiles;
 

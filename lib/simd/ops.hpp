@@ -1,6 +1,6 @@
 // The vector operations the kernels use, behind one traits type per lane layout:
-// XsimdOps<Arch> for xsimd batches (SSE4.2, AVX2+FMA, AVX-512) and Lane1Ops for the
-// one-lane scalar build. Kernels are templates over Ops and written once.
+// XsimdOps<Arch> for xsimd batches (SSE4.2, AVX2+FMA, AVX-512, NEON on AArch64) and
+// Lane1Ops for the one-lane scalar build. Kernels are templates over Ops and written once.
 #pragma once
 
 #include "simd/isa_namespace.hpp"
@@ -11,16 +11,40 @@
 
 #include "simd/lane1.hpp"
 
+#if defined(__x86_64__)
 #include <xmmintrin.h>  // SSE, part of baseline x86-64: Lane1Ops's estimates
+#define FACET_SIMD_X86 1
+#elif defined(__aarch64__)
+#include <arm_neon.h>  // Advanced SIMD, part of baseline AArch64: the estimates, both layouts
+#define FACET_SIMD_NEON 1
+#else
+#error "facet's kernels are written for x86-64 and AArch64"
+#endif
 
-#if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
+#if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__) || defined(FACET_SIMD_NEON)
 #include <xsimd/xsimd.hpp>
+#define FACET_SIMD_XSIMD 1
 #endif
 
 namespace facet::simd {
 inline namespace FACET_ISA {
 
-#if defined(__SSE4_2__) || defined(__AVX2__) || defined(__AVX512F__)
+#if defined(FACET_SIMD_NEON)
+// AArch64's estimates have 8 bits (FRSQRTE, FRECPE: Arm ARM, "FPRSqrtEstimate"), not
+// x86's 12: one Newton step of the instruction pair made for it (FRSQRTS computes
+// (3 - a b) / 2, FRECPS 2 - a b) brings them to about 2^-16 relative, better than
+// rsqrtps / rcpps, so a quality setting with a bare estimate keeps x86's error bound.
+inline float32x4_t neon_rsqrt_estimate(float32x4_t a) {
+  const float32x4_t y = vrsqrteq_f32(a);
+  return vmulq_f32(y, vrsqrtsq_f32(vmulq_f32(a, y), y));
+}
+inline float32x4_t neon_rcp_estimate(float32x4_t a) {
+  const float32x4_t y = vrecpeq_f32(a);
+  return vmulq_f32(y, vrecpsq_f32(a, y));
+}
+#endif
+
+#if defined(FACET_SIMD_XSIMD)
 template <class Arch>
 struct XsimdOps {
   using F = xsimd::batch<float, Arch>;
@@ -41,12 +65,13 @@ struct XsimdOps {
 #if defined(__AVX2__)
     if constexpr (lanes == 8) return _mm256_i32gather_ps(p, idx, 4);
 #endif
+#if defined(FACET_SIMD_X86)
     if constexpr (lanes == 4) {
       return _mm_setr_ps(p[_mm_cvtsi128_si32(idx)], p[_mm_extract_epi32(idx, 1)], p[_mm_extract_epi32(idx, 2)],
                          p[_mm_extract_epi32(idx, 3)]);
-    } else {
-      return F::gather(p, idx);
-    }
+    } else
+#endif
+    return F::gather(p, idx);
   }
   static I gather(const std::uint32_t* p, I idx) {
 #if defined(__AVX512F__)
@@ -55,13 +80,14 @@ struct XsimdOps {
 #if defined(__AVX2__)
     if constexpr (lanes == 8) return _mm256_i32gather_epi32(reinterpret_cast<const int*>(p), idx, 4);
 #endif
+#if defined(FACET_SIMD_X86)
     if constexpr (lanes == 4) {
       const auto* q = reinterpret_cast<const int*>(p);
       return _mm_setr_epi32(q[_mm_cvtsi128_si32(idx)], q[_mm_extract_epi32(idx, 1)], q[_mm_extract_epi32(idx, 2)],
                             q[_mm_extract_epi32(idx, 3)]);
-    } else {
-      return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
-    }
+    } else
+#endif
+    return I::gather(reinterpret_cast<const std::int32_t*>(p), idx);
   }
   static std::int32_t first(I v) {
 #if defined(__AVX512F__)
@@ -72,20 +98,29 @@ struct XsimdOps {
     if constexpr (lanes == 8) return _mm_cvtsi128_si32(_mm256_castsi256_si128(v));
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return vgetq_lane_s32(v, 0);
+#else
     return _mm_cvtsi128_si32(v);
+#endif
   }
   template <class M, class V>
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
   // a * b + c, rounded once wherever the ISA has FMA (AVX2, AVX-512), twice otherwise.
   // The project builds with -ffp-contract=off, so this is the only way a kernel fuses.
   // xsimd 8.1 has no AVX-512 fma kernel (its generic one is a * b + c), so AVX-512 calls
-  // the instruction.
+  // the instruction; NEON too (FMLA; xsimd's neon fma needs __ARM_FEATURE_FMA, and its
+  // fnma is the generic, unfused one), which AArch64 always has: fused, as on AVX2.
   static F fma(F a, F b, F c) {
 #if defined(__AVX512F__)
     if constexpr (lanes == 16) return _mm512_fmadd_ps(a, b, c);
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return vfmaq_f32(c, a, b);
+#else
     return xsimd::fma(a, b, c);
+#endif
   }
   // c - a * b, rounded as fma is. Not fma(0 - a, b, c): with -ffp-contract=off, 0 - a is
   // an instruction of its own (it is not -a for a = +0), one more step on the chain.
@@ -94,7 +129,11 @@ struct XsimdOps {
     if constexpr (lanes == 16) return _mm512_fnmadd_ps(a, b, c);
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return vfmsq_f32(c, a, b);  // FMLS: c - a * b, one rounding
+#else
     return xsimd::fnma(a, b, c);
+#endif
   }
   static F sqrt(F a) { return xsimd::sqrt(a); }
   // The bare hardware estimates of 1/sqrt(a) and 1/a: relative error <= 2^-14 on AVX-512
@@ -108,7 +147,11 @@ struct XsimdOps {
     if constexpr (lanes == 8) return _mm256_rsqrt_ps(a);
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return neon_rsqrt_estimate(a);
+#else
     return _mm_rsqrt_ps(a);
+#endif
   }
   static F rcp_estimate(F a) {
 #if defined(__AVX512F__)
@@ -119,7 +162,11 @@ struct XsimdOps {
     if constexpr (lanes == 8) return _mm256_rcp_ps(a);
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return neon_rcp_estimate(a);
+#else
     return _mm_rcp_ps(a);
+#endif
   }
   // 1/sqrt(a): the hardware estimate and one Newton step, ~22 bits or better (xsimd 8.1's
   // rsqrt does not compile for AVX-512).
@@ -128,12 +175,29 @@ struct XsimdOps {
     // y (1.5 - 0.5 a y^2), with 1.5 - (0.5 a y) y one fnma where the ISA has FMA.
     return y * fnma(F(0.5f) * a * y, y, F(1.5f));
   }
+#if defined(FACET_SIMD_NEON)
+  // As x86's minps / maxps, which the kernels were written against: a < b ? a : b, so a
+  // NaN in either gives b (FMIN / FMAX would give the NaN).
+  static F min(F a, F b) { return vbslq_f32(vcltq_f32(a, b), a, b); }
+  static F max(F a, F b) { return vbslq_f32(vcgtq_f32(a, b), a, b); }
+  static F floor(F a) { return vrndmq_f32(a); }  // FRINTM (xsimd 8.1's neon floor is generic)
+  static F round(F a) { return vrndiq_f32(a); }  // FRINTI: the current mode, as nearbyint
+  static F to_float(I a) { return vcvtq_f32_s32(a); }
+  // As cvttps2dq: truncates, and NaN or a value outside int32 gives INT32_MIN, where FCVTZS
+  // saturates and gives 0 for NaN (Lane1Ops::to_int says why the kernels need it).
+  static I to_int(F a) {
+    const uint32x4_t in_range =
+        vandq_u32(vcgeq_f32(a, vdupq_n_f32(-2147483648.0f)), vcltq_f32(a, vdupq_n_f32(2147483648.0f)));
+    return vbslq_s32(in_range, vcvtq_s32_f32(a), vdupq_n_s32(std::numeric_limits<std::int32_t>::min()));
+  }
+#else
   static F min(F a, F b) { return xsimd::min(a, b); }
   static F max(F a, F b) { return xsimd::max(a, b); }
   static F floor(F a) { return xsimd::floor(a); }
   static F round(F a) { return xsimd::nearbyint(a); }
   static F to_float(I a) { return xsimd::to_float(a); }
   static I to_int(F a) { return xsimd::to_int(a); }  // truncates
+#endif
   static I as_int(F a) { return xsimd::bitwise_cast<I>(a); }
   static F as_float(I a) { return xsimd::bitwise_cast<F>(a); }
   template <class M>
@@ -148,7 +212,11 @@ struct XsimdOps {
     if constexpr (lanes == 8) return __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m))));
     else
 #endif
+#if defined(FACET_SIMD_NEON)
+    return -vaddvq_s32(vreinterpretq_s32_u32(m));  // a set lane is all ones: -1
+#else
     return __builtin_popcount(unsigned(_mm_movemask_ps(_mm_castsi128_ps(m))));
+#endif
   }
   template <class M>
   static bool all(M m) { return xsimd::all(m); }
@@ -182,13 +250,19 @@ struct Lane1Ops {
   static I gather(const std::uint32_t* p, I idx) { return std::int32_t(p[idx.v]); }
   static F select(Lane1Bool m, F a, F b) { return m.v ? a : b; }
   static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
-  static F fma(F a, F b, F c) { return a.v * b.v + c.v; }  // baseline x86-64: no FMA
+  static F fma(F a, F b, F c) { return a.v * b.v + c.v; }  // baseline x86-64: no FMA (unfused on AArch64 too)
   static F fnma(F a, F b, F c) { return c.v - a.v * b.v; }
   static F sqrt(F a) { return std::sqrt(a.v); }
   static F rsqrt(F a) { return 1.0f / std::sqrt(a.v); }
+#if defined(FACET_SIMD_NEON)
+  // The NEON row's estimates, lane 0 of them (neon_rsqrt_estimate: about 2^-16 relative).
+  static F rsqrt_estimate(F a) { return vgetq_lane_f32(neon_rsqrt_estimate(vdupq_n_f32(a.v)), 0); }
+  static F rcp_estimate(F a) { return vgetq_lane_f32(neon_rcp_estimate(vdupq_n_f32(a.v)), 0); }
+#else
   // SSE's scalar estimates (baseline x86-64), as the 4-lane build's: 1.5 x 2^-12 relative.
   static F rsqrt_estimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a.v))); }
   static F rcp_estimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a.v))); }
+#endif
   static F min(F a, F b) { return a.v < b.v ? a : b; }
   static F max(F a, F b) { return a.v > b.v ? a : b; }
   static F floor(F a) { return std::floor(a.v); }

@@ -81,7 +81,7 @@ class Bytes {
 inline Renderer& renderer_for(std::uint8_t choice) {
   static const std::vector<std::unique_ptr<Renderer>> renderers = [] {
     std::vector<std::unique_ptr<Renderer>> r;
-    for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512}) {
+    for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon}) {
       if (!isa_supported(isa)) continue;
       RendererSettings s;
       s.max_width = s.max_height = kCanvas;
