@@ -62,7 +62,9 @@ constexpr GoldenSize kSizes[] = {{600, 600, 15}, {1920, 1080, 120}};
 
 std::string golden_path() { return FACET_SOURCE_DIR "/tests/golden/fast_path.txt"; }
 
-// The x86 CPU vendor; "aarch64" on AArch64, whose cells have keys of their own (isa_key).
+// The x86 CPU vendor; "aarch64" on AArch64, where the scalar row checks the same cells as
+// on x86-64 (bit-identical: at the default quality the scalar row uses no hardware
+// estimate, the one thing that differs) and the neon row has cells of its own.
 std::string cpu_vendor() {
 #if !defined(__x86_64__)
   return "aarch64";
@@ -75,17 +77,6 @@ std::string cpu_vendor() {
   std::memcpy(v + 8, &c, 4);
   return v;
 #endif
-}
-
-// The ISA as a cell key names it. AArch64's scalar row takes its 1/sqrt estimate from
-// FRSQRTE and a Newton step (lib/simd/ops.hpp), not rsqrtss, so its cells are its own;
-// FRSQRTE is specified bit for bit (Arm ARM, FPRSqrtEstimate), so they hold on any Arm CPU
-// and under qemu, which implements that pseudocode.
-std::string isa_key(Isa isa) {
-#if defined(__aarch64__)
-  if (isa == Isa::scalar) return "scalar-aarch64";
-#endif
-  return to_string(isa);
 }
 
 // Whether an ISA's output depends on the CPU vendor (hardware reciprocal square root
@@ -139,7 +130,7 @@ void dump_planes(const std::string& dir, std::string key, const facet::test::Fra
 std::string cell_key(std::string_view scene, const GoldenSize& size, Shading mode, Isa isa) {
   std::ostringstream k;
   k << scene << ' ' << size.width << 'x' << size.height << ' ' << size.divs << ' ' << to_string(mode) << ' '
-    << isa_key(isa);
+    << to_string(isa);
   return k.str();
 }
 

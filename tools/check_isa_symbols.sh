@@ -26,7 +26,8 @@ for obj in "${objects[@]}"; do
     sse4_2) arch='xsimd::sse4_2\b' ;;
     avx2) arch='xsimd::fma3<xsimd::avx2>|xsimd::avx2\b' ;;
     avx512) arch='xsimd::avx512(bw|dq|cd|f)\b' ;;
-    neon) arch='xsimd::neon(64)?\b' ;;
+    # xsimd's wrappers of NEON intrinsics: AArch64's baseline, the same code in every object.
+    neon) arch='xsimd::neon(64)?\b|^xsimd::kernel::wrap::' ;;
     *) echo "check_isa_symbols: $obj: no xsimd architecture known for row '$isa'"; exit 2 ;;
   esac
   bad=$("$nm" -C --defined-only "$obj" | awk '$2 ~ /^[WVuw]$/ { $1 = ""; $2 = ""; sub(/^  /, ""); print }' |

@@ -26,6 +26,26 @@
 #define FACET_SIMD_XSIMD 1
 #endif
 
+#if defined(FACET_SIMD_NEON)
+// xsimd 8.1's neon64 takes float division and sqrt from its Armv7 neon kernels: a
+// reciprocal estimate with two Newton steps, not IEEE (2.2e-7 relative for 1/sqrt(a),
+// test_quality_math), where AArch64 has FDIV and FSQRT, correctly rounded as divps and
+// sqrtps. Explicit specializations, so that every use of the batch's operator/ and of
+// xsimd::sqrt in a kernel takes them (each file that includes xsimd for neon64 and
+// divides must include this header: the kernels do; geometry_stage.cpp does not divide).
+namespace xsimd::kernel {
+template <>
+inline batch<float, neon64> div<neon64>(batch<float, neon64> const& lhs, batch<float, neon64> const& rhs,
+                                        requires_arch<neon>) noexcept {
+  return vdivq_f32(lhs, rhs);
+}
+template <>
+inline batch<float, neon64> sqrt<neon64>(batch<float, neon64> const& arg, requires_arch<neon>) noexcept {
+  return vsqrtq_f32(arg);
+}
+}  // namespace xsimd::kernel
+#endif
+
 namespace facet::simd {
 inline namespace FACET_ISA {
 
