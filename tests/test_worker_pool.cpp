@@ -32,7 +32,9 @@ struct AllowThreads {
 };
 
 int thread_limit() {
-#if !FACET_USE_ONETBB
+#if !FACET_HAS_THREADS
+  return 1;  // FACET_TASKING=none: the default pool is the calling thread alone
+#elif !FACET_USE_ONETBB
   return 1 << 30;  // std::threads, as many as asked
 #else
   return int(tbb::global_control::active_value(tbb::global_control::max_allowed_parallelism));
