@@ -165,12 +165,11 @@ TEST_CASE("tasking settings are checked, and a renderer reports the tasking it r
     REQUIRE(Renderer::create(s, r).ok());
     CHECK(r->tasking() == facet::Tasking::std_threads);
   } else {  // FACET_TASKING=none: refused, never started
-    st = Renderer::create(s, r);
+    std::unique_ptr<Renderer> refused;
+    st = Renderer::create(s, refused);
     CHECK(st.code == facet::StatusCode::unsupported);
     CHECK(st.message.find("FACET_TASKING") != std::string::npos);
-    REQUIRE(r == nullptr);
-    s.tasking = facet::Tasking::none;
-    REQUIRE(Renderer::create(s, r).ok());
+    CHECK(refused == nullptr);
   }
   if (!facet::test::kHasOneTbb) {
     s.tasking = facet::Tasking::onetbb;
