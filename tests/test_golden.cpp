@@ -26,7 +26,9 @@
 // bits and every cell is checked in both.
 #include <doctest/doctest.h>
 
+#if defined(__x86_64__)
 #include <cpuid.h>
+#endif
 
 #include <cstdint>
 #include <cstdlib>
@@ -49,7 +51,7 @@ using namespace facet;
 namespace {
 
 constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
-constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 
 struct GoldenSize {
   int width, height, divs;
@@ -60,7 +62,13 @@ constexpr GoldenSize kSizes[] = {{600, 600, 15}, {1920, 1080, 120}};
 
 std::string golden_path() { return FACET_SOURCE_DIR "/tests/golden/fast_path.txt"; }
 
+// The x86 CPU vendor; "aarch64" on AArch64, where the scalar row checks the same cells as
+// on x86-64 (bit-identical: at the default quality the scalar row uses no hardware
+// estimate, the one thing that differs) and the neon row has cells of its own.
 std::string cpu_vendor() {
+#if !defined(__x86_64__)
+  return "aarch64";
+#else
   unsigned a = 0, b = 0, c = 0, d = 0;
   if (!__get_cpuid(0, &a, &b, &c, &d)) return "unknown";
   char v[13] = {};
@@ -68,6 +76,7 @@ std::string cpu_vendor() {
   std::memcpy(v + 4, &d, 4);
   std::memcpy(v + 8, &c, 4);
   return v;
+#endif
 }
 
 // Whether an ISA's output depends on the CPU vendor (hardware reciprocal square root
@@ -213,7 +222,7 @@ TEST_CASE("the fast path's color, 1/z and ids match the golden hashes") {
            "# size, divs, mode, ISA.\n"
            "# Regenerate only for a deliberate change of output, and say why in the commit:\n"
            "#   FACET_GOLDEN_UPDATE=1 build/test_golden\n"
-        << "# vendor: " << vendor << "\n";
+        << "# vendor: " << (vendor == "aarch64" ? golden.vendor : vendor) << "\n";  // the x86 cells' vendor
     for (const auto& [key, h] : golden.hashes) out << key << ' ' << h << '\n';
     REQUIRE_MESSAGE(out.good(), "could not write ", golden_path());
     MESSAGE("wrote ", golden.hashes.size(), " golden hashes to ", golden_path());

@@ -11,6 +11,7 @@ packages=(
   gnuplot-nox libosmesa6-dev
   libsdl2-dev xvfb xauth  # the interactive viewer (tools/viewer) and its test under a virtual X server
   clang-14 libclang-rt-14-dev  # the libFuzzer targets (tools/fuzz.sh); the build itself is GCC
+  g++-aarch64-linux-gnu qemu-user  # the NEON build and its tests (cmake/aarch64-linux-gnu.cmake)
 )
 
 missing=()
