@@ -307,8 +307,10 @@ if(FACET_BUILD_TESTS)
   find_program(FACET_XVFB_RUN xvfb-run)
   if(NOT TARGET facet_viewer OR NOT FACET_XVFB_RUN)
     list(FILTER FACET_TESTS EXCLUDE REGEX "test_viewer\\.cpp$")
-    add_test(NAME test_viewer COMMAND ${CMAKE_COMMAND} -E echo "skipped: facet_viewer (SDL2) or xvfb-run missing")
-    set_tests_properties(test_viewer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: facet_viewer" LABELS viewer)
+    if(NOT TEST test_viewer)  # not already skipped above, for want of the command line or io
+      add_test(NAME test_viewer COMMAND ${CMAKE_COMMAND} -E echo "skipped: facet_viewer (SDL2) or xvfb-run missing")
+      set_tests_properties(test_viewer PROPERTIES SKIP_REGULAR_EXPRESSION "skipped: facet_viewer" LABELS viewer)
+    endif()
   endif()
   if(FACET_NO_EXCEPTIONS)  # it checks out_of_memory, which a core without exceptions cannot return
     list(FILTER FACET_TESTS EXCLUDE REGEX "test_out_of_memory\\.cpp$")
