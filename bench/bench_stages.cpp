@@ -342,9 +342,11 @@ void register_matrix() {
           const Config c{mode, w, h, divs};
           benchmark::RegisterBenchmark(name, [stage, c](benchmark::State& s) { bench_stage(s, stage, c); })
               ->Unit(benchmark::kMillisecond);
-          // Phong's per-pixel shading at the other named qualities (the standard one is above).
+          // Phong's per-pixel shading at the other named qualities (the standard one is above), and
+          // fastest's pair with the divide for z (what Recip::estimate buys).
           if (stage != Stage::shade || mode != Shading::phong) continue;
-          for (ShadingQuality q : {kQualityExact, kQualityFast, kQualityFastest}) {
+          const ShadingQuality fastest_divide{SpecularPow::fast, InvSqrt::estimate};
+          for (ShadingQuality q : {kQualityExact, kQualityFast, fastest_divide, kQualityFastest}) {
             const std::string named = std::string(name) + "/quality=" + facet::to_string(q);
             benchmark::RegisterBenchmark(named.c_str(), [c, q](benchmark::State& s) {
               bench_stage(s, Stage::shade, c, q);

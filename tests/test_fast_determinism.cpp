@@ -397,9 +397,12 @@ TEST_CASE("reserve() between frames changes the capacity") {
 
 TEST_CASE("every shading quality setting is deterministic across thread counts and is applied") {
   const Scene& scene = facet::test::builtin_scene("spheres", 15);
-  for (SpecularPow p : {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast}) {
-    for (InvSqrt q : {InvSqrt::exact, InvSqrt::newton, InvSqrt::estimate}) {
-      const ShadingQuality quality{p, q};
+  std::vector<ShadingQuality> qualities;
+  for (SpecularPow p : {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast})
+    for (InvSqrt q : {InvSqrt::exact, InvSqrt::newton, InvSqrt::estimate}) qualities.push_back({p, q});
+  qualities.push_back(kQualityFastest);  // the one setting with Recip::estimate
+  {
+    for (const ShadingQuality& quality : qualities) {
       RendererSettings one = settings_for(600, 600, 1), three = settings_for(600, 600, 3);
       one.quality = three.quality = quality;
       auto r1 = make_renderer(one);

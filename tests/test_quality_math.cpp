@@ -6,7 +6,8 @@
 //        1 (about 4e8; the scene format allows any s >= 0, and above it nothing is lit),
 //        x in (cut, 1]: spaced evenly, log-spaced, and the 512 floats below 1;
 //   1/sqrt(a): every float in [1, 4) (both exponent parities, every mantissa) and a
-//        stride over all positive normal floats.
+//        stride over all positive normal floats;
+//   1/x (Recip, Phong's z from 1/z): every float in [1, 2) and a stride over [2^-125, 2^125].
 // The printed figures are what the header's table states; the bounds asserted here are
 // the header's.
 #include <doctest/doctest.h>
@@ -21,6 +22,7 @@
 #include "support/build_flavor.hpp"
 #include "facet/isa.hpp"
 #include "facet/quality.hpp"
+#include "facet/renderer.hpp"
 #include "kernels/kernels.hpp"
 #include "shading/light_set.hpp"
 
@@ -99,6 +101,32 @@ PowInputs pow_inputs() {
   return in;
 }
 
+// Relative error of 1/x: the divide is correctly rounded (2^-24); the estimate's bound is
+// the instruction's specified one (vrcp14ps 2^-14; rcpps 1.5 x 2^-12).
+double recip_bound(Recip m, Isa isa) {
+  if (m == Recip::exact) return 0x1p-24;
+  return isa == Isa::avx512 ? 0x1p-14 : 1.5 * 0x1p-12;
+}
+
+std::vector<float> recip_inputs() {
+  std::vector<float> a;
+  const std::uint32_t step = kSanitized ? 61 : 1;
+  for (std::uint32_t bits = 0x3f800000u; bits < 0x40000000u; bits += step) {  // [1, 2): every mantissa
+    float v;
+    std::memcpy(&v, &bits, 4);
+    a.push_back(v);
+  }
+  // [2^-125, 2^125]: beyond, rcpps's result leaves the normal range (1/z of a depth buffer
+  // never gets there: z is at least the near plane's and at most far's).
+  for (std::uint32_t bits = 0x01000000u; bits <= 0x7e000000u; bits += 65537u) {
+    float v;
+    std::memcpy(&v, &bits, 4);
+    a.push_back(v);
+  }
+  while (a.size() % 16) a.push_back(1.0f);
+  return a;
+}
+
 std::vector<float> inv_sqrt_inputs() {
   std::vector<float> a;
   std::uint32_t step = kSanitized ? 61 : 1;
@@ -169,6 +197,47 @@ TEST_CASE("1/sqrt at every InvSqrt setting is within the bound the header states
   }
 }
 
+TEST_CASE("1/x at every built Recip setting is within the bound the header states, every ISA") {
+  const std::vector<float> a = recip_inputs();
+  std::vector<float> out(a.size());
+  for (Isa isa : kIsas) {
+    if (!isa_supported(isa)) continue;
+    for (const ShadingQuality q : {kQualityStandard, kQualityFast, kQualityFastest}) {
+      kernels_for(isa).at(q).recip(a.data(), out.data(), int(a.size()));
+      double max_rel = 0;
+      std::size_t worst = 0;
+      for (std::size_t i = 0; i < a.size(); ++i) {
+        const double ref = 1.0 / double(a[i]);
+        const double rel = std::fabs(double(out[i]) - ref) / ref;
+        if (!(rel <= max_rel)) max_rel = rel, worst = i;
+      }
+      MESSAGE(std::string(to_string(isa)), " ", to_string(q), " recip ", std::string(to_string(q.recip)),
+              ": max relative error ", max_rel, " (at x = ", a[worst], ")");
+      INFO(std::string(to_string(isa)), " ", to_string(q));
+      CHECK(max_rel <= recip_bound(q.recip, isa));
+    }
+  }
+}
+
+TEST_CASE("only the fastest level has the reciprocal estimate; any other setting with it is refused") {
+  CHECK(kQualityFastest.recip == Recip::estimate);
+  CHECK(kQualityStandard.recip == Recip::exact);
+  CHECK(quality_built(kQualityFastest));
+  CHECK(!quality_built(ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate}));
+  CHECK(!quality_built(ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip(7)}));
+  for (const ShadingQuality bad : {ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate},
+                                   ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip(7)}}) {
+    RendererSettings settings;
+    settings.max_width = settings.max_height = 64;
+    settings.quality = bad;
+    std::size_t bytes = 0;
+    const Status st = Renderer::memory_required(settings, bytes);
+    INFO(st.message);
+    CHECK(st.code == StatusCode::invalid_argument);
+    CHECK(st.message.find("recip") != std::string::npos);
+  }
+}
+
 TEST_CASE("quality names round-trip and bad names are refused") {
   for (SpecularPow p : kPows) {
     for (InvSqrt r : kInvSqrts) {
@@ -182,6 +251,13 @@ TEST_CASE("quality names round-trip and bad names are refused") {
   CHECK(to_string(ShadingQuality{}) == "standard");
   CHECK(to_string(ShadingQuality{SpecularPow::polynomial, InvSqrt::estimate}) == "polynomial/estimate");
   CHECK(*parse_quality("fast/exact") == ShadingQuality{SpecularPow::fast, InvSqrt::exact});
+  // The fastest level is the fast/estimate pair with the reciprocal estimate for z; the
+  // pair's own name keeps the divide.
+  CHECK(*parse_quality("fastest") == kQualityFastest);
+  CHECK(to_string(ShadingQuality{SpecularPow::fast, InvSqrt::estimate}) == "fast/estimate");
+  CHECK(*parse_quality("fast/estimate") == ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip::exact});
+  CHECK(to_string(ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate}) ==
+        "polynomial/newton/estimate");
   for (const char* bad : {"", "Fast", "fast/", "/newton", "fast/newton/x", "polynomial", "exact/exact/", "best"})
     CHECK_MESSAGE(!parse_quality(bad).has_value(), bad);
 }

@@ -1,7 +1,8 @@
 // facet: the fast renderer's shading quality (docs/design.md section 2, "Quality levels").
 //
-// The fast path's shading approximates two functions in float lanes; each is a knob with
-// three settings, and four named levels pick common pairs. The renderer picks the kernels
+// The fast path's shading approximates functions in float lanes; each is a knob (x^s and
+// 1/sqrt with three settings, Phong's 1/iz with two), and four named levels pick common
+// settings. The renderer picks the kernels
 // of its setting once, at create() or reserve() (compile-time template parameters, one
 // build per pair and ISA): no branch per pixel. Quality changes only lighting (Phong per
 // pixel; flat and Gouraud per triangle or corner), never coverage, depth or ids.
@@ -22,6 +23,10 @@
 //   InvSqrt::exact               1e-7      1e-7            1e-7      2.6e-5
 //   InvSqrt::newton              1e-7      2.5e-7          1.5e-7    6.4e-5
 //   InvSqrt::estimate            3.7e-4    3.7e-4          6.1e-5    0.093 (AVX-512: 0.016)
+//
+//   1/x, relative error, x in [2^-125, 2^125]   scalar / SSE4.2 / AVX2   AVX-512
+//   Recip::exact                                6e-8 (2^-24)             6e-8
+//   Recip::estimate                             3.7e-4 (1.5 x 2^-12)     6.1e-5 (2^-14)
 //
 // (Measured on an AMD EPYC with AVX-512, with a margin: exact x^s 3.0e-8, polynomial
 // 1.27e-7, fast 4.3e-5 (AVX-512) and 1.16e-4 (rcpps, 2.6e-4 relative on this CPU; the
@@ -62,30 +67,51 @@ enum class InvSqrt : std::uint8_t {
   estimate,  // the hardware estimate alone (12 bits; AVX-512: 14 bits)
 };
 
+// 1/iz, Phong's z recovered from the interpolated 1/z (P = (x', y', 1) z, docs/design.md
+// section 1). Pass 2 of Phong pixels only: Gouraud's I/iz, flat and per-corner lighting
+// keep the divide.
+enum class Recip : std::uint8_t {
+  exact,     // IEEE divide (default)
+  estimate,  // the hardware reciprocal estimate alone (12 bits; AVX-512: 14 bits); only
+             // kQualityFastest has kernels with it (docs/design.md section 2)
+};
+
 struct ShadingQuality {
   SpecularPow pow = SpecularPow::polynomial;
   InvSqrt inv_sqrt = InvSqrt::newton;
+  Recip recip = Recip::exact;
   friend constexpr bool operator==(const ShadingQuality&, const ShadingQuality&) = default;
 };
 
 inline constexpr int kSpecularPowMethods = 3;
 inline constexpr int kInvSqrtMethods = 3;
+inline constexpr int kRecipMethods = 2;
 
 // The named levels. `standard` is the default, bit for bit the arithmetic of
 // tests/golden/fast_path.txt.
 inline constexpr ShadingQuality kQualityExact{SpecularPow::exact, InvSqrt::exact};
 inline constexpr ShadingQuality kQualityStandard{SpecularPow::polynomial, InvSqrt::newton};
 inline constexpr ShadingQuality kQualityFast{SpecularPow::fast, InvSqrt::newton};
-inline constexpr ShadingQuality kQualityFastest{SpecularPow::fast, InvSqrt::estimate};
+inline constexpr ShadingQuality kQualityFastest{SpecularPow::fast, InvSqrt::estimate, Recip::estimate};
 
 const char* to_string(SpecularPow p);  // "exact", "polynomial", "fast"
 const char* to_string(InvSqrt r);      // "exact", "newton", "estimate"
+const char* to_string(Recip r);        // "exact", "estimate"
+
+// Whether the kernels are built for `q`: every (pow, inv_sqrt) pair with Recip::exact, and
+// kQualityFastest. The renderer refuses any other setting (invalid_argument).
+constexpr bool quality_built(const ShadingQuality& q) {
+  return int(q.pow) < kSpecularPowMethods && int(q.inv_sqrt) < kInvSqrtMethods &&
+         (q.recip == Recip::exact || q == kQualityFastest);
+}
 
 // A level's name ("exact", "standard", "fast", "fastest"), or "POW/INVSQRT" for any other
-// pair (e.g. "polynomial/estimate").
+// pair (e.g. "polynomial/estimate"; "fast/estimate" is the fastest level with the divide),
+// with "/RECIP" appended when recip is not exact.
 std::string to_string(const ShadingQuality& q);
 
-// Inverse of to_string(ShadingQuality): a level name or "POW/INVSQRT"; nullopt otherwise.
+// Inverse of to_string(ShadingQuality): a level name or "POW/INVSQRT" (recip exact);
+// nullopt otherwise.
 std::optional<ShadingQuality> parse_quality(std::string_view name);
 
 }  // namespace facet

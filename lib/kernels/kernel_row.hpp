@@ -36,6 +36,15 @@ void inv_sqrt_probe(const float* x, float* out, int n) {
     Ops::store(out + i, simd::inv_sqrt<Ops, Q.inv_sqrt>(Ops::load(x + i)));
 }
 
+template <class Ops, ShadingQuality Q>
+void recip_probe(const float* x, float* out, int n) {
+  for (int i = 0; i + Ops::lanes <= n; i += Ops::lanes) {
+    const typename Ops::F a = Ops::load(x + i);
+    if constexpr (Q.recip == Recip::exact) Ops::store(out + i, typename Ops::F(1.0f) / a);
+    else Ops::store(out + i, Ops::rcp_estimate(a));
+  }
+}
+
 // Entry k of a setting's variants: key k of simd::kLightKeyTable at a keyed level, the
 // general kernel elsewhere (kernels/kernels.hpp).
 template <ShadingQuality Q, std::size_t k>
@@ -48,7 +57,8 @@ constexpr ShadeKernels shade_kernels(std::index_sequence<k...>) {
           {&Tile::template shade_tile<Q, kVariantKey<Q, k>>...},
           {LightBatchOf::template fn<Q, kVariantKey<Q, k>>()...},
           &pow_probe<Ops, Q>,
-          &inv_sqrt_probe<Ops, Q>};
+          &inv_sqrt_probe<Ops, Q>,
+          &recip_probe<Ops, Q>};
 }
 
 template <class Ops, class LightBatchOf, ShadingQuality Q>
@@ -73,6 +83,7 @@ constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull) {
           {shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::exact>(),
            shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::polynomial>(),
            shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::fast>()},
+          shade_kernels<Ops, LightBatchOf, kQualityFastest>(),
           cull};
 }
 

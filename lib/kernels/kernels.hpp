@@ -23,6 +23,8 @@ namespace facet::pipeline {
 // approximation exactly as its kernels compile it (tests/test_quality_math.cpp).
 using PowProbeFn = void (*)(const float* x, const float* s, float* out, int n);
 using InvSqrtProbeFn = void (*)(const float* x, float* out, int n);
+// out[i] = 1/x[i] as the setting's Phong pass 2 recovers z (Recip).
+using RecipProbeFn = void (*)(const float* x, float* out, int n);
 
 // What one shading quality setting changes in a row. The tile passes and batch lighting
 // come in variants keyed on the frame, indexed by simd::light_key_index() (index 0: the
@@ -35,6 +37,7 @@ struct ShadeKernels {
   std::array<LightBatchFn, simd::kLightKeys> light_batch;   // flat triangles and Gouraud corners
   PowProbeFn pow;
   InvSqrtProbeFn inv_sqrt;
+  RecipProbeFn recip;
 
   // The variant index for a frame: its key's, or the general kernel's when `keyed` is
   // false. Pass 2's variants are Phong kernels: other modes take index 0 there
@@ -53,11 +56,15 @@ inline constexpr bool has_keyed_variants(const ShadingQuality& q) { return q == 
 struct IsaKernels {
   Isa isa;
   TileRasterFn rasterize;  // tile pass 1 alone (no quality setting)
-  // [SpecularPow][InvSqrt]
+  // [SpecularPow][InvSqrt], Recip::exact
   std::array<std::array<ShadeKernels, kInvSqrtMethods>, kSpecularPowMethods> shading;
+  ShadeKernels fastest;           // kQualityFastest (the one setting with Recip::estimate)
   TriangleCullFn triangle_cull;   // a cached chunk's triangles, many at a time
 
-  const ShadeKernels& at(const ShadingQuality& q) const { return shading[int(q.pow)][int(q.inv_sqrt)]; }
+  // q must be quality_built (facet/quality.hpp; the renderer checks it).
+  const ShadeKernels& at(const ShadingQuality& q) const {
+    return q.recip == Recip::exact ? shading[int(q.pow)][int(q.inv_sqrt)] : fastest;
+  }
   // The two tile passes one by one (benchmarks, tests); `variant` indexes the keyed pass 2
   // (ShadeKernels; 0: the general kernel).
   TilePasses passes(const ShadingQuality& q, int variant = 0) const { return {rasterize, at(q).shade[variant]}; }
@@ -86,8 +93,8 @@ static_assert(simd::kLightKeys == 11, "FACET_EACH_KEYED_VARIANT lists every key 
 // The AVX2 build of batch lighting at each quality and key, which the AVX-512 row uses too
 // (kernels_avx512.cpp). Defined in kernels_avx2.cpp as explicit specializations: ordinary
 // symbols, where an instantiation would be a weak one outside the ISA's namespace
-// (tools/check_isa_symbols.sh). Every quality has the general key; the keyed levels
-// (has_keyed_variants) have every key.
+// (tools/check_isa_symbols.sh). Every quality (and kQualityFastest) has the general key;
+// the keyed levels (has_keyed_variants) have every key.
 template <ShadingQuality Q, simd::LightKey K>
 void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, LightBatch& batch);
 #define FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(Q, K) \
@@ -96,6 +103,7 @@ void light_batch_avx2(const simd::LightSet& lights, float specular, float cut, L
 #define FACET_DECLARE_LIGHT_BATCH_AVX2(P, R) \
   FACET_DECLARE_LIGHT_BATCH_AVX2_KEY((ShadingQuality{SpecularPow::P, InvSqrt::R}), simd::kGeneralLightKey)
 FACET_EACH_QUALITY(FACET_DECLARE_LIGHT_BATCH_AVX2)
+FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(kQualityFastest, simd::kGeneralLightKey)
 #define FACET_DECLARE_LIGHT_BATCH_AVX2_STANDARD(k) FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(kQualityStandard, simd::kLightKeyTable[k])
 #define FACET_DECLARE_LIGHT_BATCH_AVX2_FASTEST(k) FACET_DECLARE_LIGHT_BATCH_AVX2_KEY(kQualityFastest, simd::kLightKeyTable[k])
 FACET_EACH_KEYED_VARIANT(FACET_DECLARE_LIGHT_BATCH_AVX2_STANDARD)

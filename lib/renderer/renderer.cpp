@@ -127,6 +127,10 @@ Status check_settings(const RendererSettings& s) {
     return Status::error(StatusCode::invalid_argument, "quality: pow " + std::to_string(int(s.quality.pow)) +
                                                            " or inv_sqrt " + std::to_string(int(s.quality.inv_sqrt)) +
                                                            " is not a SpecularPow / InvSqrt value");
+  if (!quality_built(s.quality))
+    return Status::error(StatusCode::invalid_argument,
+                         "quality: recip " + std::to_string(int(s.quality.recip)) +
+                             " has kernels only at the fastest level (exact elsewhere), got " + to_string(s.quality));
   const Sizing z = sizing_for(s);
   const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
   if (s.bin_budget_bytes < z.block_bytes + min_records * kTriangleRecordBytes)

@@ -33,10 +33,20 @@ const char* to_string(InvSqrt r) {
   return "?";
 }
 
+const char* to_string(Recip r) {
+  switch (r) {
+    case Recip::exact: return "exact";
+    case Recip::estimate: return "estimate";
+  }
+  return "?";
+}
+
 std::string to_string(const ShadingQuality& q) {
   for (const NamedLevel& l : kLevels)
     if (l.quality == q) return l.name;
-  return std::string(to_string(q.pow)) + "/" + to_string(q.inv_sqrt);
+  std::string name = std::string(to_string(q.pow)) + "/" + to_string(q.inv_sqrt);
+  if (q.recip != Recip::exact) name += std::string("/") + to_string(q.recip);
+  return name;
 }
 
 std::optional<ShadingQuality> parse_quality(std::string_view name) {
