@@ -2,9 +2,8 @@
 //
 // The fast path's shading approximates functions in float lanes; each is a knob (x^s and
 // 1/sqrt with three settings, Phong's 1/iz with two), and four named levels pick common
-// settings. The renderer picks the kernels
-// of its setting once, at create() or reserve() (compile-time template parameters, one
-// build per pair and ISA): no branch per pixel. Quality changes only lighting (Phong per
+// settings. The renderer picks the kernels of its setting once, at create() or reserve()
+// (compile-time template parameters, one build per setting and ISA): no branch per pixel. Quality changes only lighting (Phong per
 // pixel; flat and Gouraud per triangle or corner), never coverage, depth or ids.
 //
 // Error bounds, measured over the whole input range by tests/test_quality_math.cpp (which
@@ -28,11 +27,17 @@
 //   Recip::exact                                6e-8 (2^-24)             6e-8
 //   Recip::estimate                             3.7e-4 (1.5 x 2^-12)     6.1e-5 (2^-14)
 //
+// Recip::estimate's relative error r scales P = (x', y', 1) z by 1 + r per pixel, so V's
+// direction and a directional light's terms do not move; a point light's L = S - P moves by
+// r |P|. On the built-in scenes it adds 0.001 to 0.002 levels RMSE to the image
+// (performance.md, "Quality levels").
+//
 // (Measured on an AMD EPYC with AVX-512, with a margin: exact x^s 3.0e-8, polynomial
 // 1.27e-7, fast 4.3e-5 (AVX-512) and 1.16e-4 (rcpps, 2.6e-4 relative on this CPU; the
 // bound allows for the specified 3.7e-4); 1/sqrt newton 0.9 / 2.2 / 2.0 / 1.3e-7 for
 // scalar / SSE4.2 / AVX2 / AVX-512; the estimates' rows are their specified bounds,
-// 1.5 x 2^-12 and 2^-14, measured 2.6e-4 and 6.0e-5.) The fast power's error is
+// 1.5 x 2^-12 and 2^-14, measured 2.6e-4 and 6.0e-5; 1/x: the divide 6.0e-8, the
+// estimates 3.2e-4 (rcpps) and 5.4e-5 (vrcp14ps).) The fast power's error is
 // absolute, not relative to x^s: a relative error r in log2 x moves x^s = e^-u by
 // u e^-u r <= r/e, whatever s.
 //

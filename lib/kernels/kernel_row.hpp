@@ -38,11 +38,8 @@ void inv_sqrt_probe(const float* x, float* out, int n) {
 
 template <class Ops, ShadingQuality Q>
 void recip_probe(const float* x, float* out, int n) {
-  for (int i = 0; i + Ops::lanes <= n; i += Ops::lanes) {
-    const typename Ops::F a = Ops::load(x + i);
-    if constexpr (Q.recip == Recip::exact) Ops::store(out + i, typename Ops::F(1.0f) / a);
-    else Ops::store(out + i, Ops::rcp_estimate(a));
-  }
+  for (int i = 0; i + Ops::lanes <= n; i += Ops::lanes)
+    Ops::store(out + i, simd::recip<Ops, Q.recip>(Ops::load(x + i)));
 }
 
 // Entry k of a setting's variants: key k of simd::kLightKeyTable at a keyed level, the

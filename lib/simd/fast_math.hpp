@@ -131,5 +131,12 @@ template <class Ops, InvSqrt M>
   else return Ops::rsqrt_estimate(a);
 }
 
+// 1/a by method M (Phong's z from 1/z).
+template <class Ops, Recip M>
+[[gnu::always_inline]] inline typename Ops::F recip(typename Ops::F a) {
+  if constexpr (M == Recip::exact) return typename Ops::F(1.0f) / a;
+  else return Ops::rcp_estimate(a);
+}
+
 }  // namespace FACET_ISA
 }  // namespace facet::simd

@@ -577,9 +577,7 @@ struct TileKernelImpl {
               // Recip::estimate (the fastest level): P scales uniformly with the estimate's
               // relative error r, so V's direction is exact and only the point lights' L
               // moves, by r |P| (include/facet/quality.hpp gives the image error).
-              F z;
-              if constexpr (Q.recip == Recip::exact) z = F(1.0f) / iz;
-              else z = Ops::rcp_estimate(iz);
+              const F z = simd::recip<Ops, Q.recip>(iz);
               p[0] = (px + F(x_bias)) * F(inv_h) * z;
               p[1] = F(view_y) * z;
               p[2] = z;
