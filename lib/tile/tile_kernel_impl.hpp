@@ -382,7 +382,7 @@ struct TileKernelImpl {
       const I zb = Ops::as_int(z);
       const I d = Ops::load(dp);
       const auto pass = inside & (zb > d);
-      rejected += std::uint32_t(Ops::count(inside ^ pass));  // pass is a subset of inside
+      rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
       Ops::store(dp, Ops::select(pass, zb, d));
       Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
       if constexpr (kPlanes > 0) {
@@ -481,7 +481,7 @@ struct TileKernelImpl {
         std::int32_t* dp = drow + i;
         const I d = Ops::load(dp);
         const auto pass = inside & (zb > d);
-        rejected += std::uint32_t(Ops::count(inside ^ pass));  // pass is a subset of inside
+        rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
         Ops::store(dp, Ops::select(pass, zb, d));
         std::uint32_t* wp = wrow + i;
         Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
