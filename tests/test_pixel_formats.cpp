@@ -232,6 +232,24 @@ TEST_CASE("pixel formats: bad views and settings are errors that name the proble
   st = plain->render(scene, Shading::flat, ColorView{pixels.data(), 64, 32, 128, PixelFormat::rgb565});
   CHECK(st.code == StatusCode::invalid_argument);
   CHECK(st.message.find("any_pixel_format") != std::string::npos);
+  // rgba8 rows that are not 4-byte words (the tile stage stores 32-bit pixels): refused
+  // without any_pixel_format, drawn through the renderer's frame with it, same pixels.
+  std::vector<std::uint8_t> aligned(64 * 32 * 4), odd(64 * 32 * 4 + 32 * 3 + 1, 0);
+  for (const std::ptrdiff_t offset : {0, 1})
+    for (const std::ptrdiff_t pitch : {256 + 3, 256}) {
+      if (offset == 0 && pitch == 256) continue;
+      CAPTURE(offset);
+      CAPTURE(pitch);
+      const ColorView view{odd.data() + offset, 64, 32, pitch};
+      st = plain->render(scene, Shading::phong, view);
+      CHECK(st.code == StatusCode::invalid_argument);
+      CHECK(st.message.find("multiples of 4") != std::string::npos);
+      REQUIRE(r->render(scene, Shading::phong, view).ok());
+      REQUIRE(plain->render(scene, Shading::phong, ColorView{aligned.data(), 64, 32, 256}).ok());
+      int differ = 0;
+      for (int y = 0; y < 32; ++y) differ += std::memcmp(view.row(y), aligned.data() + 256 * y, 256) != 0;
+      CHECK(differ == 0);
+    }
   CHECK(plain
             ->render(scene, Shading::flat, ColorView{pixels.data(), 64, 32, 256},
                      DepthView{nullptr, 64, 32, 0, d16.data(), 64})

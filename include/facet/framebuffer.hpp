@@ -32,7 +32,9 @@ constexpr int bytes_per_pixel(PixelFormat format) {
 }
 
 // Color pixels, row 0 at the top, `format` (rgba8 by default). `pitch_bytes` >=
-// bytes_per_pixel(format) * width; no alignment is required of `pixels` or the pitch.
+// bytes_per_pixel(format) * width; no alignment is required of `pixels` or the pitch, but
+// the fast renderer draws an rgba8 view in place only when both are multiples of 4 (it
+// writes pixels as 32-bit words): any other view needs RendererSettings::any_pixel_format.
 struct ColorView {
   std::uint8_t* pixels = nullptr;
   int width = 0, height = 0;

@@ -1,6 +1,7 @@
 // The fast renderer: frame orchestration over the pipeline stages.
 #include <algorithm>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <new>
 #include <string>
@@ -350,9 +351,17 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
     return Status::error(StatusCode::invalid_argument,
                          std::string("color view format ") + to_string(color.format) +
                              " needs a renderer created with RendererSettings::any_pixel_format");
-  // The tile stage writes RGBA8: into the caller's view when that is its format, into the
-  // renderer's frame otherwise, which the resolve converts.
-  const ColorView drawn = color.format == PixelFormat::rgba8
+  // The tile stage writes RGBA8 pixels as 32-bit words: into the caller's view when that is
+  // rgba8 with its pixels and rows 4-byte aligned, into the renderer's frame otherwise, which
+  // the resolve converts or copies byte by byte.
+  const bool words_aligned = reinterpret_cast<std::uintptr_t>(color.pixels) % 4 == 0 && color.pitch_bytes % 4 == 0;
+  if (color.format == PixelFormat::rgba8 && !words_aligned && !m.settings.any_pixel_format)
+    return Status::error(StatusCode::invalid_argument,
+                         "color view: the fast renderer writes rgba8 pixels as 32-bit words, so its pixels and "
+                         "pitch_bytes must be multiples of 4 (pitch " +
+                             std::to_string(color.pitch_bytes) +
+                             "), or the renderer created with RendererSettings::any_pixel_format");
+  const ColorView drawn = color.format == PixelFormat::rgba8 && words_aligned
                               ? color
                               : ColorView{m.staging.data(), color.width, color.height, 4 * std::ptrdiff_t(color.width)};
   const simd::LightSet lights = light_set_in_camera_space(scene);
