@@ -45,6 +45,10 @@ endif()
 if(NOT "scalar" IN_LIST FACET_ISAS)
   message(FATAL_ERROR "facet: FACET_ISAS must include scalar (the fallback row), got '${FACET_ISAS}'")
 endif()
+if("avx512" IN_LIST FACET_ISAS AND NOT "avx2" IN_LIST FACET_ISAS)  # kernels_avx512.cpp calls the AVX2 batch lighting
+  message(FATAL_ERROR "facet: FACET_ISAS has avx512 without avx2, whose batch lighting the avx512 row uses, "
+                      "got '${FACET_ISAS}'")
+endif()
 foreach(isa ${FACET_ISAS})
   if(NOT isa IN_LIST FACET_ISAS_ALLOWED)
     message(FATAL_ERROR "facet: FACET_ISAS has '${isa}', which a ${CMAKE_SYSTEM_PROCESSOR} build cannot have "

@@ -9,8 +9,10 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <iterator>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "support/tasking_flavor.hpp"
@@ -82,7 +84,11 @@ TEST_CASE("output is bit-identical for 1, 2, 3 and 8 threads and on every run") 
     CHECK(renderers.back()->threads() == facet::test::threads_run(t));
   }
 
-  for (std::string_view scene_name : facet::test::kFastPathScenes) {
+  std::vector<std::string_view> scene_names(std::begin(facet::test::kFastPathScenes),
+                                            std::end(facet::test::kFastPathScenes));
+  // Sanitizer builds (CI) run ~20x slower: one scene still crosses every thread count.
+  if (facet::test::kSanitized) scene_names = {"spheres"};
+  for (std::string_view scene_name : scene_names) {
     const Scene& scene = facet::test::builtin_scene(scene_name, 15);
     for (Shading mode : kModes) {
       INFO(std::string(scene_name), " ", name(mode));
@@ -434,6 +440,8 @@ TEST_CASE("every shading quality setting is deterministic across thread counts a
   for (SpecularPow p : {SpecularPow::exact, SpecularPow::polynomial, SpecularPow::fast})
     for (InvSqrt q : {InvSqrt::exact, InvSqrt::newton, InvSqrt::estimate}) qualities.push_back({p, q});
   qualities.push_back(kQualityFastest);  // the one setting with Recip::estimate
+  // Sanitizer builds (CI): the named levels only, which hold every kernel variant there is.
+  if (facet::test::kSanitized) qualities = {kQualityExact, kQualityStandard, kQualityFast, kQualityFastest};
   {
     for (const ShadingQuality& quality : qualities) {
       RendererSettings one = settings_for(600, 600, 1), three = settings_for(600, 600, 3);
