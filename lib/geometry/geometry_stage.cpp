@@ -460,12 +460,7 @@ template <Shading Mode, class Corner>
 // One culled triangle, by cause (FrameStats::culled_*).
 inline void count_cull(ChunkCounts& counts, CullCause why) {
   ++counts.culled;
-  switch (why) {
-    case CullCause::kBackFace: ++counts.cause.back_face; break;
-    case CullCause::kZeroArea: ++counts.cause.zero_area; break;
-    case CullCause::kOffScreen: ++counts.cause.off_screen; break;
-    default: ++counts.cause.between_centers; break;
-  }
+  counts.cause.add(why);
 }
 
 // A triangle with all three corners projected and inside the guard band. The snapped

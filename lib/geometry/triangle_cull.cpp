@@ -21,13 +21,9 @@ std::uint32_t triangle_cull_scalar(const Triangle* tris, std::uint32_t begin, st
       keep[kept++] = t;
       continue;
     }
-    switch (snapped_cull_cause(s, width, height, drop_small)) {
-      case CullCause::kVisible: keep[kept++] = t; break;
-      case CullCause::kBackFace: ++culled.back_face; break;
-      case CullCause::kZeroArea: ++culled.zero_area; break;
-      case CullCause::kOffScreen: ++culled.off_screen; break;
-      case CullCause::kBetweenCenters: ++culled.between_centers; break;
-    }
+    const CullCause why = snapped_cull_cause(s, width, height, drop_small);
+    if (why == CullCause::kVisible) keep[kept++] = t;
+    else culled.add(why);
   }
   return kept;
 }

@@ -9,21 +9,11 @@
 #include <cstdint>
 
 #include "facet/scene.hpp"
+#include "geometry/triangle_setup.hpp"  // CullCause, CullCounts
 
 namespace facet::pipeline {
 
 struct CameraVertex;
-
-// Triangles the cull dropped, by cause (FrameStats::culled_*).
-struct CullCounts {
-  std::uint64_t back_face = 0, zero_area = 0, off_screen = 0, between_centers = 0;
-  std::uint64_t total() const { return back_face + zero_area + off_screen + between_centers; }
-  CullCounts& operator+=(const CullCounts& o) {
-    back_face += o.back_face, zero_area += o.zero_area, off_screen += o.off_screen;
-    between_centers += o.between_centers;
-    return *this;
-  }
-};
 
 // Writes to keep[0, n) the indices t in [begin, end) (end - begin <= kCullBlock), in
 // increasing order, of the triangles to set up: those with a corner not projected

@@ -134,6 +134,27 @@ inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1,
 // Why snapped_cull_cause drops a triangle (kVisible: it does not).
 enum class CullCause { kVisible, kBackFace, kZeroArea, kOffScreen, kBetweenCenters };
 
+// Triangles dropped, by cause (FrameStats::culled_*).
+struct CullCounts {
+  std::uint64_t back_face = 0, zero_area = 0, off_screen = 0, between_centers = 0;
+  std::uint64_t total() const { return back_face + zero_area + off_screen + between_centers; }
+  // One triangle dropped for `why` (not kVisible).
+  void add(CullCause why) {
+    switch (why) {
+      case CullCause::kBackFace: ++back_face; break;
+      case CullCause::kZeroArea: ++zero_area; break;
+      case CullCause::kOffScreen: ++off_screen; break;
+      case CullCause::kBetweenCenters: ++between_centers; break;
+      case CullCause::kVisible: break;
+    }
+  }
+  CullCounts& operator+=(const CullCounts& o) {
+    back_face += o.back_face, zero_area += o.zero_area, off_screen += o.off_screen;
+    between_centers += o.between_centers;
+    return *this;
+  }
+};
+
 // kVisible when the snapped triangle has positive area and a pixel center inside the view
 // that it may cover (then x0..y1 are set): small triangles must cover one (see above),
 // unless `drop_small` is false. Cheap: integers only, no plane set-up.

@@ -206,7 +206,10 @@ struct TileKernelImpl {
         const bool accepted = ed.all_accepted();
         const bool whole = accepted && box.x0 == 0 && box.y0 == 0 && box.x1 == at.w - 1 && box.y1 == at.h - 1;
         tc.covered_whole |= std::uint32_t(whole);
-        if (far > 0.0f && z_range(r, at, box).hi <= double(far)) {
+        // The plane's range over the box, once: the test below reads hi, a whole cover lo.
+        const bool ranged = far > 0.0f || (whole && f.tile_far);
+        const ZRange zr = ranged ? z_range(r, at, box) : ZRange{0.0, 0.0};
+        if (far > 0.0f && zr.hi <= double(far)) {
           ++tc.depth_culled;
           continue;
         }
@@ -217,7 +220,7 @@ struct TileKernelImpl {
         rasterize_rectangle<kPlanes>(f, s, t, r, tt, box, ed);
         if (whole && f.tile_far) {
           // Rounded down to float: (1 - 2^-20) lo is at least 2^-24 of it below lo.
-          const double lo = z_range(r, at, box).lo * (1.0 - 0x1p-20);
+          const double lo = zr.lo * (1.0 - 0x1p-20);
           if (lo > double(far)) far = float(lo);
         }
       }
