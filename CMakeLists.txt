@@ -239,6 +239,9 @@ if(FACET_BUILD_TOOLS)
   target_include_directories(facet_cli PRIVATE lib)
   target_link_libraries(facet_cli PRIVATE facet facet_reference facet_io ${FACET_TBB} CLI11::CLI11
                         nlohmann_json::nlohmann_json)
+  # CLI11 is header-only and most of each command's compile time (about 8 s a file at -O3,
+  # more under sanitizers): parsed once for the program's files instead of once per file.
+  target_precompile_headers(facet_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
   # `facet sweep` runs gnuplot when it finds it on the PATH at run time (Debian package gnuplot-nox).
 
   # Mesa's llvmpipe on the same scenes (docs/performance.md). Optional: built when OSMesa
@@ -433,6 +436,18 @@ if(FACET_BUILD_TESTS)
                    -DINCLUDE=${PROJECT_SOURCE_DIR}/include -P ${PROJECT_SOURCE_DIR}/tests/api/check_nodiscard.cmake)
 
   include(tests/package/package_tests.cmake)
+
+  # `ctest -j` on a fresh build has no timing history and starts tests in the order above;
+  # the longest (a minute or more in Release, several under sanitizers) are started first,
+  # so that none is left running alone at the end while the other cores idle.
+  set(cost 100)
+  foreach(test test_exactly_once test_fast_determinism test_package_subdirectory test_differential test_cli
+               test_fast_allocations test_depth_continuity test_golden test_fast_accuracy test_llvmpipe_peer)
+    if(TEST ${test})
+      set_tests_properties(${test} PROPERTIES COST ${cost})
+      math(EXPR cost "${cost} - 5")
+    endif()
+  endforeach()
 endif()
 
 # --- fuzz targets: tests/fuzz/fuzz_*.cpp, libFuzzer programs run by tools/fuzz.sh --------
