@@ -10,6 +10,13 @@
 //          to front (N = 1, 4, 16, 64); behind_1000: 1,000 spheres behind the camera (and
 //          empty: the same renderer on a scene with no instances, skip "none"); far_sphere:
 //          a divs 700 sphere far away, covering a few hundred pixels; spheres: the book's.
+// Unchanged tiles (RendererSettings::keep_unchanged_tiles, opt-in, so "off" is the
+// default renderer): skips/moving_sphere_divsD/<mode>/<W>x<H>/unchanged_tiles_off, the
+// book's `spheres` at divs D with one small sphere crossing the view, 100 frames an
+// iteration into the same views, each frame rendered by both renderers in turn; on_ms and
+// off_ms are medians of the 100-frame sums, tiles_unchanged the mean per frame of tiles;
+// skips/moving_light_divsD/...: the point light moves instead, so every tile changes
+// every frame and the ratio is what hashing the tiles costs (below 1).
 // Examples:
 //          bench_skips --benchmark_filter='overdraw_f2b'
 //          bench_skips --benchmark_filter='tile_depth_off'
@@ -145,6 +152,79 @@ void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off
   state.counters["clears_skipped"] = double(stats.clears_skipped);
 }
 
+// `scene` with a small sphere added, its last instance, moved by place_small_sphere.
+Scene with_small_sphere(Scene scene) {
+  scene.models.push_back(make_sphere(15, Color8{250, 240, 40}));
+  Instance in;
+  in.model = std::uint32_t(scene.models.size() - 1);
+  in.scale = 0.1f;
+  in.specular = 20;
+  scene.instances.push_back(in);
+  return scene;
+}
+// Frame i of 100: left to right across the view in front of the big spheres.
+void place_small_sphere(Scene& scene, int i) { scene.instances.back().position = {-1.2f + 0.024f * float(i), 0.7f, 2.6f}; }
+// Frame i of 100 with the light moving instead: the point lights step along x.
+void place_light(Scene& scene, int i) {
+  for (Light& l : scene.lights)
+    if (l.type == LightType::point) l.vector.x = 2.0f + 0.01f * float(i);
+}
+
+void bench_unchanged_tiles(benchmark::State& state, const Scene& base, Shading mode, bool move_light) {
+  constexpr int kSequence = 100;
+  Scene scene = base;
+  RendererSettings settings;
+  settings.max_width = scene.width, settings.max_height = scene.height, settings.threads = 2;
+  RendererSettings on_settings = settings;
+  on_settings.keep_unchanged_tiles = true;
+  std::unique_ptr<Renderer> on, off;
+  if (!Renderer::create(on_settings, on).ok() || !Renderer::create(settings, off).ok()) {
+    state.SkipWithError("Renderer::create failed");
+    return;
+  }
+  // Each renderer its own views: the renderer keeping tiles is promised they stay its own.
+  const std::size_t bytes = std::size_t(scene.width) * scene.height * 4;
+  std::vector<std::uint8_t> on_pixels(bytes), off_pixels(bytes);
+  const ColorView on_color{on_pixels.data(), scene.width, scene.height, std::ptrdiff_t(scene.width) * 4};
+  const ColorView off_color{off_pixels.data(), scene.width, scene.height, std::ptrdiff_t(scene.width) * 4};
+  FrameStats stats;
+  place_small_sphere(scene, kSequence - 1);
+  if (!on->render(scene, mode, on_color, {}, {}, &stats).ok() || !off->render(scene, mode, off_color).ok()) {
+    state.SkipWithError("render failed");
+    return;
+  }
+  std::vector<double> on_ms, off_ms;
+  on_ms.reserve(1 << 12), off_ms.reserve(1 << 12);
+  std::uint64_t unchanged = 0, frames = 0, tiles = 0;
+  using Clock = std::chrono::steady_clock;
+  for (auto _ : state) {
+    double on_sum = 0, off_sum = 0;
+    for (int i = 0; i < kSequence; ++i) {
+      if (move_light) place_light(scene, i);
+      else place_small_sphere(scene, i);
+      const auto t0 = Clock::now();
+      (void)on->render(scene, mode, on_color, {}, {}, &stats);
+      const auto t1 = Clock::now();
+      (void)off->render(scene, mode, off_color);
+      const auto t2 = Clock::now();
+      on_sum += std::chrono::duration<double, std::milli>(t1 - t0).count();
+      off_sum += std::chrono::duration<double, std::milli>(t2 - t1).count();
+      unchanged += stats.tiles_unchanged;
+      tiles += stats.tiles_unchanged + stats.tiles_rasterized + stats.tiles_empty;
+      ++frames;
+    }
+    benchmark::DoNotOptimize(on_pixels.data());
+    benchmark::DoNotOptimize(off_pixels.data());
+    if (on_ms.size() < on_ms.capacity()) on_ms.push_back(on_sum), off_ms.push_back(off_sum);
+  }
+  const double a = median(on_ms), b = median(off_ms);
+  state.counters["on_ms"] = a;
+  state.counters["off_ms"] = b;
+  state.counters["ratio"] = a > 0 ? b / a : 0;
+  state.counters["tiles_unchanged"] = frames ? double(unchanged) / double(frames) : 0;
+  state.counters["tiles"] = frames ? double(tiles) / double(frames) : 0;
+}
+
 void register_all() {
   static std::vector<std::pair<std::string, Scene>> scenes;
   for (int n : {1, 4, 16, 64}) {
@@ -181,6 +261,24 @@ void register_all() {
                                [behind](benchmark::State& s) { bench_skip(s, empty, *behind, Shading::gouraud, nullptr); })
       ->UseRealTime()
       ->Unit(benchmark::kMillisecond);
+  static std::vector<std::pair<int, Scene>> moving;
+  for (int divs : {15, 150}) {
+    Scene base;
+    if (!make_builtin_scene("spheres", divs, base).ok()) continue;
+    base.width = 1920, base.height = 1080;
+    moving.emplace_back(divs, with_small_sphere(base));
+  }
+  for (bool move_light : {false, true})
+    for (const auto& [divs, scene] : moving)
+      for (Shading mode : modes) {
+        char name[160];
+        std::snprintf(name, sizeof name, "skips/moving_%s_divs%d/%s/%dx%d/unchanged_tiles_off",
+                      move_light ? "light" : "sphere", divs, to_string(mode), scene.width, scene.height);
+        const Scene* sc = &scene;
+        benchmark::RegisterBenchmark(name, [sc, mode, move_light](benchmark::State& s) {
+          bench_unchanged_tiles(s, *sc, mode, move_light);
+        })->UseRealTime()->Unit(benchmark::kMillisecond);
+      }
 }
 
 }  // namespace

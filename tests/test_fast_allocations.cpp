@@ -326,6 +326,31 @@ TEST_CASE("frames 2..N make no heap allocation") {
     record(std::string("spheres divs 150 phong 600x600 threads 2, ") + what, measure_frames(*r, frames, fb), frames);
   }
 
+  // Unchanged tiles kept across frames (RendererSettings::keep_unchanged_tiles): hashing
+  // tiles and keeping their history allocates nothing, whether a small sphere moves (some
+  // tiles drawn), stays (none drawn) or the frame flushes (all drawn, no history kept).
+  {
+    RendererSettings s;
+    s.max_width = s.max_height = 600;
+    s.threads = 2;
+    s.bin_budget_bytes = std::size_t(1) << 20;
+    s.keep_unchanged_tiles = true;
+    std::unique_ptr<Renderer> r;
+    REQUIRE(Renderer::create(s, r).ok());
+    std::vector<Scene> moving(8, facet::test::builtin_scene("spheres", 15));
+    for (std::size_t i = 0; i < moving.size(); ++i) moving[i].instances.front().position.x += 0.05f * float(i);
+    FrameBuffers fb(600, 600);
+    std::vector<Frame> frames;
+    for (const Scene& m : moving) frames.push_back({&m, Shading::phong});
+    for (int i = 0; i < 8; ++i) frames.push_back({&moving.back(), Shading::phong});
+    frames.push_back({&facet::test::builtin_scene("spheres", 150), Shading::phong});
+    frames.push_back({&moving.back(), Shading::phong});
+    const Measured m = measure_frames(*r, frames, fb);
+    CHECK(m.max_flushes > 0);
+    record("keep_unchanged_tiles, spheres divs 15 moving then still, a flushing frame, phong 600x600 threads 2", m,
+           frames);
+  }
+
   // A frame far over the bin budget: every flush must reuse the same memory.
   {
     auto r = make_renderer(600, 600, 2, std::size_t(1) << 20);
@@ -409,8 +434,11 @@ TEST_CASE("memory_required() is exact") {
     int width, height, threads;
     std::size_t budget;
     bool any_pixel_format = false;
+    bool keep_unchanged_tiles = false;
   };
   const Sized cases[] = {{600, 600, 1, RendererSettings{}.bin_budget_bytes, true},
+                         {1920, 1080, 1, RendererSettings{}.bin_budget_bytes, false, true},
+                         {600, 600, 2, RendererSettings{}.bin_budget_bytes, true, true},
                          {1920, 1080, 2, RendererSettings{}.bin_budget_bytes, true},{600, 600, 1, RendererSettings{}.bin_budget_bytes},
                          {1920, 1080, 1, RendererSettings{}.bin_budget_bytes},
                          {3840, 2160, 1, std::size_t(16) << 20},
@@ -427,9 +455,11 @@ TEST_CASE("memory_required() is exact") {
     s.threads = c.threads;
     s.bin_budget_bytes = c.budget;
     s.any_pixel_format = c.any_pixel_format;
+    s.keep_unchanged_tiles = c.keep_unchanged_tiles;
     const std::string label = std::to_string(c.width) + "x" + std::to_string(c.height) + " threads " +
                               std::to_string(c.threads) + " budget " + std::to_string(c.budget) +
-                              (c.any_pixel_format ? " any_pixel_format" : "");
+                              (c.any_pixel_format ? " any_pixel_format" : "") +
+                              (c.keep_unchanged_tiles ? " keep_unchanged_tiles" : "");
     CAPTURE(label);
     std::size_t required = 0;
     const Status sized = Renderer::memory_required(s, required);

@@ -95,6 +95,16 @@ struct RendererSettings {
   // tiles are then never cleared, only their depth. Pixels a frame does not cover are
   // left as they are: with a view not so cleared, they keep what it held.
   bool view_cleared = false;
+  // Unchanged tiles across frames (opt-in; docs/design.md, "Unchanged tiles"): each tile's
+  // input (its binned triangle records in order, the lights, the background and the
+  // shading mode) is hashed, 64 bits, and a tile whose hash equals the previous frame's is
+  // left untouched: its color, ids and depth keep what that frame wrote, so the frame is
+  // the one a full render gives. The caller promises to pass the same views (pointers,
+  // sizes, pitches, formats) and to leave their pixels untouched between frames; a change
+  // of any view, of the shading mode or the background, a reserve(), or a frame that
+  // flushes (FrameStats::unchanged_flushed) makes the next frame draw every tile.
+  // Costs 9 bytes a tile of max_width x max_height (memory_required() counts them).
+  bool keep_unchanged_tiles = false;
 };
 
 // The largest supported framebuffer side (limited by the fixed-point range).
@@ -132,6 +142,11 @@ struct FrameStats {
   std::uint64_t blocks_rejected = 0;     // block level: blocks outside an edge (skipped)
   std::uint64_t triangles_depth_culled = 0;     // pairs rejected by the tile's hierarchical depth
   std::uint64_t fragments_depth_rejected = 0;   // covered pixels failing the depth test in pass 1
+  // keep_unchanged_tiles only:
+  std::uint64_t tiles_unchanged = 0;       // tiles whose input equalled the previous frame's: left untouched
+  std::uint32_t unchanged_no_history = 0;  // 1: every tile drawn, no previous frame to compare with
+                                           //    (the first, or views, mode or background changed, or reserve())
+  std::uint32_t unchanged_flushed = 0;     // 1: the frame flushed, so every tile was drawn and no history kept
   std::uint32_t flushes = 0;             // tile-stage passes beyond the first
   // Wall-clock stage split. Binning runs inside the geometry tasks (each chunk bins its own
   // triangles), so geometry_ms includes it; binning_ms is the serial part: splicing the

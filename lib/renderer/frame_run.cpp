@@ -7,6 +7,7 @@
 #include "geometry/instance_cull.hpp"
 #include "resolve/resolve.hpp"
 #include "tile/tile_frame.hpp"
+#include "tile/tile_hash.hpp"
 
 namespace facet::pipeline {
 
@@ -28,7 +29,7 @@ simd::LightKey frame_light_key(const Scene& scene, const simd::LightSet& lights)
 }  // namespace
 
 FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
-                   const simd::LightSet& lights, const ColorView& color, const IdView& ids)
+                   const simd::LightSet& lights, const ColorView& color, const IdView& ids, bool history)
     : m_(renderer),
       scene_(scene),
       prepared_(prepared),
@@ -45,12 +46,15 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
                                        renderer.settings.skips.tile_depth ? renderer.tile_far.data() : nullptr},
                              color, ids, shading, lights, scene.background)),
       drawn_(color),
-      tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)) {
+      tile_count_(tiles_.tiles_x * tiles_for(tiles_.height)),
+      keep_unchanged_(renderer.settings.keep_unchanged_tiles),
+      history_(keep_unchanged_ && history) {
   const SkipSettings& skips = renderer.settings.skips;
   tiles_.accepted_rectangle = skips.accepted_rectangle;
   tiles_.block_level = skips.block_level;
   tiles_.covered_clear = skips.covered_clear;
   tiles_.view_cleared = renderer.settings.view_cleared;
+  stats.unchanged_no_history = keep_unchanged_ && !history_;
 }
 
 void FrameRun::draw_instance(std::size_t index) {
@@ -178,15 +182,31 @@ void FrameRun::bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_
 void FrameRun::run_tiles(bool final_pass) {
   if (!final_pass && m_.bins.empty()) return;
   const auto t0 = Clock::now();
+  // Unchanged tiles: only a frame drawn in one pass hashes its tiles. A flush splits a
+  // tile's input over passes, and the first pass cannot know what later ones will bring,
+  // so such a frame draws everything and keeps no history.
+  if (keep_unchanged_ && !final_pass) stats.unchanged_flushed = 1;
+  const bool hash_tiles = keep_unchanged_ && final_pass && passes_ == 0;
   for (int i = 0; i < tile_count_; ++i) {
     m_.tile_counts[std::size_t(i)] = TileCounts{};
-    // Nothing binned to it all frame: the final pass only clears it.
-    if (final_pass && m_.bins.tile_empty(i) && tiles_.tile_epoch[i] != tiles_.epoch) ++stats.tiles_empty;
+    // Nothing binned to it all frame: the final pass only clears it (counted below when
+    // hashing: an unchanged tile is not even cleared).
+    if (final_pass && !hash_tiles && m_.bins.tile_empty(i) && tiles_.tile_epoch[i] != tiles_.epoch) ++stats.tiles_empty;
   }
   const TileKernel tile_kernel =
       m_.shade->tile[ShadeKernels::tile_index(tiles_.shading, key_, m_.settings.keyed_kernels)];
+  const std::uint64_t seed = hash_tiles ? tile_frame_seed(tiles_, key_) : 0;
   m_.pool->for_each(tile_count_, [&](int tile) {
     if (!final_pass && m_.bins.tile_empty(tile)) return;
+    if (hash_tiles) {
+      // The same input into the same views gives the same pixels, ids and depth, which
+      // the previous frame left there (each tile's depth has its own slot in m_.depth).
+      const std::uint64_t h = tile_input_hash(tiles_, tile, seed);
+      const bool same = history_ && m_.tile_hash[std::size_t(tile)] == h;
+      m_.tile_hash[std::size_t(tile)] = h;
+      m_.tile_unchanged[std::size_t(tile)] = same;
+      if (same) return;
+    }
     tile_kernel(tiles_, tile, m_.tile_counts[std::size_t(tile)]);
   });
   // Summed in tile order from per-tile counts: the same for any thread count.
@@ -201,6 +221,14 @@ void FrameRun::run_tiles(bool final_pass) {
     stats.triangles_depth_culled += tc.depth_culled;
     stats.fragments_depth_rejected += tc.depth_rejected;
     stats.clears_skipped += tc.clear_skipped;
+    if (hash_tiles) {
+      // In a frame without flushes no earlier pass touched a tile.
+      if (m_.tile_unchanged[std::size_t(i)]) {
+        ++stats.tiles_unchanged;
+        continue;
+      }
+      if (m_.bins.tile_empty(i)) ++stats.tiles_empty;
+    }
     if (m_.bins.tile_empty(i)) continue;
     ++stats.tiles_rasterized;
     ++(tc.covered_whole ? stats.tiles_whole : stats.tiles_partial);

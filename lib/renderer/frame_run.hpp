@@ -21,8 +21,10 @@ class FrameRun {
  public:
   // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
   // `prepared`: the scene's prepared form (its unit normals are read), or nullptr.
+  // `history`: with RendererSettings::keep_unchanged_tiles, whether the renderer's tile
+  // hashes are the previous frame's, drawn into the same views (Renderer::Impl::history).
   FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
-           const simd::LightSet& lights, const ColorView& color, const IdView& ids);
+           const simd::LightSet& lights, const ColorView& color, const IdView& ids, bool history);
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
   void draw_instance(std::size_t index);
@@ -46,7 +48,9 @@ class FrameRun {
   // whenever the pool runs dry.
   void bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_t resume);
   // A tile pass over the binned triangles (every tile when `final_pass`, so that tiles
-  // nothing covered are cleared too), then empty bins.
+  // nothing covered are cleared too), then empty bins. With keep_unchanged_tiles, the
+  // final pass of a frame that did not flush hashes each tile's input first and leaves
+  // the tiles whose hash the previous frame had alone.
   void run_tiles(bool final_pass);
 
   Renderer::Impl& m_;
@@ -61,6 +65,7 @@ class FrameRun {
   ColorView drawn_;  // where the tile stage writes RGBA8
   int tile_count_;
   std::uint32_t passes_ = 0;
+  bool keep_unchanged_, history_;
 };
 
 }  // namespace facet::pipeline

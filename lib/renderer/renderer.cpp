@@ -10,6 +10,7 @@
 #include "geometry/camera_space.hpp"
 #include "renderer/frame_run.hpp"
 #include "renderer/renderer_impl.hpp"
+#include "tile/tile_frame.hpp"
 
 namespace facet {
 
@@ -70,6 +71,7 @@ struct Sizing {
   std::size_t blocks = 0, block_bytes = 0, store_arena_bytes = 0;
   std::uint32_t max_chunks = 0;
   std::size_t staging_bytes = 0;
+  std::size_t history_tiles = 0;  // keep_unchanged_tiles: max_tiles, else 0
 };
 
 Sizing sizing_for(const RendererSettings& s) {
@@ -91,6 +93,7 @@ Sizing sizing_for(const RendererSettings& s) {
   // chunk, so many chunks per wave keep that share small), 64 at most (local bins each).
   z.max_chunks = std::min<std::uint32_t>(16 * std::uint32_t(z.threads), 64);
   z.staging_bytes = s.any_pixel_format ? std::size_t(4) * std::size_t(s.max_width) * std::size_t(s.max_height) : 0;
+  z.history_tiles = s.keep_unchanged_tiles ? std::size_t(z.max_tiles) : 0;
   return z;
 }
 
@@ -104,6 +107,7 @@ std::size_t bytes_for(const Sizing& z) {
                 sizeof(TileCounts));
   n += threads * (sizeof(StoreCursor) + sizeof(VertexCache) + sizeof(std::uint64_t));
   n += z.staging_bytes;
+  n += z.history_tiles * (sizeof(std::uint64_t) + sizeof(std::uint8_t));
   return n;
 }
 
@@ -188,6 +192,9 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   tile_far.assign(heap, std::size_t(max_tiles), 0.0f);
   tile_counts.assign(heap, std::size_t(max_tiles), TileCounts{});
   staging.assign(heap, z.staging_bytes);  // zeroed: touched now, not in a frame
+  tile_hash.assign(heap, z.history_tiles, std::uint64_t(0));
+  tile_unchanged.assign(heap, z.history_tiles, std::uint8_t(0));
+  history_valid = false;
   epoch = 0;
   return Status::success();
 }
@@ -230,6 +237,7 @@ std::size_t Renderer::Impl::memory_bytes() const {
   n += store_cursors.bytes();
   n += vertex_caches.bytes() + vertex_cache_owner.bytes();
   n += staging.bytes();
+  n += tile_hash.bytes() + tile_unchanged.bytes();
   return n;
 }
 
@@ -372,11 +380,24 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
 
   // Every buffer is already allocated; only the first frame can allocate (oneTBB warms up
   // its task pools), so only it can meet an allocation failure, after pixels were written.
+  // keep_unchanged_tiles: the last frame's tile hashes apply only to the same views, mode
+  // and background; they stop applying while this frame runs, until it has finished.
+  const FrameHistoryKey key{color.pixels, color.width,   color.height, color.pitch_bytes,
+                            color.format, depth.inv_z,   depth.pitch_floats, depth.unorm16,
+                            depth.pitch_unorm16, ids.ids, ids.pitch,   shading,
+                            background_rgba(scene.background)};
+  const bool keep = m.settings.keep_unchanged_tiles;
+  const bool history = keep && m.history_valid && m.history == key;
+  m.history_valid = false;
   const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids);
+    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids, history);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(color, depth);
+    if (keep && !frame.stats.unchanged_flushed) {
+      m.history = key;
+      m.history_valid = true;
+    }
     if (stats) *stats = frame.stats;
   };
 #if defined(__cpp_exceptions)

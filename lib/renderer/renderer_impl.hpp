@@ -2,6 +2,7 @@
 #pragma once
 
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -31,6 +32,24 @@ struct alignas(64) GeometryChunk {
 // A pool thread's place in the triangle store: records [next, end) of its current block.
 struct alignas(64) StoreCursor {
   std::uint32_t next = 0, end = 0;
+};
+
+// What a frame's tile hashes are valid for (RendererSettings::keep_unchanged_tiles): the
+// views it drew into, its shading mode and its background.
+struct FrameHistoryKey {
+  const void* color = nullptr;
+  int width = 0, height = 0;
+  std::ptrdiff_t color_pitch = 0;
+  PixelFormat format = PixelFormat::rgba8;
+  const void* inv_z = nullptr;
+  std::ptrdiff_t inv_z_pitch = 0;
+  const void* unorm16 = nullptr;
+  std::ptrdiff_t unorm16_pitch = 0;
+  const void* ids = nullptr;
+  std::ptrdiff_t ids_pitch = 0;
+  Shading shading = Shading::flat;
+  std::uint32_t background = 0;
+  friend bool operator==(const FrameHistoryKey&, const FrameHistoryKey&) = default;
 };
 
 struct Renderer::Impl {
@@ -68,6 +87,15 @@ struct Renderer::Impl {
   // settings.any_pixel_format only: the RGBA8 frame (max_width x max_height, tight rows) the
   // tile stage draws into when the caller's view is another format.
   pipeline::Buffer<std::uint8_t> staging;
+
+  // settings.keep_unchanged_tiles only (empty otherwise): per tile, the hash of its input
+  // in the last frame that kept history (tile/tile_hash.hpp), and 1 where this frame left
+  // the tile untouched. history_valid: tile_hash holds the last frame's hashes, drawn
+  // under `history`.
+  pipeline::Buffer<std::uint64_t> tile_hash;
+  pipeline::Buffer<std::uint8_t> tile_unchanged;
+  FrameHistoryKey history;
+  bool history_valid = false;
 
   // One vertex cache per pool thread (fixed size: nothing grows with the scene). Entries
   // are keyed by position index and hold the same bits whichever chunk computed them, so a

@@ -66,8 +66,11 @@ const char* const kSkipNames[7] = {"instance_cull", "small_triangle_cull", "acce
 
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
-                    const std::string& tasking, const std::vector<std::string>& no_skip) {
+                    const std::string& tasking, const std::vector<std::string>& no_skip, bool keep_unchanged_tiles) {
   if (name == "reference") {
+    if (keep_unchanged_tiles)
+      return Status::error(StatusCode::invalid_argument,
+                           "--keep-unchanged-tiles: only the fast renderer keeps unchanged tiles");
     if (!no_skip.empty())
       return Status::error(StatusCode::invalid_argument,
                            "--no-skip " + no_skip.front() + ": only the fast renderer has skips");
@@ -87,6 +90,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   settings.max_height = height;
   settings.threads = threads;
   settings.bin_budget_bytes = std::size_t(bin_budget_mib) << 20;
+  settings.keep_unchanged_tiles = keep_unchanged_tiles;
   settings.isa = Isa::automatic;
   for (Isa candidate : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512})
     if (isa == to_string(candidate)) settings.isa = candidate;

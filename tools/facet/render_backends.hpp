@@ -41,7 +41,8 @@ class RenderBackend {
 // statuses.
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
-                    const std::string& tasking = "automatic", const std::vector<std::string>& no_skip = {});
+                    const std::string& tasking = "automatic", const std::vector<std::string>& no_skip = {},
+                    bool keep_unchanged_tiles = false);
 
 // The names --no-skip takes: each field of SkipSettings, and `all`.
 extern const char* const kSkipNames[7];

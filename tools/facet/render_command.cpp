@@ -25,6 +25,7 @@ struct RenderOptions {
   std::string quality = "standard";
   int bin_budget_mib = 64;
   std::vector<std::string> no_skip;
+  bool keep_unchanged_tiles = false;
   std::string out;
   int frames = 0;
   bool json = false;
@@ -109,7 +110,7 @@ int run_render(const RenderOptions& o) {
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
   std::unique_ptr<RenderBackend> backend;
   if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality,
-                              backend, o.tasking, o.no_skip);
+                              backend, o.tasking, o.no_skip, o.keep_unchanged_tiles);
       !s.ok())
     return report(s);
 
@@ -176,6 +177,10 @@ Command add_render_command(CLI::App& parent) {
                   "covered_clear or all; repeatable")
       ->type_name("NAME")
       ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 7)).description(""));
+  app->add_flag("--keep-unchanged-tiles", options->keep_unchanged_tiles,
+                "fast renderer: a tile whose input equals the previous frame's is left as it is "
+                "(RendererSettings::keep_unchanged_tiles; same pixels; with --frames, every frame after the "
+                "first redraws the same scene)");
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");

@@ -29,6 +29,8 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   an edge, crossing one, inside all three), blocks_accepted, blocks_rejected (8x8
   blocks), triangles_depth_culled (pairs rejected by the tile's hierarchical depth),
   fragments_depth_rejected (covered pixels failing the depth test in pass 1),
+  tiles_unchanged (--keep-unchanged-tiles: tiles whose input equalled the previous
+  frame's, left untouched; 0 otherwise),
   pixels_covered (non-background pixels of the image), memory_bytes (held by the
   renderer; 0 for the reference), out (file written, or null).
 With --shading all: {"runs": [one such object per mode]}.)";
@@ -111,6 +113,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["blocks_rejected"] = run.stats.blocks_rejected;
   j["triangles_depth_culled"] = run.stats.triangles_depth_culled;
   j["fragments_depth_rejected"] = run.stats.fragments_depth_rejected;
+  j["tiles_unchanged"] = run.stats.tiles_unchanged;
   j["pixels_covered"] = run.pixels_covered;
   j["memory_bytes"] = run.memory_bytes;
   j["out"] = run.out.empty() ? nlohmann::ordered_json() : nlohmann::ordered_json(run.out);
