@@ -164,10 +164,10 @@ Scene with_small_sphere(Scene scene) {
 }
 // Frame i of 100: left to right across the view in front of the big spheres.
 void place_small_sphere(Scene& scene, int i) { scene.instances.back().position = {-1.2f + 0.024f * float(i), 0.7f, 2.6f}; }
-// Frame i of 100 with the light moving instead: the point lights step along x.
-void place_light(Scene& scene, int i) {
+// The light moving instead: every frame steps the point lights along x (never back).
+void step_light(Scene& scene) {
   for (Light& l : scene.lights)
-    if (l.type == LightType::point) l.vector.x = 2.0f + 0.01f * float(i);
+    if (l.type == LightType::point) l.vector.x += 0.001f;
 }
 
 void bench_unchanged_tiles(benchmark::State& state, const Scene& base, Shading mode, bool move_light) {
@@ -200,7 +200,7 @@ void bench_unchanged_tiles(benchmark::State& state, const Scene& base, Shading m
   for (auto _ : state) {
     double on_sum = 0, off_sum = 0;
     for (int i = 0; i < kSequence; ++i) {
-      if (move_light) place_light(scene, i);
+      if (move_light) step_light(scene);
       else place_small_sphere(scene, i);
       const auto t0 = Clock::now();
       (void)on->render(scene, mode, on_color, {}, {}, &stats);

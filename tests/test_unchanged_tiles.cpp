@@ -134,8 +134,8 @@ TEST_CASE("every frame of a sequence equals a full render; tiles unchanged are t
   for (Change change : {Change::object_moves, Change::light_moves, Change::nothing, Change::object_color,
                         Change::object_specular, Change::object_normals})
     for (Shading mode : kModes) {
-      CAPTURE(change_name(change));
-      CAPTURE(name(mode));
+      const std::string what = std::string(change_name(change)) + ", " + name(mode);
+      CAPTURE(what);
       auto kept1 = make_renderer(true, 1), kept2 = make_renderer(true, 2);
       Scene scene = with_small_sphere();
       const std::uint32_t small_id = std::uint32_t(scene.instances.size());
