@@ -163,7 +163,9 @@ Scene with_small_sphere(Scene scene) {
   return scene;
 }
 // Frame i of 100: left to right across the view in front of the big spheres.
-void place_small_sphere(Scene& scene, int i) { scene.instances.back().position = {-1.2f + 0.024f * float(i), 0.7f, 2.6f}; }
+void place_small_sphere(Scene& scene, int i) {
+  scene.instances.back().position = {-1.2f + 0.024f * float(i), 0.7f, 2.6f};
+}
 // The light moving instead: every frame steps the point lights along x (never back).
 void step_light(Scene& scene) {
   for (Light& l : scene.lights)

@@ -143,7 +143,8 @@ TEST_CASE("every frame of a sequence equals a full render; tiles unchanged are t
       fb1.fill(0x5A, -7.0f, 0xDEADBEEF), fb2.fill(0x5A, -7.0f, 0xDEADBEEF);
       FrameBuffers before;
       // Material changes: fewer frames (each frame changes the same way).
-      const bool material = change != Change::object_moves && change != Change::light_moves && change != Change::nothing;
+      const bool material =
+          change != Change::object_moves && change != Change::light_moves && change != Change::nothing;
       const int frames = material ? std::min(kFrames, 6) : kFrames;
       for (int i = 0; i < frames; ++i) {
         CAPTURE(i);
