@@ -63,7 +63,7 @@ const Scene* cached_scene(const std::string& name, int divs, std::string& error)
     Scene s;
     const Status st = facet::make_builtin_scene(name, divs, s);
     if (!st.ok()) {
-      error = "make_builtin_scene: " + st.message;
+      error = "make_builtin_scene: " + std::string(st.message);
       return nullptr;
     }
     it = cache.emplace(key, std::move(s)).first;
@@ -85,7 +85,7 @@ void bench_frame(benchmark::State& state, const Config& c) {
   settings.isa = c.isa;
   std::unique_ptr<Renderer> renderer;
   if (const Status st = Renderer::create(settings, renderer); !st.ok()) {
-    error = std::string("Renderer::create: ") + facet::to_string(st.code) + ": " + st.message;
+    error = std::string("Renderer::create: ") + facet::to_string(st.code) + ": " + std::string(st.message);
     state.SkipWithError(error.c_str());
     return;
   }
@@ -95,7 +95,7 @@ void bench_frame(benchmark::State& state, const Config& c) {
   FrameStats stats;
   // Warm-up: the first frame may allocate and touches every buffer once.
   if (const Status st = renderer->render(*scene, c.shading, color, {}, {}, &stats); !st.ok()) {
-    error = std::string("render: ") + facet::to_string(st.code) + ": " + st.message;
+    error = std::string("render: ") + facet::to_string(st.code) + ": " + std::string(st.message);
     state.SkipWithError(error.c_str());
     return;
   }

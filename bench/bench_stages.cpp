@@ -175,7 +175,7 @@ Frame* prepare(const Config& c, std::string& error) {
   if (same_scene) {
     f.scene = std::move(kept);
   } else if (const Status st = make_builtin_scene("spheres", c.divs, f.scene); !st.ok()) {
-    error = "make_builtin_scene: " + st.message;
+    error = "make_builtin_scene: " + std::string(st.message);
     current.reset();
     return nullptr;
   } else {

@@ -125,7 +125,7 @@ TEST_CASE("outside the envelope: refused, naming the object and the field") {
     s.instances[0].scale = 1e37f;
     const Status st = validate(s);
     CHECK(st.code == StatusCode::invalid_scene);
-    CHECK(st.message.rfind("instance 0: model 0 '' at scale 1e+37 reaches ", 0) == 0);
+    CHECK(st.message.starts_with("instance 0: model 0 '' at scale 1e+37 reaches "));
     CHECK(st.message.find("from the world origin, outside the supported range (at most 1e+09)") != std::string::npos);
     s.instances[0].scale = 1e-13f;
     check_refused(s, "instance 0: scale 1e-13 is below the supported minimum 1e-12");

@@ -534,3 +534,67 @@ TEST_CASE("with allocator callbacks, facet itself calls no global allocator") {
   MESSAGE("with callbacks: ", report);
 #endif
 }
+
+// A Status holds its message inline (include/facet/status.hpp), so an error is reported even
+// when the heap cannot be used: the renderer's refusals make no allocation at all.
+TEST_CASE("the renderer's error paths make no heap allocation") {
+  if (facet::test::kSanitized) {
+    MESSAGE("sanitizer build: the sanitizer owns malloc, allocation counting skipped");
+    return;
+  }
+  auto r = make_renderer(64, 64, 1);
+  FrameBuffers small(64, 64), large(80, 64);
+  const Scene& good = facet::test::builtin_scene("spheres", 15);
+  Scene bad_triangle = good;  // copied before counting
+  bad_triangle.models[0].triangles[3].position[1] = 999999;
+  REQUIRE(r->render(good, Shading::phong, small.color_view()).ok());  // warm: the first frame may allocate
+
+  RendererSettings bad_threads, bad_size, bad_budget, bad_quality, bad_tasking;
+  bad_threads.threads = -1;
+  bad_size.max_width = 0;
+  bad_budget.bin_budget_bytes = 1024;
+  bad_quality.quality.recip = Recip::estimate;  // only at the fastest level
+  bad_tasking.tasking = static_cast<Tasking>(99);
+  const RendererSettings* bad_settings[] = {&bad_threads, &bad_size, &bad_budget, &bad_quality, &bad_tasking};
+  RendererSettings bad_isa;  // a row this build or this CPU lacks, when there is one
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
+    if (!isa_supported(isa)) bad_isa.isa = isa;
+  const bool have_bad_isa = bad_isa.isa != Isa::automatic;
+
+  Status no_pixels, too_large, wrong_depth, bad_scene, refused[5], refused_isa, reserve_refused, validated;
+  std::unique_ptr<Renderer> created;
+  DepthView mismatched = small.depth_view();
+  mismatched.width = 32;
+  const Counts counted = count_during([&] {
+    no_pixels = r->render(good, Shading::phong, ColorView{});
+    too_large = r->render(good, Shading::phong, large.color_view());
+    wrong_depth = r->render(good, Shading::gouraud, small.color_view(), mismatched);
+    bad_scene = r->render(bad_triangle, Shading::flat, small.color_view());
+    validated = validate(bad_triangle);
+    for (std::size_t i = 0; i < std::size(bad_settings); ++i) refused[i] = Renderer::create(*bad_settings[i], created);
+    if (have_bad_isa) refused_isa = Renderer::create(bad_isa, created);
+    reserve_refused = r->reserve(bad_threads);
+  });
+  CHECK(no_pixels.code == StatusCode::invalid_argument);
+  CHECK(no_pixels.message == "color view has no pixels");
+  CHECK(too_large.code == StatusCode::capacity_exceeded);
+  CHECK(too_large.message == "view 80x64 exceeds the renderer's capacity max_width x max_height = 64x64");
+  CHECK(wrong_depth.message == "depth view is 32x64, color view is 64x64");
+  CHECK(bad_scene.code == StatusCode::invalid_scene);
+  CHECK(bad_scene.message.starts_with("model 0 '"));
+  CHECK(bad_scene.message.find("': triangle 3: position index 999999 out of range (model has ") != std::string::npos);
+  CHECK(validated.message == bad_scene.message);
+  CHECK(refused[0].message == "threads must be in [0, 256], got -1");
+  CHECK(refused[1].message == "max_width and max_height must be in [1, 8192], got 0x1080");
+  CHECK(refused[2].message.starts_with("bin_budget_bytes 1024 is too small: "));
+  CHECK(refused[3].message.starts_with("quality: recip 1 has kernels only at the fastest level"));
+  CHECK(refused[4].message == "tasking must be a Tasking value, got 99");
+  for (const Status& st : refused) CHECK(st.code == StatusCode::invalid_argument);
+  if (have_bad_isa) CHECK(refused_isa.code == StatusCode::unsupported);
+  CHECK(reserve_refused.code == StatusCode::invalid_argument);
+  CHECK(created == nullptr);
+  MESSAGE("error paths: ", counted.allocations, " allocations, ", counted.deallocations, " frees",
+          std::string(have_bad_isa ? " (a forced ISA refused too)" : ""));
+  CHECK(counted.allocations == 0);
+  CHECK(counted.deallocations == 0);
+}

@@ -352,7 +352,7 @@ TEST_CASE("every truncation of a valid scene file is a located parse error") {
     CAPTURE(n);
     REQUIRE(st.code == StatusCode::parse_error);
     // "path:line:column: ..." with a line inside the prefix that was written
-    const std::string rest = st.message.substr(path.size() + 1);
+    const std::string rest(st.message.view().substr(path.size() + 1));
     const std::size_t line = std::stoul(rest);
     CHECK(rest.find(':') != std::string::npos);
     CHECK(line >= 1);
@@ -465,7 +465,7 @@ TEST_CASE("OBJ errors name the file and line") {
     const std::string path = dir.write("bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 0 1 2\n");
     const Status st = io::load_obj(path, io::ObjNormals::flat, {}, m);
     CHECK(st.code == StatusCode::parse_error);
-    CHECK(st.message.rfind(path + ":4: ", 0) == 0);
+    CHECK(st.message.starts_with(path + ":4: "));
   }
   SUBCASE("no faces") {
     const std::string path = dir.write("bad.obj", "v 0 0 0\n");
@@ -515,7 +515,7 @@ TEST_CASE("write_png failures are io_errors that leave no file and keep an exist
     fs::create_directory(path + ".tmp." + std::to_string(::getpid()));
     const Status st = io::write_png(path, img);
     CHECK(st.code == StatusCode::io_error);
-    CHECK(st.message.rfind("cannot write '" + path + "': ", 0) == 0);
+    CHECK(st.message.starts_with("cannot write '" + path + "': "));
     CHECK(read_text(path) == "previous contents");
     CHECK(fs::is_directory(path + ".tmp." + std::to_string(::getpid())));  // not ours to remove
   }
@@ -540,8 +540,28 @@ TEST_CASE("read_png rejects a file that is not a PNG") {
   const std::string path = dir.write("fake.png", "not a png at all");
   const Status st = io::read_png(path, img);
   CHECK(st.code == StatusCode::io_error);
-  CHECK(st.message.rfind("cannot read '" + path + "': not a valid PNG", 0) == 0);
+  CHECK(st.message.starts_with("cannot read '" + path + "': not a valid PNG"));
   CHECK(io::read_png(dir.file("none.png"), img).code == StatusCode::io_error);
+}
+
+// Status messages hold at most StatusMessage::kCapacity bytes (include/facet/status.hpp):
+// after a long path, a cut message keeps the path's start and its end, the location and what
+// was expected.
+TEST_CASE("a parse error after a long path keeps its location") {
+  TempDir dir;
+  fs::path deep = dir.path;
+  for (int i = 0; i < 6; ++i) deep /= std::string(200, char('a' + i));  // about 1230 bytes of path
+  fs::create_directories(deep);
+  const std::string path = (deep / "scene.json").string();
+  std::ofstream(path, std::ios::binary) << "{\"canvas\": {\"width\": 4, \"height\": 4}, \"lights\": [], \"models\": []}";
+  REQUIRE(path.size() > facet::StatusMessage::kCapacity);
+  Scene scene;
+  const Status st = io::load_scene_file(path, scene);
+  CHECK(st.code == StatusCode::parse_error);
+  CHECK(st.message.size() == facet::StatusMessage::kCapacity);
+  CHECK(st.message.cut());
+  CHECK(st.message.starts_with(path.substr(0, facet::StatusMessage::kHeadBytes) + "..."));
+  CHECK(st.message.ends_with(std::string(100, 'f') + "/scene.json:1:1: missing field 'instances' in the scene"));
 }
 
 TEST_CASE("a long name from the input is cut in messages and says so") {
@@ -558,8 +578,8 @@ TEST_CASE("a long name from the input is cut in messages and says so") {
     CHECK(st.message.size() < 300);
     CHECK(st.message.find("model 0 '" + std::string(64, 'n') + "... (1000000 bytes)': normal 0 is zero") !=
           std::string::npos);
-    INFO(st.message.substr(0, 300));
-    CHECK(st.message.rfind(path + ":2:", 0) == 0);  // still located at the normal
+    INFO(st.message.view().substr(0, 300));
+    CHECK(st.message.starts_with(path + ":2:"));  // still located at the normal
   }
   SUBCASE("unknown model, and the list of known ones") {
     std::string models;
@@ -609,7 +629,7 @@ TEST_CASE("loaders read regular files only, up to kMaxInputFileBytes, and no pat
       "models": [{"name": "m", "obj": "m.obj\u0000x", "color": [1, 2, 3]}], "instances": []})");
     const Status st = io::load_scene_file(path, scene);
     CHECK(st.code == StatusCode::io_error);
-    CHECK(st.message.rfind(path + ":2:", 0) == 0);  // located at the "obj" value
+    CHECK(st.message.starts_with(path + ":2:"));  // located at the "obj" value
     CHECK(st.message.find("the path holds a NUL character") != std::string::npos);
   }
   SUBCASE("empty and blank scene files") {

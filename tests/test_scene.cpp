@@ -69,6 +69,14 @@ TEST_CASE("validation names the offending model, triangle, instance or light") {
     const Status st = validate(s);
     CHECK(st.message == "model 0 '" + std::string(64, 'x') + "... (50000000 bytes)': normal 2 is zero");
   }
+  SUBCASE("a long model name in an instance's message is cut the same way") {
+    s.models[0].name = std::string(100'000, 'y');
+    s.instances[0].scale = 1e30f;  // its reach leaves the envelope
+    const Status st = validate(s);
+    CHECK(st.message.starts_with("instance 0: model 0 '" + std::string(64, 'y') + "... (100000 bytes)' at scale 1e+30"));
+    CHECK(st.message.ends_with("outside the supported range (at most 1e+09)"));
+    CHECK_FALSE(st.message.cut());
+  }
   SUBCASE("corners at 3e38: the position that lies too far out, not 'call compute_bounds'") {
     Model& cube = s.models[0];
     cube.positions[0] = {3e38f, 3e38f, 3e38f};

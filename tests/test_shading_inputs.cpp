@@ -176,7 +176,7 @@ TEST_CASE("orientations that are not rotations are refused, rotations and reflec
     s.camera.orientation.row[2] = {0, 0.1f, 1};
     const Status st = validate(s);
     CHECK(st.code == StatusCode::invalid_scene);
-    CHECK(st.message.rfind("camera: orientation is not a rotation: row 1 . row 2 = 0.100000", 0) == 0);
+    CHECK(st.message.starts_with("camera: orientation is not a rotation: row 1 . row 2 = 0.100000"));
   }
   SUBCASE("rotations, a 4-decimal rotation and a reflection are accepted") {
     s.instances[0].orientation = rotation_y(37);

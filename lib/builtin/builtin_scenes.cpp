@@ -172,23 +172,23 @@ Status make_builtin_scene(std::string_view name, int divs, Scene& out) {
 
 Status make_builtin_scene(std::string_view name, const BuiltinSceneOptions& options, Scene& out) {
   if (options.divs < 3 || options.divs > 4096)
-    return Status::error(StatusCode::invalid_argument,
-                         "divs must be in [3, 4096], got " + std::to_string(options.divs));
+    return Status::errorf(StatusCode::invalid_argument, "divs must be in [3, 4096], got %d", options.divs);
   if (options.floor_divs < 1 || options.floor_divs > 1024)
-    return Status::error(StatusCode::invalid_argument,
-                         "floor divs must be in [1, 1024], got " + std::to_string(options.floor_divs));
+    return Status::errorf(StatusCode::invalid_argument, "floor divs must be in [1, 1024], got %d", options.floor_divs);
   try {
     if (name == "spheres") out = spheres(options);
     else if (name == "shading") out = shading(options);
     else if (name == "close-light") out = close_light(options);
     else if (name == "raytracer") out = raytracer(options);
-    else
-      return Status::error(StatusCode::invalid_argument,
-                           "unknown scene '" + abbreviated(name) +
-                               "' (built-in scenes: spheres, shading, close-light, raytracer)");
+    else {
+      Status st = Status::error(StatusCode::invalid_argument, "unknown scene '");
+      append_abbreviated(st.message, name).append("' (built-in scenes: spheres, shading, close-light, raytracer)");
+      return st;
+    }
   } catch (const std::bad_alloc&) {  // a sphere of divs d holds 2 d^2 triangles: 33.5 million at 4096
-    return Status::error(StatusCode::out_of_memory, "out of memory building scene '" + abbreviated(name) +
-                                                        "' at divs " + std::to_string(options.divs));
+    Status st = Status::error(StatusCode::out_of_memory, "out of memory building scene '");
+    append_abbreviated(st.message, name).appendf("' at divs %d", options.divs);
+    return st;
   }
   return Status::success();
 }

@@ -50,7 +50,7 @@ Status guarded(const char* what, const Body& body) {
   try {
     return body();
   } catch (const std::bad_alloc&) {
-    return Status::error(StatusCode::out_of_memory, std::string("out of memory ") + what);
+    return Status::errorf(StatusCode::out_of_memory, "out of memory %s", what);
   }
 #else
   (void)what;
@@ -85,8 +85,8 @@ Status check_arrays(const facet_scene_desc& d) {
     const facet_model& model = d.models[m];
     if ((model.position_count && !model.positions) || (model.normal_count && !model.normals) ||
         (model.triangle_count && !model.triangles))
-      return Status::error(StatusCode::invalid_argument, "scene desc: model " + std::to_string(m) +
-                                                             ": an array pointer is NULL with a non-zero count");
+      return Status::errorf(StatusCode::invalid_argument,
+                            "scene desc: model %zu: an array pointer is NULL with a non-zero count", m);
   }
   return Status::success();
 }

@@ -201,7 +201,8 @@ class SceneReader {
     }
     const Color8 color = j_.color(j_.require(node, "color", owner));
     Model m;
-    if (Status st = load_obj(resolved.string(), mode, color, m); !st.ok()) j_.fail(file, st.message, st.code);
+    if (Status st = load_obj(resolved.string(), mode, color, m); !st.ok())
+      j_.fail(file, std::string(st.message), st.code);
     return m;
   }
 
@@ -294,8 +295,9 @@ Status load_scene_file(const std::string& path, Scene& out, int divs_override) {
     scene.name = std::filesystem::path(path).stem().string();
     reader.read(scene);
     if (Status st = validate(scene); !st.ok()) {
-      const std::string pointer = reader.pointer_for_validation_message(st.message);
-      return Status::error(StatusCode::invalid_scene, fields.where(pointer) + ": " + st.message);
+      const std::string message(st.message);
+      const std::string pointer = reader.pointer_for_validation_message(message);
+      return Status::error(StatusCode::invalid_scene, fields.where(pointer) + ": " + message);
     }
     out = std::move(scene);
     return Status::success();

@@ -20,14 +20,15 @@ using raytrace_detail::RayScene;
 constexpr int kMaxSamplesPerAxis = 64;
 constexpr int kMaxReflectionDepth = 64;
 
-Status bad(std::string msg) { return Status::error(StatusCode::invalid_argument, std::move(msg)); }
-
 Status validate_options(const RaytraceOptions& o) {
   if (o.samples_per_axis < 1 || o.samples_per_axis > kMaxSamplesPerAxis)
-    return bad("raytrace: samples_per_axis must be in [1, 64], got " + std::to_string(o.samples_per_axis));
+    return Status::errorf(StatusCode::invalid_argument, "raytrace: samples_per_axis must be in [1, %d], got %d",
+                          kMaxSamplesPerAxis, o.samples_per_axis);
   if (o.reflection_depth < 0 || o.reflection_depth > kMaxReflectionDepth)
-    return bad("raytrace: reflection_depth must be in [0, 64], got " + std::to_string(o.reflection_depth));
-  if (o.threads < 0) return bad("raytrace: threads must be >= 0, got " + std::to_string(o.threads));
+    return Status::errorf(StatusCode::invalid_argument, "raytrace: reflection_depth must be in [0, %d], got %d",
+                          kMaxReflectionDepth, o.reflection_depth);
+  if (o.threads < 0)
+    return Status::errorf(StatusCode::invalid_argument, "raytrace: threads must be >= 0, got %d", o.threads);
   return Status::success();
 }
 

@@ -4,12 +4,12 @@
 #include <cstdint>
 #include <memory>
 #include <new>
-#include <string>
 #include <system_error>
 
 #include "geometry/camera_space.hpp"
 #include "renderer/frame_run.hpp"
 #include "renderer/renderer_impl.hpp"
+#include "shading/quality_text.hpp"
 
 namespace facet {
 
@@ -21,9 +21,10 @@ static_assert(kMaxFramebufferSize <= kMaxViewPixels);
 
 namespace {
 
-[[maybe_unused]] std::string describe(const RendererSettings& s) {
-  return "bin budget " + std::to_string(s.bin_budget_bytes >> 20) + " MiB, " + std::to_string(s.max_width) + "x" +
-         std::to_string(s.max_height) + ", threads " + std::to_string(s.threads);
+// "(bin budget N MiB, WxH, threads T)", for the out_of_memory messages.
+[[maybe_unused]] StatusMessage& describe(StatusMessage& m, const RendererSettings& s) {
+  return m.appendf("(bin budget %zu MiB, %dx%d, threads %d)", s.bin_budget_bytes >> 20, s.max_width, s.max_height,
+                   s.threads);
 }
 
 // Runs `build`, which allocates the renderer's memory: an allocation (or a worker thread)
@@ -36,10 +37,13 @@ Status guard_allocation([[maybe_unused]] const RendererSettings& s, const Build&
   try {
     return build();
   } catch (const std::bad_alloc&) {
-    return Status::error(StatusCode::out_of_memory, "out of memory allocating the renderer (" + describe(s) + ")");
+    Status st = Status::error(StatusCode::out_of_memory, "out of memory allocating the renderer ");
+    describe(st.message, s);
+    return st;
   } catch (const std::system_error& e) {
-    return Status::error(StatusCode::out_of_memory,
-                         "cannot start the renderer's threads (" + describe(s) + "): " + e.what());
+    Status st = Status::error(StatusCode::out_of_memory, "cannot start the renderer's threads ");
+    describe(st.message, s).append(": ").append(e.what());
+    return st;
   }
 #else
   return build();
@@ -110,41 +114,55 @@ std::size_t bytes_for(const Sizing& z) {
 // Settings create() refuses, whatever the machine.
 Status check_settings(const RendererSettings& s) {
   if (s.max_width < 1 || s.max_height < 1 || s.max_width > kMaxFramebufferSize || s.max_height > kMaxFramebufferSize)
-    return Status::error(StatusCode::invalid_argument,
-                         "max_width and max_height must be in [1, " + std::to_string(kMaxFramebufferSize) + "], got " +
-                             std::to_string(s.max_width) + "x" + std::to_string(s.max_height));
+    return Status::errorf(StatusCode::invalid_argument, "max_width and max_height must be in [1, %d], got %dx%d",
+                          kMaxFramebufferSize, s.max_width, s.max_height);
   if (s.threads < 0 || s.threads > kMaxThreads)
-    return Status::error(StatusCode::invalid_argument, "threads must be in [0, " + std::to_string(kMaxThreads) +
-                                                           "], got " + std::to_string(s.threads));
+    return Status::errorf(StatusCode::invalid_argument, "threads must be in [0, %d], got %d", kMaxThreads, s.threads);
   if (s.tasking > Tasking::none)
-    return Status::error(StatusCode::invalid_argument,
-                         "tasking must be a Tasking value, got " + std::to_string(int(s.tasking)));
+    return Status::errorf(StatusCode::invalid_argument, "tasking must be a Tasking value, got %d", int(s.tasking));
   if (!tasking_available(s.tasking))
-    return Status::error(StatusCode::unsupported,
-                         std::string("tasking ") + to_string(s.tasking) + ": this build of facet has no " +
-                             (s.tasking == Tasking::onetbb ? "oneTBB" : "threads") + " (FACET_TASKING)");
+    return Status::errorf(StatusCode::unsupported, "tasking %s: this build of facet has no %s (FACET_TASKING)",
+                          to_string(s.tasking), s.tasking == Tasking::onetbb ? "oneTBB" : "threads");
   if (s.tasking == Tasking::caller && !s.caller_pool.run)
     return Status::error(StatusCode::invalid_argument, "tasking caller needs caller_pool.run");
   if (s.bin_budget_bytes > kMaxBinBudgetBytes)
-    return Status::error(StatusCode::invalid_argument, "bin_budget_bytes must be at most " +
-                                                           std::to_string(kMaxBinBudgetBytes) + " (64 GiB), got " +
-                                                           std::to_string(s.bin_budget_bytes));
+    return Status::errorf(StatusCode::invalid_argument, "bin_budget_bytes must be at most %zu (64 GiB), got %zu",
+                          kMaxBinBudgetBytes, s.bin_budget_bytes);
   if (int(s.quality.pow) >= kSpecularPowMethods || int(s.quality.inv_sqrt) >= kInvSqrtMethods)
-    return Status::error(StatusCode::invalid_argument, "quality: pow " + std::to_string(int(s.quality.pow)) +
-                                                           " or inv_sqrt " + std::to_string(int(s.quality.inv_sqrt)) +
-                                                           " is not a SpecularPow / InvSqrt value");
-  if (!quality_built(s.quality))
-    return Status::error(StatusCode::invalid_argument,
-                         "quality: recip " + std::to_string(int(s.quality.recip)) +
-                             " has kernels only at the fastest level (exact elsewhere), got " + to_string(s.quality));
+    return Status::errorf(StatusCode::invalid_argument,
+                          "quality: pow %d or inv_sqrt %d is not a SpecularPow / InvSqrt value", int(s.quality.pow),
+                          int(s.quality.inv_sqrt));
+  if (!quality_built(s.quality)) {
+    Status st = Status::errorf(StatusCode::invalid_argument,
+                               "quality: recip %d has kernels only at the fastest level (exact elsewhere), got ",
+                               int(s.quality.recip));
+    append_quality_name(st.message, s.quality);
+    return st;
+  }
   const Sizing z = sizing_for(s);
   const std::size_t min_records = 16 + 2 * kMaxPiecesPerTriangle;
   if (s.bin_budget_bytes < z.block_bytes + min_records * kTriangleRecordBytes)
-    return Status::error(StatusCode::invalid_argument,
-                         "bin_budget_bytes " + std::to_string(s.bin_budget_bytes) +
-                             " is too small: " + std::to_string(z.max_tiles) + " tiles need at least " +
-                             std::to_string(z.block_bytes + min_records * kTriangleRecordBytes));
+    return Status::errorf(StatusCode::invalid_argument, "bin_budget_bytes %zu is too small: %d tiles need at least %zu",
+                          s.bin_budget_bytes, z.max_tiles,
+                          std::size_t(z.block_bytes + min_records * kTriangleRecordBytes));
   return Status::success();
+}
+
+// The ISA a renderer with `s` runs, or why it cannot (after check_settings).
+Status choose_isa(const RendererSettings& s, Isa& chosen) {
+  chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
+  if (isa_supported(chosen)) return Status::success();
+  return isa_built(chosen) ? Status::errorf(StatusCode::unsupported, "this CPU lacks %s", to_string(chosen))
+                           : Status::errorf(StatusCode::unsupported, "this build of facet has no %s kernels (FACET_ISAS)",
+                                            to_string(chosen));
+}
+
+// What create() and reserve() refuse before they allocate anything, so that refusing
+// settings allocates nothing either (the message is held in the Status).
+Status check_before_allocating(const RendererSettings& s) {
+  if (Status st = check_settings(s); !st.ok()) return st;
+  Isa chosen;
+  return choose_isa(s, chosen);
 }
 
 }  // namespace
@@ -157,11 +175,8 @@ Status Renderer::memory_required(const RendererSettings& settings, std::size_t& 
 
 Status Renderer::Impl::configure(const RendererSettings& s) {
   if (Status st = check_settings(s); !st.ok()) return st;
-  Isa chosen = s.isa == Isa::automatic ? best_isa() : s.isa;
-  if (!isa_supported(chosen))
-    return Status::error(StatusCode::unsupported, isa_built(chosen) ? std::string("this CPU lacks ") + to_string(chosen)
-                                                                    : std::string("this build of facet has no ") +
-                                                                          to_string(chosen) + " kernels (FACET_ISAS)");
+  Isa chosen;
+  if (Status st = choose_isa(s, chosen); !st.ok()) return st;
   const Sizing z = sizing_for(s);
   const int max_tiles = z.max_tiles;
 
@@ -267,6 +282,7 @@ void Renderer::operator delete(void* p) noexcept {
 }
 
 Status Renderer::create(const RendererSettings& settings, std::unique_ptr<Renderer>& out) {
+  if (Status st = check_before_allocating(settings); !st.ok()) return st;
   return guard_allocation(settings, [&] {
     const Heap heap(settings.allocator);
     Owned<Impl> impl = make_impl(heap);
@@ -284,6 +300,7 @@ Status Renderer::reserve(const RendererSettings& settings) {
   // failure, a bad argument or an allocation, leaves the renderer as it was (for the price
   // of both states' memory at once while it runs). The worker pool is handed over when
   // the thread count stays, and handed back on failure.
+  if (Status st = check_before_allocating(settings); !st.ok()) return st;
   Impl& current = *impl_;
   Owned<Impl> fresh;
   const Status st = guard_allocation(settings, [&] {
@@ -340,35 +357,33 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
-    return Status::error(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize " +
-                                                           std::to_string(kMaxFramebufferSize));
+    return Status::errorf(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize %d", kMaxFramebufferSize);
   if (color.width > m.settings.max_width || color.height > m.settings.max_height)
-    return Status::error(StatusCode::capacity_exceeded,
-                         "view " + std::to_string(color.width) + "x" + std::to_string(color.height) +
-                             " exceeds the renderer's capacity max_width x max_height = " +
-                             std::to_string(m.settings.max_width) + "x" + std::to_string(m.settings.max_height));
+    return Status::errorf(StatusCode::capacity_exceeded,
+                          "view %dx%d exceeds the renderer's capacity max_width x max_height = %dx%d", color.width,
+                          color.height, m.settings.max_width, m.settings.max_height);
   if (color.format != PixelFormat::rgba8 && !m.settings.any_pixel_format)
-    return Status::error(StatusCode::invalid_argument,
-                         std::string("color view format ") + to_string(color.format) +
-                             " needs a renderer created with RendererSettings::any_pixel_format");
+    return Status::errorf(StatusCode::invalid_argument,
+                          "color view format %s needs a renderer created with RendererSettings::any_pixel_format",
+                          to_string(color.format));
   // The tile stage writes RGBA8 pixels as 32-bit words: into the caller's view when that is
   // rgba8 with its pixels and rows 4-byte aligned, into the renderer's frame otherwise, which
   // the resolve converts or copies byte by byte.
   const bool words_aligned = reinterpret_cast<std::uintptr_t>(color.pixels) % 4 == 0 && color.pitch_bytes % 4 == 0;
   if (color.format == PixelFormat::rgba8 && !words_aligned && !m.settings.any_pixel_format)
-    return Status::error(StatusCode::invalid_argument,
-                         "color view: the fast renderer writes rgba8 pixels as 32-bit words, so its pixels and "
-                         "pitch_bytes must be multiples of 4 (pitch " +
-                             std::to_string(color.pitch_bytes) +
-                             "), or the renderer created with RendererSettings::any_pixel_format");
+    return Status::errorf(StatusCode::invalid_argument,
+                          "color view: the fast renderer writes rgba8 pixels as 32-bit words, so its pixels and "
+                          "pitch_bytes must be multiples of 4 (pitch %td), or the renderer created with "
+                          "RendererSettings::any_pixel_format",
+                          color.pitch_bytes);
   const ColorView drawn = color.format == PixelFormat::rgba8 && words_aligned
                               ? color
                               : ColorView{m.staging.data(), color.width, color.height, 4 * std::ptrdiff_t(color.width)};
   const simd::LightSet lights = light_set_in_camera_space(scene);
   if (lights.overflow)
-    return Status::error(StatusCode::capacity_exceeded,
-                         "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) + " point and " +
-                             std::to_string(simd::LightSet::kMax) + " directional lights");
+    return Status::errorf(StatusCode::capacity_exceeded,
+                          "the fast renderer takes at most %d point and %d directional lights", simd::LightSet::kMax,
+                          simd::LightSet::kMax);
 
   // Every buffer is already allocated; only the first frame can allocate (oneTBB warms up
   // its task pools), so only it can meet an allocation failure, after pixels were written.

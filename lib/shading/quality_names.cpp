@@ -1,5 +1,6 @@
 // Names of the shading quality settings (include/facet/quality.hpp).
 #include "facet/quality.hpp"
+#include "shading/quality_text.hpp"
 
 namespace facet {
 
@@ -41,12 +42,17 @@ const char* to_string(Recip r) {
   return "?";
 }
 
-std::string to_string(const ShadingQuality& q) {
+StatusMessage& append_quality_name(StatusMessage& m, const ShadingQuality& q) {
   for (const NamedLevel& l : kLevels)
-    if (l.quality == q) return l.name;
-  std::string name = std::string(to_string(q.pow)) + "/" + to_string(q.inv_sqrt);
-  if (q.recip != Recip::exact) name += std::string("/") + to_string(q.recip);
-  return name;
+    if (l.quality == q) return m.append(l.name);
+  m.append(to_string(q.pow)).append('/').append(to_string(q.inv_sqrt));
+  if (q.recip != Recip::exact) m.append('/').append(to_string(q.recip));
+  return m;
+}
+
+std::string to_string(const ShadingQuality& q) {
+  StatusMessage name;
+  return std::string(append_quality_name(name, q).view());
 }
 
 std::optional<ShadingQuality> parse_quality(std::string_view name) {

@@ -14,7 +14,7 @@ inline std::string name(Isa isa) { return to_string(isa); }
 inline std::string name(Shading s) { return to_string(s); }
 inline std::string name(StatusCode c) { return to_string(c); }
 inline std::string describe(const Status& st) {
-  return st.ok() ? std::string("ok") : name(st.code) + ": " + st.message;
+  return st.ok() ? std::string("ok") : name(st.code) + ": " + std::string(st.message);
 }
 
 }  // namespace facet::test

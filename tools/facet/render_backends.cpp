@@ -125,7 +125,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {
-    s.message = "cannot create the fast renderer: " + s.message +
+    s.message = "cannot create the fast renderer: " + std::string(s.message) +
                 (s.code == StatusCode::unsupported     ? " (try --renderer reference)"
                  : s.code == StatusCode::out_of_memory ? " (try a smaller --bin-budget or --size)"
                                                        : "");

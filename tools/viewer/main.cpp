@@ -173,7 +173,7 @@ int run(const Options& o) {
                              : o.rings == "icosphere" ? SphereRings::icosphere
                                                       : SphereRings::even_in_y;
   Scene scene;
-  if (Status s = make_builtin_scene(o.scene, state.tessellation, scene); !s.ok()) return fail(s.message);
+  if (Status s = make_builtin_scene(o.scene, state.tessellation, scene); !s.ok()) return fail(std::string(s.message));
   state.orbit = orbit_from(scene.camera, orbit_distance(scene));
   Indices at = indices_of(scene);
   if (at.light >= 0) {
@@ -185,7 +185,8 @@ int run(const Options& o) {
   settings.max_width = width, settings.max_height = height, settings.threads = o.threads;
   settings.bin_budget_bytes = budget_for(scene);
   std::unique_ptr<Renderer> renderer;
-  if (Status s = Renderer::create(settings, renderer); !s.ok()) return fail("cannot create the renderer: " + s.message);
+  if (Status s = Renderer::create(settings, renderer); !s.ok())
+    return fail("cannot create the renderer: " + std::string(s.message));
   std::vector<std::uint8_t> staging(std::size_t(width) * height * 4);
   const ColorView view{staging.data(), width, height, std::ptrdiff_t(width) * 4};
 
@@ -216,16 +217,19 @@ int run(const Options& o) {
     if (state.quit) break;
     if (state.scene_changed) {  // between frames: the only place the viewer allocates
       state.scene_changed = false;
-      if (Status s = make_builtin_scene(o.scene, state.tessellation, scene); !s.ok()) return fail(s.message);
+      if (Status s = make_builtin_scene(o.scene, state.tessellation, scene); !s.ok())
+        return fail(std::string(s.message));
       at = indices_of(scene);
       if (const std::size_t budget = budget_for(scene); budget > settings.bin_budget_bytes) {
         settings.bin_budget_bytes = budget;
-        if (Status s = renderer->reserve(settings); !s.ok()) return fail("cannot grow the renderer: " + s.message);
+        if (Status s = renderer->reserve(settings); !s.ok())
+          return fail("cannot grow the renderer: " + std::string(s.message));
       }
     }
     apply_view(state, at, scene);
     const auto start = std::chrono::steady_clock::now();
-    if (Status s = renderer->render(scene, state.shading, view); !s.ok()) return fail("render: " + s.message);
+    if (Status s = renderer->render(scene, state.shading, view); !s.ok())
+      return fail("render: " + std::string(s.message));
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     draw_status(view, state, ms);
     if (SDL_UpdateTexture(texture, nullptr, staging.data(), width * 4) != 0 ||
@@ -243,7 +247,7 @@ int run(const Options& o) {
       last_title = now;
     }
     if (scripted && frame + 1 == o.frames) {
-      if (Status s = io::write_png(o.screenshot, image); !s.ok()) return fail(s.message);
+      if (Status s = io::write_png(o.screenshot, image); !s.ok()) return fail(std::string(s.message));
       print_state(o, state, scene, at, width, height);
       break;
     }
