@@ -103,7 +103,7 @@ class StatusMessage {
 };
 
 // Outcome of an operation. `ok()` statuses carry an empty message; nothing, on success or on
-// error, allocates. sizeof(Status) is about 520 bytes: a Status is returned through the
+// error, allocates. sizeof(Status) is 524 bytes (x86-64): a Status is returned through the
 // caller's slot (as any class of that size), and making one (`success()`, or a copy of an ok
 // one) writes the code and an empty message's first bytes only.
 // [[nodiscard]] on the type rather than on each call: every function that returns a Status,
