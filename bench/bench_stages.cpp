@@ -25,6 +25,8 @@
 //          fastest>/kernel=<keyed|general>, the scene with the point light removed, every
 //          material matte, or ambient light alone; "general" runs the general kernel on the
 //          same frame (the plain names run the frame's keyed variant, as the renderer does).
+// ISA:     --isa=<scalar|sse4.2|avx2|avx512> runs that row's kernels (default: the best this
+//          CPU has); a row that is not built or not supported is refused.
 // Examples:
 //          bench_stages --benchmark_filter='stage/raster/'
 //          bench_stages --benchmark_filter='/phong/1920x1080/divs=700/'
@@ -64,6 +66,8 @@ using namespace facet::pipeline;
 
 constexpr const char* kDefaultFilter = "^stage/[a-z]+/spheres/phong/(600x600|1920x1080)/divs=(15|150)/";
 constexpr std::uint32_t kChunkTriangles = 4096;  // as the renderer's chunks
+
+Isa g_isa = Isa::automatic;  // --isa; automatic: best_isa()
 
 enum class Stage { geometry, binning, raster, shade };
 const char* to_string(Stage s) {
@@ -181,7 +185,7 @@ Frame* prepare(const Config& c, std::string& error) {
   } else {
     apply_lighting(f.scene, c.lighting);
   }
-  f.isa = best_isa();
+  f.isa = g_isa == Isa::automatic ? best_isa() : g_isa;
   f.lights = light_set_in_camera_space(f.scene);
   f.view = ViewSetup{c.width,
                      c.height,
@@ -371,6 +375,24 @@ void register_matrix() {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // --isa=NAME, taken out before Google Benchmark parses the rest.
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string_view a(argv[i]);
+    if (!a.starts_with("--isa=")) {
+      argv[kept++] = argv[i];
+      continue;
+    }
+    const std::string_view name = a.substr(6);
+    for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
+      if (name == facet::to_string(isa)) g_isa = isa;
+    if (g_isa == Isa::automatic || !isa_supported(g_isa)) {
+      std::fprintf(stderr, "bench_stages: --isa=%.*s is not a row this build has and this CPU runs\n", int(name.size()),
+                   name.data());
+      return 2;
+    }
+  }
+  argc = kept;
   register_matrix();
   return facet::bench::run_benchmarks(argc, argv, kDefaultFilter);
 }
