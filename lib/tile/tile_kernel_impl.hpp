@@ -637,14 +637,40 @@ struct TileKernelImpl {
         const I wv = Ops::load(winner + j * T + i);
         const auto valid = wv != I(std::int32_t(kNone));
         if (!Ops::any(valid)) continue;
-        shaded += std::uint64_t(Ops::count(valid));
+        const int valid_lanes = Ops::count(valid);
+        shaded += std::uint64_t(valid_lanes);
         const I idx = Ops::select(valid, wv, I(0));
-        // One triangle under all lanes (large triangles): broadcast instead of gathering.
-        const std::int32_t t0 = Ops::first(wv);
-        const bool uniform = Ops::all(wv == I(t0));
+        // Which triangles the lanes fetch their material from (fetch below): with 16 lanes,
+        // at most two under the valid lanes, those of the first and the last lane (a
+        // triangle's interior, a silhouette against the background, one edge between two
+        // triangles), take two broadcasts and a blend instead of a gather; with fewer lanes,
+        // one triangle under all lanes takes a broadcast. Zen 4's 16-lane gathers are slow
+        // (a quarter of pass 2 on `spheres`); with 8 lanes the two-triangle test measured no
+        // gain (docs/performance.md, "Where pass 2's time goes"). Lanes without a winner are
+        // not shaded, whatever they fetch, and a valid lane's value is its winner's on every
+        // path: the same pixels as the gather.
+        std::uint32_t ta = std::uint32_t(Ops::first(wv)), tb = ta;
+        bool broadcast;
+        if constexpr (W == 16) {
+          tb = winner[j * T + i + W - 1];
+          if (ta == kNone) ta = tb;
+          if (tb == kNone) tb = ta;
+          // ta != tb: the two masks are disjoint, so their counts add up.
+          const int in_ab = Ops::count(valid & (wv == I(std::int32_t(ta)))) +
+                            (ta == tb ? 0 : Ops::count(valid & (wv == I(std::int32_t(tb)))));
+          broadcast = in_ab == valid_lanes;
+        } else {
+          broadcast = Ops::all(wv == I(std::int32_t(ta)));
+        }
+        const auto in_a = wv == I(std::int32_t(ta));
         auto fetch = [&](const auto* p) {
           using V = std::conditional_t<std::is_same_v<std::remove_cv_t<std::remove_pointer_t<decltype(p)>>, float>, F, I>;
-          if (uniform) return V(p[t0]);
+          if (broadcast) {
+            if constexpr (W != 16) return V(p[ta]);
+            else if constexpr (std::is_same_v<V, F>)
+              return Ops::as_float(Ops::select(in_a, Ops::as_int(F(p[ta])), Ops::as_int(F(p[tb]))));
+            else return Ops::select(in_a, I(p[ta]), I(p[tb]));
+          }
           return V(Ops::gather(p, idx));
         };
         const I material = fetch(s.rgba);
