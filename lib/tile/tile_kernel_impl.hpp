@@ -646,7 +646,7 @@ struct TileKernelImpl {
         // triangles), take two broadcasts and a blend instead of a gather; with fewer lanes,
         // one triangle under all lanes takes a broadcast. Zen 4's 16-lane gathers are slow
         // (a quarter of pass 2 on `spheres`); with 8 lanes the two-triangle test measured no
-        // gain (docs/performance.md, "Where pass 2's time goes"). Lanes without a winner are
+        // gain (docs/performance.md, "Quality levels"). Lanes without a winner are
         // not shaded, whatever they fetch, and a valid lane's value is its winner's on every
         // path: the same pixels as the gather.
         std::uint32_t ta = std::uint32_t(Ops::first(wv)), tb = ta;
