@@ -3,6 +3,7 @@
 // the fixed buffer with a marker; formats and depth planes pass through.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -209,6 +210,22 @@ TEST_CASE("C API: pixel formats and depth planes are the C++ API's") {
   CHECK(facet_render(renderer, scene, facet_shading(7), &view, nullptr, &status) == FACET_INVALID_ARGUMENT);
   const facet_color_view big{c565.data(), 400, 30, 800, FACET_RGB565};
   CHECK(facet_render(renderer, scene, FACET_FLAT, &big, nullptr, &status) == FACET_CAPACITY_EXCEEDED);
+
+  // Rows 11..19 of the same frame as a band: the frame's bytes in every plane.
+  const facet_band band{40, 30, 0, 11};
+  std::vector<std::uint8_t> b565(41 * 2 * 9);
+  std::vector<std::uint16_t> b16(40 * 9);
+  std::vector<float> bz(40 * 9);
+  const facet_color_view band_view{b565.data(), 40, 9, 41 * 2, FACET_RGB565};
+  const facet_depth_view band_depth{bz.data(), 40, b16.data(), 40};
+  REQUIRE(facet_render_band(renderer, scene, FACET_GOURAUD, &band_view, &band_depth, &band, &status) == FACET_OK);
+  CHECK(std::equal(b565.begin(), b565.end(), c565.begin() + 11 * 41 * 2));
+  CHECK(std::equal(b16.begin(), b16.end(), d16.begin() + 11 * 40));
+  CHECK(std::equal(bz.begin(), bz.end(), dz.begin() + 11 * 40));
+  const facet_band outside{40, 30, 0, 25};
+  CHECK(facet_render_band(renderer, scene, FACET_FLAT, &band_view, nullptr, &outside, &status) ==
+        FACET_INVALID_ARGUMENT);
+  CHECK(std::string(status.message).find("outside the frame") != std::string::npos);
   facet_renderer_destroy(renderer);
   facet_scene_destroy(scene);
 }

@@ -24,6 +24,7 @@
 #endif
 
 #include "facet/io.hpp"
+#include "facet/isa.hpp"
 #include "support/build_flavor.hpp"
 #include "support/run_program.hpp"
 
@@ -388,6 +389,71 @@ TEST_CASE("render --isa forces the fast renderer's kernels; an unknown ISA is a 
   CHECK(bad.exit_code == 2);
   CHECK(contains(bad.err, "facet: "));
   CHECK(contains(bad.err, "--isa"));
+}
+
+TEST_CASE("render --isa and --tasking take every value of the library; one the build lacks names those it has") {
+  TempDir dir;
+  const struct {
+    facet::Isa isa;
+    const char* name;
+  } isas[] = {{facet::Isa::scalar, "scalar"}, {facet::Isa::sse4_2, "sse4.2"}, {facet::Isa::avx2, "avx2"},
+              {facet::Isa::avx512, "avx512"}, {facet::Isa::neon, "neon"}};
+  for (const auto& i : isas) {
+    CAPTURE(i.name);
+    const Run run = run_facet(dir, std::string("render --size 32x32 --frames 1 --json --isa ") + i.name);
+    INFO(run.err);
+    if (facet::isa_supported(i.isa)) {
+      REQUIRE(run.exit_code == 0);
+      CHECK(nlohmann::json::parse(run.out)["isa"] == i.name);
+    } else if (!facet::isa_built(i.isa)) {
+      CHECK(run.exit_code == 2);
+      CHECK(contains(run.err, std::string("this build has no ") + i.name + " kernels (FACET_ISAS); it has auto, scalar"));
+    } else {
+      CHECK(run.exit_code == 1);  // built, but this CPU lacks it: create()'s unsupported
+    }
+  }
+  for (const char* tasking : {"automatic", "onetbb", "std_threads", "none"}) {
+    CAPTURE(tasking);
+    const Run run = run_facet(dir, std::string("render --size 32x32 --threads 2 --json --tasking ") + tasking);
+    INFO(run.err);
+    const bool built = std::string(tasking) == "onetbb"        ? facet::test::kHasOneTbb
+                       : std::string(tasking) == "std_threads" ? facet::test::kHasThreads
+                                                               : true;
+    if (built) {
+      REQUIRE(run.exit_code == 0);
+      const nlohmann::json j = nlohmann::json::parse(run.out);
+      if (std::string(tasking) != "automatic") CHECK(j["tasking"] == tasking);
+      if (std::string(tasking) == "none") CHECK(j["threads"] == 1);
+    } else {
+      CHECK(run.exit_code == 2);
+      CHECK(contains(run.err, std::string("this build has no ") + tasking + " tasking (FACET_TASKING); it has automatic"));
+    }
+  }
+}
+
+TEST_CASE("render --region writes the band's image: the whole frame's pixels there") {
+  TempDir dir;
+  REQUIRE(run_facet(dir, "render --size 200x150 --out whole.png").exit_code == 0);
+  const Run band = run_facet(dir, "render --size 200x150 --region 64,37,100,50 --out band.png");
+  INFO(band.err);
+  REQUIRE(band.exit_code == 0);
+  const facet::io::Image whole = read_image(dir / "whole.png");
+  const facet::io::Image part = read_image(dir / "band.png");
+  REQUIRE(part.width == 100);
+  REQUIRE(part.height == 50);
+  bool same = true;
+  for (int y = 0; y < 50; ++y)
+    for (int x = 0; x < 100 * 4; ++x)
+      same = same && part.rgba[std::size_t(y) * 400 + x] == whole.rgba[std::size_t(y + 37) * 800 + 64 * 4 + x];
+  CHECK(same);
+  for (const char* bad : {"--region 1,2,3", "--region 0,0,0,10", "--region 32,0,10,10", "--region 0,140,10,20"}) {
+    CAPTURE(bad);
+    const Run run = run_facet(dir, std::string("render --size 200x150 --out bad.png ") + bad);
+    CHECK(run.exit_code == 2);
+    CHECK(contains(run.err, "facet: "));
+    CHECK_FALSE(fs::exists(dir.path / "bad.png"));
+  }
+  CHECK(run_facet(dir, "render --renderer reference --region 0,0,10,10").exit_code == 2);
 }
 
 TEST_CASE("render --no-skip turns skips off with the same image; a bad name is a usage error") {

@@ -10,6 +10,7 @@
 // test is skipped there and the replacements are not compiled.
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstdint>
@@ -370,6 +371,43 @@ TEST_CASE("frames 2..N make no heap allocation") {
     report += std::string("spheres divs 150 phong 600x600 threads 2, 1 MiB bin budget, ") + to_string(format) +
               " + 16-bit depth: frames 2.." + std::to_string(kFrames) + ": " + std::to_string(rest.allocations) +
               " allocations\n";
+  }
+  // Bands (FrameRegion): a 600x600 frame drawn in strips of 64 rows by a renderer 600x64,
+  // in rgb565 with 16-bit depth and ids, each strip a frame of its own.
+  {
+    RendererSettings s;
+    s.max_width = 600;
+    s.max_height = 64;
+    s.threads = 2;
+    s.any_pixel_format = true;
+    std::unique_ptr<Renderer> r;
+    REQUIRE(Renderer::create(s, r).ok());
+    std::vector<std::uint8_t> pixels(std::size_t(600) * 64 * 2);
+    std::vector<std::uint16_t> depth16(std::size_t(600) * 64);
+    std::vector<std::uint32_t> id_plane(std::size_t(600) * 64);
+    const Scene& scene = facet::test::builtin_scene("spheres", 150);
+    int failed = 0;
+    Counts rest;
+    for (int pass = 0; pass < 3; ++pass) {
+      for (int y = 0; y < 600; y += 64) {
+        const int h = std::min(64, 600 - y);
+        const ColorView color{pixels.data(), 600, h, 600 * 2, PixelFormat::rgb565};
+        const DepthView depth{nullptr, 600, h, 0, depth16.data(), 600};
+        const IdView ids{id_plane.data(), 600, h, 600};
+        const FrameRegion band{600, 600, 0, y};
+        const Counts c = count_during(
+            [&] { failed += r->render(scene, Shading::phong, color, depth, ids, nullptr, &band).ok() ? 0 : 1; });
+        if (pass == 0 && y == 0) continue;  // the renderer's first frame
+        rest.allocations += c.allocations;
+        rest.deallocations += c.deallocations;
+      }
+    }
+    CHECK(failed == 0);
+    CHECK(rest.allocations == 0);
+    CHECK(rest.deallocations == 0);
+    report += "spheres divs 150 phong, 600x600 in bands of 64 rows by a 600x64 renderer, rgb565 + 16-bit depth "
+              "+ ids, 3 passes: frames 2..30: " +
+              std::to_string(rest.allocations) + " allocations\n";
   }
   MESSAGE("heap allocations counted by malloc/operator new replacement:\n", report);
 }

@@ -165,6 +165,21 @@ typedef struct facet_depth_view {
 facet_status_code facet_render(facet_renderer* renderer, const facet_scene* scene, facet_shading shading,
                                const facet_color_view* color, const facet_depth_view* depth, facet_status* status);
 
+/* One band of a larger frame (facet::FrameRegion): the views are the band's size and
+ * receive columns [x, x + width) and rows [y, y + height) of a frame_width x frame_height
+ * frame, the pixels facet_render of the whole frame gives there. x must be a multiple of
+ * 64; the renderer's max_width x max_height bound the band, not the frame. */
+typedef struct facet_band {
+  int frame_width, frame_height;
+  int x, y;
+} facet_band;
+
+/* facet_render of `band` (NULL: the whole frame, as facet_render). Errors: those of
+ * facet_render, and facet::Renderer::render's for a bad band. */
+facet_status_code facet_render_band(facet_renderer* renderer, const facet_scene* scene, facet_shading shading,
+                                    const facet_color_view* color, const facet_depth_view* depth,
+                                    const facet_band* band, facet_status* status);
+
 #ifdef __cplusplus
 }
 #endif

@@ -105,6 +105,22 @@ constexpr int kMaxThreads = 256;
 // 2^30-record index range.
 constexpr std::size_t kMaxBinBudgetBytes = std::size_t(64) << 30;
 
+// A band: the part of a larger frame that one render() call draws (docs/design.md, "Pixel
+// formats and bands"). The views are the band's size, width x height, and receive columns
+// [x, x + width) and rows [y, y + height) of the frame_width x frame_height frame, with
+// the pixels a render of the whole frame gives there, bit for bit (color in every format,
+// depth, ids). So a display with little memory draws a frame in strips, with a renderer
+// whose max_width x max_height bound the band, not the frame. The frame is at most
+// kMaxFramebufferSize a side and must hold the band; x must be a multiple of
+// kBandColumnStep (the tile size: tiles then start on the columns where a whole-frame
+// render starts them, which 1/z's float steps along a tile row depend on); y and the band's
+// size are free. Triangles outside the band are culled before binning (off screen).
+struct FrameRegion {
+  int frame_width = 0, frame_height = 0;
+  int x = 0, y = 0;
+};
+constexpr int kBandColumnStep = 64;
+
 // Per frame. Every count is the same for any thread count, tasking and run (sums of per-chunk
 // and per-tile counts); with a bin budget that flushes, tile counts are per tile pass.
 struct FrameStats {
@@ -176,12 +192,18 @@ class Renderer {
   // can meet (oneTBB's warm-up). Cost: O(triangles + covered pixels) / threads, plus the
   // validation, O(positions + normals + triangles) on the calling thread; no heap
   // allocation after the renderer's first frame.
+  // `band`, when given, makes the views one band of a larger frame (FrameRegion); a band
+  // outside its frame, a frame side outside [1, kMaxFramebufferSize] or an x off
+  // kBandColumnStep is invalid_argument, a band larger than max_width x max_height
+  // capacity_exceeded. Cost then: the whole frame's geometry, the band's pixels.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
-                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr,
+                const FrameRegion* band = nullptr);
   // The same pixels for a scene validated once (PreparedScene::prepare): no per-frame
   // validation, and normals made unit once per scene instead of per frame.
   Status render(const PreparedScene& scene, Shading shading, const ColorView& color,
-                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr,
+                const FrameRegion* band = nullptr);
 
   const RendererSettings& settings() const;
   Isa isa() const;                    // the kernels in use
@@ -198,7 +220,7 @@ class Renderer {
  private:
   explicit Renderer(Impl* impl);
   Status render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading, const ColorView& color,
-                        const DepthView& depth, const IdView& ids, FrameStats* stats);
+                        const DepthView& depth, const IdView& ids, FrameStats* stats, const FrameRegion* band);
   Impl* impl_;  // from the renderer's allocator, destroyed by ~Renderer
 };
 

@@ -37,4 +37,8 @@ struct CallerPool {
 // "automatic", "onetbb", "std_threads", "caller", "none".
 const char* to_string(Tasking tasking);
 
+// Whether this build of facet has the tasking (FACET_TASKING); create() refuses one it
+// lacks as unsupported. automatic, caller and none: always.
+bool tasking_built(Tasking tasking);
+
 }  // namespace facet

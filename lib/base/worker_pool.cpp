@@ -24,6 +24,8 @@ const char* to_string(Tasking tasking) {
   return "?";
 }
 
+bool tasking_built(Tasking tasking) { return pipeline::tasking_available(tasking); }
+
 }  // namespace facet
 
 namespace facet::pipeline {

@@ -1,6 +1,23 @@
 #include "binning/tile_bins.hpp"
 
+#include <algorithm>
+
 namespace facet::pipeline {
+
+namespace {
+
+struct TileSpan {
+  int tx0, tx1, ty0, ty1;
+};
+
+// The tiles a record's box overlaps. A band's box keeps the frame's scissor (to_band) and
+// may reach past the band on any side: clamped to the grid (a no-op for a whole frame).
+TileSpan tile_span(const RasterRecord& r, int tiles_x, int tiles_y) {
+  return {std::max(int(r.x0), 0) / kTileSize, std::min(r.x1 / kTileSize, tiles_x - 1),
+          std::max(int(r.y0), 0) / kTileSize, std::min(r.y1 / kTileSize, tiles_y - 1)};
+}
+
+}  // namespace
 
 void LocalBins::allocate(const Heap& heap, int max_tiles) {
   head.assign(heap, std::size_t(max_tiles), TileBins::kNone);
@@ -35,8 +52,8 @@ std::uint32_t TileBins::take_block() {
 }
 
 std::uint32_t TileBins::bin(const RasterRecord& r, std::uint32_t index, std::uint32_t resume) {
-  const int tx0 = r.x0 / kTileSize, tx1 = r.x1 / kTileSize;
-  const int ty0 = r.y0 / kTileSize, ty1 = r.y1 / kTileSize;
+  const TileSpan sp = tile_span(r, tiles_x_, tiles_y_);
+  const int tx0 = sp.tx0, tx1 = sp.tx1, ty0 = sp.ty0, ty1 = sp.ty1;
   const int w = tx1 - tx0 + 1;
   const std::uint32_t total = std::uint32_t(w * (ty1 - ty0 + 1));
   for (std::uint32_t k = resume; k < total; ++k) {
@@ -62,8 +79,8 @@ bool TileBins::bin_local(LocalBins& local, const RasterRecord* raster, std::uint
   for (std::uint32_t n = 0; n < count; ++n) {
     const std::uint32_t index = first + n;
     const RasterRecord& r = raster[index];
-    const int tx0 = r.x0 / kTileSize, tx1 = r.x1 / kTileSize;
-    const int ty0 = r.y0 / kTileSize, ty1 = r.y1 / kTileSize;
+    const TileSpan sp = tile_span(r, tiles_x_, tiles_y_);
+    const int tx0 = sp.tx0, tx1 = sp.tx1, ty0 = sp.ty0, ty1 = sp.ty1;
     std::uint32_t k = 0;
     for (int ty = ty0; ty <= ty1; ++ty) {
       for (int tx = tx0; tx <= tx1; ++tx, ++k) {

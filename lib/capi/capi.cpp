@@ -198,6 +198,12 @@ facet_status_code facet_memory_required(const facet_renderer_settings* settings,
 
 facet_status_code facet_render(facet_renderer* renderer, const facet_scene* scene, facet_shading shading,
                                const facet_color_view* color, const facet_depth_view* depth, facet_status* status) {
+  return facet_render_band(renderer, scene, shading, color, depth, nullptr, status);
+}
+
+facet_status_code facet_render_band(facet_renderer* renderer, const facet_scene* scene, facet_shading shading,
+                                    const facet_color_view* color, const facet_depth_view* depth,
+                                    const facet_band* band, facet_status* status) {
   if (!renderer || !scene || !color) return invalid("facet_render: renderer, scene or color is NULL", status);
   if (shading < FACET_FLAT || shading > FACET_PHONG)
     return invalid("facet_render: shading must be FACET_FLAT, FACET_GOURAUD or FACET_PHONG", status);
@@ -209,7 +215,10 @@ facet_status_code facet_render(facet_renderer* renderer, const facet_scene* scen
   const auto mode = shading == FACET_FLAT      ? facet::Shading::flat
                     : shading == FACET_GOURAUD ? facet::Shading::gouraud
                                                : facet::Shading::phong;
-  return report(renderer->renderer->render(scene->prepared, mode, cv, dv), status);
+  const facet::FrameRegion region = band ? facet::FrameRegion{band->frame_width, band->frame_height, band->x, band->y}
+                                         : facet::FrameRegion{};
+  return report(renderer->renderer->render(scene->prepared, mode, cv, dv, {}, nullptr, band ? &region : nullptr),
+                status);
 }
 
 }  // extern "C"

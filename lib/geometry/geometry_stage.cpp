@@ -482,6 +482,10 @@ template <Shading Mode, bool Culled>
     count_cull(c.counts, why);
     return;
   }
+  if (!to_band(snapped, c.view.band)) {
+    count_cull(c.counts, CullCause::kOffScreen);
+    return;
+  }
   ScreenVertex sv[3];
   for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {0.0f, 0.0f, 0.0f}};
   corner_attributes<Mode>(c, tri, v, sv);
@@ -490,7 +494,7 @@ template <Shading Mode, bool Culled>
     count_cull(c.counts, CullCause::kZeroArea);
     return;
   }
-  store_triangle(snapped, planes, material(c.g, tri), c.sink);
+  store_triangle(snapped, planes, material(c.g, tri), c.sink, c.view.band);
   if constexpr (Mode == Shading::flat) queue_flat_light(c);
 }
 
@@ -534,7 +538,7 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   for (int k = 1; k + 1 < n; ++k) {
     const double sx[3] = {sv[0].sx, sv[k].sx, sv[k + 1].sx};
     const double sy[3] = {sv[0].sy, sv[k].sy, sv[k + 1].sy};
-    written += emit_triangle(sx, sy, planes, mat, c.view.width, c.view.height, c.sink);
+    written += emit_triangle(sx, sy, planes, mat, c.view.width, c.view.height, c.view.band, c.sink);
   }
   if (written == 0) count_cull(c.counts, CullCause::kOffScreen);
   else if constexpr (Mode == Shading::flat) queue_flat_light(c);

@@ -26,6 +26,9 @@ struct ViewSetup {
   TriangleCullFn triangle_cull = nullptr;
   // SkipSettings::small_triangle_cull: drop small triangles that cover no pixel center.
   bool drop_small = true;
+  // The band of the width x height frame being drawn: projection, snapping and culls are
+  // the whole frame's, and records are moved into the band (to_band) or culled off screen.
+  BandWindow band;
 };
 
 // A model position in camera space, and when in front of the near plane and inside the

@@ -14,10 +14,10 @@ constexpr double kGuard = kGuardLimitPixels;
 namespace {
 
 int store_snapped(const std::int64_t X[3], const std::int64_t Y[3], const PlaneSet& p, const TriangleMaterial& mat,
-                  int width, int height, TriangleSink& sink) {
+                  int width, int height, const BandWindow& band, TriangleSink& sink) {
   SnappedTriangle t{{X[0], X[1], X[2]}, {Y[0], Y[1], Y[2]}, 0, 0, 0, 0};
-  if (!snapped_visible(t, width, height)) return 0;
-  store_triangle(t, p, mat, sink);
+  if (!snapped_visible(t, width, height) || !to_band(t, band)) return 0;
+  store_triangle(t, p, mat, sink, band);
   return 1;
 }
 
@@ -44,7 +44,7 @@ int clip_polygon(const double (*in)[2], int n, double (*out)[2], int axis, doubl
 }  // namespace
 
 int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes, const TriangleMaterial& mat,
-                  int width, int height, TriangleSink& sink) {
+                  int width, int height, const BandWindow& band, TriangleSink& sink) {
   // A corner whose float camera-space transform overflowed (inf - inf) is NaN here, and
   // snapping NaN gives INT64_MIN, which overflows the edge functions: such a triangle has
   // no place on screen. Finite corners cannot sum to infinity (|x/z * H| < 3e42).
@@ -55,7 +55,7 @@ int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes
   if (lo_x >= -kGuard && hi_x <= kGuard && lo_y >= -kGuard && hi_y <= kGuard) {
     const std::int64_t X[3] = {snap(sx[0]), snap(sx[1]), snap(sx[2])};
     const std::int64_t Y[3] = {snap(sy[0]), snap(sy[1]), snap(sy[2])};
-    return store_snapped(X, Y, planes, mat, width, height, sink);
+    return store_snapped(X, Y, planes, mat, width, height, band, sink);
   }
   // Rare: beyond the guard band. Clip the screen polygon to it (the planes stay those of
   // the whole triangle) and fan it out; the cut edges lie far outside the view.
@@ -70,7 +70,7 @@ int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes
   for (int i = 1; i + 1 < n; ++i) {
     const std::int64_t X[3] = {snap(a[0][0]), snap(a[i][0]), snap(a[i + 1][0])};
     const std::int64_t Y[3] = {snap(a[0][1]), snap(a[i][1]), snap(a[i + 1][1])};
-    written += store_snapped(X, Y, planes, mat, width, height, sink);
+    written += store_snapped(X, Y, planes, mat, width, height, band, sink);
   }
   return written;
 }

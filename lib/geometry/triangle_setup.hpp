@@ -3,6 +3,7 @@
 #pragma once
 
 #include <algorithm>
+#include <climits>
 #include <cmath>
 #include <cstdint>
 
@@ -131,6 +132,31 @@ inline bool covers_a_center(const SnappedTriangle& t, int px0, int py0, int px1,
                 std::max({Y[0], Y[1], Y[2]}), width, height);
 }
 
+// The part of the frame being drawn (a band, facet::FrameRegion), in frame pixels; the
+// default is every pixel of any frame.
+struct BandWindow {
+  int x = 0, y = 0, width = INT_MAX, height = INT_MAX;
+};
+
+// Moves a triangle whose box was scissored to the frame into band coordinates, or returns
+// false when its box misses the band (off screen). Corners move by whole pixels, so
+// coverage is the frame's exactly: a and b keep their values and c becomes the edge
+// function at the band's origin, a frame point (|c| <= kMaxEdgeValue below), and every
+// value the tile stage steps is the frame's at the same pixel. The box keeps its frame
+// scissor, moved (it may start left of or above the band, int16 still: |x| < 8192):
+// its corner is the records' reference point, which 1/z and the attribute planes are
+// re-based at in double (store_triangle, in frame pixels) and rounded to float, so the
+// band's records hold the frame's bits. Binning clamps the box to the band's tiles.
+[[gnu::always_inline]] inline bool to_band(SnappedTriangle& t, const BandWindow& b) {
+  if (t.x1 < b.x || t.y1 < b.y || t.x0 - b.x >= b.width || t.y0 - b.y >= b.height) return false;
+  if ((b.x | b.y) != 0) {
+    const std::int64_t dx = std::int64_t(b.x) * kSubpixelScale, dy = std::int64_t(b.y) * kSubpixelScale;
+    for (int k = 0; k < 3; ++k) t.X[k] -= dx, t.Y[k] -= dy;
+    t.x0 -= b.x, t.x1 -= b.x, t.y0 -= b.y, t.y1 -= b.y;
+  }
+  return true;
+}
+
 // Why snapped_cull_cause drops a triangle (kVisible: it does not).
 enum class CullCause { kVisible, kBackFace, kZeroArea, kOffScreen, kBetweenCenters };
 
@@ -183,8 +209,10 @@ inline bool snapped_visible(SnappedTriangle& t, int width, int height) {
 }
 
 // Stores a visible snapped triangle with its planes at sink.first + sink.count++ (inline,
-// as make_planes).
-inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const TriangleMaterial& mat, TriangleSink& sink) {
+// as make_planes). `band`: the band `tri` was moved into by to_band (the planes stay in
+// frame coordinates).
+inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const TriangleMaterial& mat,
+                           TriangleSink& sink, const BandWindow& band = {}) {
   const std::int64_t* X = tri.X;
   const std::int64_t* Y = tri.Y;
   const std::uint32_t t = sink.first + sink.count++;
@@ -207,8 +235,9 @@ inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const 
   r.y0 = std::int16_t(tri.y0);
   r.x1 = std::int16_t(tri.x1);
   r.y1 = std::int16_t(tri.y1);
-  // Planes re-based at the record's reference point (x0, y0).
-  const double ox = double(tri.x0) - p.x0, oy = double(tri.y0) - p.y0;
+  // Planes re-based at the record's reference point (x0, y0), in frame pixels: the same
+  // doubles for a band as for the whole frame.
+  const double ox = double(tri.x0 + band.x) - p.x0, oy = double(tri.y0 + band.y) - p.y0;
   r.inv_z_c = p.v[0] + p.dx[0] * ox + p.dy[0] * oy;
   r.inv_z_dx = p.dx[0];
   r.inv_z_dy = p.dy[0];
@@ -247,6 +276,7 @@ constexpr double kGuardLimitPixels = double(kGuardBandPixels) - 1.0;
 //   |area| <= |(X1 - X0)(Y2 - Y0)| + |(X2 - X0)(Y1 - Y0)| <= 8M^2     (int64)
 //   |E| at a pixel center of the largest view, |x|, |y| < V = 8192 * 256:
 //        |a x| + |b y| + |c| <= 4M V + 2M^2 + 1                      (int64, tile corners)
+//   a band's c (to_band) is E at a frame point, within that same bound     (int64)
 //   the tile kernel's stepped form inside a rectangle of at most T = 64 pixels a side
 //   (lib/tile/tile_kernel_impl.hpp): |q + a i + b j| <= T (|a| + |b|) <= 4 T M (int32).
 constexpr std::int64_t kMaxSnappedCoordinate = std::int64_t(kGuardLimitPixels) * kSubpixelScale;
@@ -265,10 +295,10 @@ static_assert(kMaxSteppedEdgeValue < (std::int64_t(1) << 30));
 static_assert(kMaxViewPixels - 1 <= INT16_MAX);  // RasterRecord's int16 pixel box
 
 // Snaps, sets up and stores the triangle (sx, sy) with `planes`; returns how many records
-// it wrote (0: zero area after snapping, or no pixel center inside the view). Triangles
-// reaching beyond the guard band are clipped to it first. Caller guarantees
+// it wrote (0: zero area after snapping, or no pixel center inside the view or the band).
+// Triangles reaching beyond the guard band are clipped to it first. Caller guarantees
 // kMaxPiecesPerTriangle free records.
 int emit_triangle(const double sx[3], const double sy[3], const PlaneSet& planes, const TriangleMaterial& mat,
-                  int width, int height, TriangleSink& sink);
+                  int width, int height, const BandWindow& band, TriangleSink& sink);
 
 }  // namespace facet::pipeline

@@ -28,18 +28,19 @@ simd::LightKey frame_light_key(const Scene& scene, const simd::LightSet& lights)
 }  // namespace
 
 FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
-                   const simd::LightSet& lights, const ColorView& color, const IdView& ids)
+                   const simd::LightSet& lights, const ColorView& color, const IdView& ids, const FrameRegion& band)
     : m_(renderer),
       scene_(scene),
       prepared_(prepared),
       key_(frame_light_key(scene, lights)),
-      view_{color.width,
-            color.height,
+      view_{band.frame_width,
+            band.frame_height,
             shading,
             &lights,
             renderer.shade->light_batch[ShadeKernels::light_batch_index(key_, renderer.settings.keyed_kernels)],
             renderer.kernels->triangle_cull,
-            renderer.settings.skips.small_triangle_cull},
+            renderer.settings.skips.small_triangle_cull,
+            BandWindow{band.x, band.y, color.width, color.height}},
       tiles_(make_tile_frame(renderer.store, renderer.bins,
                              TileDepth{renderer.depth.data(), renderer.tile_epoch.data(), renderer.epoch,
                                        renderer.settings.skips.tile_depth ? renderer.tile_far.data() : nullptr},
@@ -51,6 +52,10 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
   tiles_.block_level = skips.block_level;
   tiles_.covered_clear = skips.covered_clear;
   tiles_.view_cleared = renderer.settings.view_cleared;
+  tiles_.frame_x = band.x;
+  tiles_.frame_y = band.y;
+  tiles_.frame_width = band.frame_width;
+  tiles_.frame_height = band.frame_height;
 }
 
 void FrameRun::draw_instance(std::size_t index) {
@@ -213,7 +218,8 @@ void FrameRun::run_tiles(bool final_pass) {
 void FrameRun::finish(const ColorView& color, const DepthView& depth) {
   run_tiles(true);
   stats.flushes = passes_ - 1;
-  const ResolveSource src{m_.depth.data(), drawn_.pixels, drawn_.pitch_bytes, kTileSize, tiles_.tiles_x, 0, 0};
+  const ResolveSource src{m_.depth.data(), drawn_.pixels, drawn_.pitch_bytes, kTileSize, tiles_.tiles_x, tiles_.frame_x,
+                            tiles_.frame_y};
   if (!resolve_needed(src, color, depth)) return;
   const auto t0 = Clock::now();
   m_.pool->for_each(tile_count_, [&](int tile) { resolve_tile(src, tile, color, depth); });

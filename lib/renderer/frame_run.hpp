@@ -20,9 +20,10 @@ namespace facet::pipeline {
 class FrameRun {
  public:
   // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
-  // `prepared`: the scene's prepared form (its unit normals are read), or nullptr.
+  // `prepared`: the scene's prepared form (its unit normals are read), or nullptr. `band`:
+  // where the views lie in the frame (the whole frame: {color.width, color.height, 0, 0}).
   FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
-           const simd::LightSet& lights, const ColorView& color, const IdView& ids);
+           const simd::LightSet& lights, const ColorView& color, const IdView& ids, const FrameRegion& band);
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
   void draw_instance(std::size_t index);
@@ -56,7 +57,7 @@ class FrameRun {
   // instance's material is specular. Picks the keyed kernel variants (kernels/kernels.hpp)
   // unless RendererSettings::keyed_kernels is false.
   simd::LightKey key_;
-  ViewSetup view_;
+  ViewSetup view_;  // the whole frame, and the band in it
   TileFrame tiles_;
   ColorView drawn_;  // where the tile stage writes RGBA8
   int tile_count_;

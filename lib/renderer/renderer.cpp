@@ -320,25 +320,56 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
   reset_store();
 }
 
+namespace {
+
+std::string size_text(int w, int h) { return std::to_string(w) + "x" + std::to_string(h); }
+
+// The band of a frame the views are (FrameRegion), against the frame's limits; the view's
+// size against the renderer's is checked by render_trusted for banded and whole frames alike.
+Status check_band(const FrameRegion& b, const ColorView& color) {
+  if (b.frame_width < 1 || b.frame_height < 1 || b.frame_width > kMaxFramebufferSize ||
+      b.frame_height > kMaxFramebufferSize)
+    return Status::error(StatusCode::invalid_argument, "band: frame " + size_text(b.frame_width, b.frame_height) +
+                                                           " must be in [1, " + std::to_string(kMaxFramebufferSize) +
+                                                           "] a side");
+  if (b.x < 0 || b.y < 0 || color.width > b.frame_width - b.x || color.height > b.frame_height - b.y)
+    return Status::error(StatusCode::invalid_argument,
+                         "band: " + size_text(color.width, color.height) + " at (" + std::to_string(b.x) + ", " +
+                             std::to_string(b.y) + ") (the view's size) lies outside the frame " +
+                             size_text(b.frame_width, b.frame_height));
+  if (b.x % kBandColumnStep != 0)
+    return Status::error(StatusCode::invalid_argument,
+                         "band: x = " + std::to_string(b.x) + " is not a multiple of kBandColumnStep = " +
+                             std::to_string(kBandColumnStep) +
+                             " (tiles must start where a whole-frame render starts them)");
+  return Status::success();
+}
+
+}  // namespace
+
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
-                        const IdView& ids, FrameStats* stats) {
+                        const IdView& ids, FrameStats* stats, const FrameRegion* band) {
   // The pipeline indexes the caller's arrays with the scene's own indices and converts
   // its floats to integers: only a scene that passed validate() is known to stay in
   // range (docs/design.md section 11). validate() allocates nothing on success.
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
-  return render_trusted(scene, nullptr, shading, color, depth, ids, stats);
+  return render_trusted(scene, nullptr, shading, color, depth, ids, stats, band);
 }
 
 Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
-                        const IdView& ids, FrameStats* stats) {
-  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats);
+                        const IdView& ids, FrameStats* stats, const FrameRegion* band) {
+  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats, band);
 }
 
 Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
-                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats) {
+                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats,
+                                const FrameRegion* band) {
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (band) {
+    if (Status st = check_band(*band, color); !st.ok()) return st;
+  }
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
     return Status::error(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize " +
                                                            std::to_string(kMaxFramebufferSize));
@@ -374,7 +405,8 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   // its task pools), so only it can meet an allocation failure, after pixels were written.
   const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids);
+    const FrameRegion whole{color.width, color.height, 0, 0};
+    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids, band ? *band : whole);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(color, depth);
     if (stats) *stats = frame.stats;

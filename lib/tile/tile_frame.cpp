@@ -21,6 +21,9 @@ TileFrame make_tile_frame(const TriangleStore& store, const TileBins& bins, cons
   tf.width = color.width;
   tf.height = color.height;
   tf.tiles_x = tiles_for(color.width);
+  tf.frame_x = tf.frame_y = 0;
+  tf.frame_width = color.width;
+  tf.frame_height = color.height;
   tf.shading = shading;
   tf.lights = &lights;
   tf.background = background_rgba(background);

@@ -624,13 +624,15 @@ struct TileKernelImpl {
     const ShadeStore s = f.store;  // by value: the pointers stay in registers
     const simd::LightSet& lights = *f.lights;
     const bool any_directed = lights.points + lights.directionals > 0;
-    const float inv_h = 1.0f / float(f.height);
-    const float x_bias = 0.5f - 0.5f * float(f.width);
+    // Viewport x', y' (docs/design.md section 1) from the pixel's frame coordinates and the
+    // frame's size: a band's pixels get the whole frame's P.
+    const float inv_h = 1.0f / float(f.frame_height);
+    const float x_bias = 0.5f - 0.5f * float(f.frame_width);
     std::uint64_t shaded = 0;
     for (int j = cy0; j <= cy1; ++j) {
       const int py = oy + j;
-      // The row's viewport y' (docs/design.md section 1), once per row.
-      const float view_y = (0.5f * float(f.height) - 0.5f - float(py)) * inv_h;
+      // The row's viewport y', once per row.
+      const float view_y = (0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + py)) * inv_h;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
       for (int i = cx0 & ~(W - 1); i <= cx1; i += W) {
@@ -654,7 +656,7 @@ struct TileKernelImpl {
         } else if (!kDirected && mode == Shading::phong) {
           rgba = shade(material, F(lights.ambient));
         } else {
-          const F px = Ops::to_float(I(ox + i) + lane);
+          const F px = Ops::to_float(I(f.frame_x + ox + i) + lane);
           const F iz = Ops::load(depth + j * T + i);
           // The winner's planes at the pixel, evaluated by pass 1. Lanes without a winner
           // hold whatever an earlier tile left there: zero them, so that no arithmetic

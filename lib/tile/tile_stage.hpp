@@ -31,7 +31,10 @@ struct TileFrame {
   std::ptrdiff_t color_pitch;
   std::uint32_t* ids;         // optional: instance + 1
   std::ptrdiff_t ids_pitch;
-  int width, height, tiles_x;
+  int width, height, tiles_x;  // the views' (a band's) size and tile grid
+  // Where the views lie in the frame, and its size (a band, FrameRegion; make_tile_frame:
+  // the whole frame). Phong's P is recovered from frame coordinates.
+  int frame_x, frame_y, frame_width, frame_height;
   Shading shading;
   const simd::LightSet* lights;
   std::uint32_t background;   // RGBA8, alpha 0

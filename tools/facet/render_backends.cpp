@@ -15,10 +15,10 @@ class FastBackend final : public RenderBackend {
     prepared_from_ = &scene;
     return Status::success();
   }
-  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids,
-                FrameStats& stats) override {
-    if (&scene == prepared_from_) return renderer_->render(prepared_, shading, color, {}, ids, &stats);
-    return renderer_->render(scene, shading, color, {}, ids, &stats);
+  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids, FrameStats& stats,
+                const FrameRegion* band) override {
+    if (&scene == prepared_from_) return renderer_->render(prepared_, shading, color, {}, ids, &stats, band);
+    return renderer_->render(scene, shading, color, {}, ids, &stats, band);
   }
   const char* name() const override { return "fast"; }
   std::string isa() const override { return to_string(renderer_->isa()); }
@@ -35,8 +35,9 @@ class FastBackend final : public RenderBackend {
 
 class ReferenceBackend final : public RenderBackend {
  public:
-  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids,
-                FrameStats& stats) override {
+  Status render(const Scene& scene, Shading shading, const ColorView& color, const IdView& ids, FrameStats& stats,
+                const FrameRegion* band) override {
+    if (band) return Status::error(StatusCode::invalid_argument, "--region: only the fast renderer draws bands");
     ReferenceStats ref;
     const Status status = render_reference(scene, shading, color, {}, ids, &ref);
     stats = {};
@@ -64,6 +65,65 @@ const char* const kQualityHelp =
 const char* const kSkipNames[7] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
                                    "tile_depth",    "covered_clear", "all"};
 
+namespace {
+
+// "a, b or c".
+std::string listed(const std::vector<std::string>& names) {
+  std::string out;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == names.size() ? " or " : ", ") + names[i];
+  return out;
+}
+
+constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
+// The taskings a command line can ask for (caller needs a pool in code).
+constexpr Tasking kTaskings[] = {Tasking::automatic, Tasking::onetbb, Tasking::std_threads, Tasking::none};
+
+}  // namespace
+
+std::vector<std::string> isa_names() {
+  std::vector<std::string> names{"auto"};
+  for (Isa isa : kIsas) names.push_back(to_string(isa));
+  return names;
+}
+
+std::vector<std::string> tasking_names() {
+  std::vector<std::string> names;
+  for (Tasking t : kTaskings) names.push_back(to_string(t));
+  return names;
+}
+
+Status parse_isa(const std::string& name, Isa& out) {
+  std::vector<std::string> built{"auto"};
+  for (Isa isa : kIsas)
+    if (isa_built(isa)) built.push_back(to_string(isa));
+  out = Isa::automatic;
+  if (name == "auto") return Status::success();
+  for (Isa isa : kIsas) {
+    if (name != to_string(isa)) continue;
+    out = isa;
+    if (isa_built(isa)) return Status::success();
+    return Status::error(StatusCode::invalid_argument, "--isa " + name + ": this build has no " + name +
+                                                      " kernels (FACET_ISAS); it has " + listed(built));
+  }
+  return Status::error(StatusCode::invalid_argument, "unknown ISA '" + name + "' (expected " + listed(built) + ")");
+}
+
+Status parse_tasking(const std::string& name, Tasking& out) {
+  std::vector<std::string> built;
+  for (Tasking t : kTaskings)
+    if (tasking_built(t)) built.push_back(to_string(t));
+  for (Tasking t : kTaskings) {
+    if (name != to_string(t)) continue;
+    out = t;
+    if (tasking_built(t)) return Status::success();
+    return Status::error(StatusCode::invalid_argument, "--tasking " + name + ": this build has no " + name +
+                                                      " tasking (FACET_TASKING); it has " + listed(built));
+  }
+  return Status::error(StatusCode::invalid_argument,
+                       "unknown tasking '" + name + "' (expected " + listed(built) + ")");
+}
+
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
                     const std::string& tasking, const std::vector<std::string>& no_skip) {
@@ -87,12 +147,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   settings.max_height = height;
   settings.threads = threads;
   settings.bin_budget_bytes = std::size_t(bin_budget_mib) << 20;
-  settings.isa = Isa::automatic;
-  for (Isa candidate : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512})
-    if (isa == to_string(candidate)) settings.isa = candidate;
-  if (settings.isa == Isa::automatic && isa != "auto")
-    return Status::error(StatusCode::invalid_argument,
-                         "unknown ISA '" + isa + "' (expected auto, scalar, sse4.2, avx2 or avx512)");
+  if (Status s = parse_isa(isa, settings.isa); !s.ok()) return s;
   const std::optional<ShadingQuality> q = parse_quality(quality);
   if (!q)
     return Status::error(StatusCode::invalid_argument,
@@ -100,12 +155,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
                              "' (expected standard, exact, fast, fastest or POW/INVSQRT, POW one of exact, "
                              "polynomial, fast and INVSQRT one of exact, newton, estimate)");
   settings.quality = *q;
-  settings.tasking = Tasking(255);
-  for (Tasking candidate : {Tasking::automatic, Tasking::onetbb, Tasking::std_threads})
-    if (tasking == to_string(candidate)) settings.tasking = candidate;
-  if (settings.tasking == Tasking(255))
-    return Status::error(StatusCode::invalid_argument,
-                         "unknown tasking '" + tasking + "' (expected automatic, onetbb or std_threads)");
+  if (Status s = parse_tasking(tasking, settings.tasking); !s.ok()) return s;
   for (const std::string& skip : no_skip) {
     SkipSettings& k = settings.skips;
     bool* const fields[] = {&k.instance_cull, &k.small_triangle_cull, &k.accepted_rectangle, &k.block_level,

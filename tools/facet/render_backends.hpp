@@ -22,9 +22,10 @@ class RenderBackend {
   // rendered: the fast backend validates it here and renders its PreparedScene, as an
   // application drawing one scene many times would. Errors: PreparedScene::prepare's.
   virtual Status prepare(const Scene& scene) { (void)scene; return Status::success(); }
-  // One frame into `color` (and `ids`, when it is a non-null view).
+  // One frame into `color` (and `ids`, when it is a non-null view); with `band`, that band
+  // of the frame (FrameRegion: fast renderer only, the reference refuses it).
   virtual Status render(const Scene& scene, Shading shading, const ColorView& color,
-                        const IdView& ids, FrameStats& stats) = 0;
+                        const IdView& ids, FrameStats& stats, const FrameRegion* band = nullptr) = 0;
   virtual const char* name() const = 0;   // "fast" or "reference"
   virtual std::string isa() const = 0;    // kernels in use ("scalar" for the reference)
   virtual std::string quality() const = 0;  // the fast path's shading quality ("" for the reference)
@@ -34,14 +35,25 @@ class RenderBackend {
 };
 
 // `name` is "fast" (facet::Renderer sized for width x height, `threads` 0 = all cores,
-// at shading `quality`: a name parse_quality takes; `tasking` automatic, onetbb or
-// std_threads, RendererSettings::tasking) or "reference" (render_reference:
+// at shading `quality`: a name parse_quality takes; `isa` and `tasking` names parse_isa and
+// parse_tasking take) or "reference" (render_reference:
 // single-threaded, holds no memory of its own, takes no quality). Errors:
-// invalid_argument for another name, an unknown quality or tasking; Renderer::create's
-// statuses.
+// invalid_argument for another name, an unknown quality; parse_isa's, parse_tasking's and
+// Renderer::create's statuses.
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
                     const std::string& tasking = "automatic", const std::vector<std::string>& no_skip = {});
+
+// The names --isa and --tasking take: every Isa (and auto) and every Tasking but caller,
+// whether built or not, so that one this build lacks meets parse_isa's or parse_tasking's
+// error naming those it has.
+std::vector<std::string> isa_names();
+std::vector<std::string> tasking_names();
+// A name of isa_names() / tasking_names() to its value; invalid_argument (a usage error)
+// naming the values this build has when it lacks that one (FACET_ISAS, FACET_TASKING) or
+// for another name.
+Status parse_isa(const std::string& name, Isa& out);
+Status parse_tasking(const std::string& name, Tasking& out);
 
 // The names --no-skip takes: each field of SkipSettings, and `all`.
 extern const char* const kSkipNames[7];

@@ -1,5 +1,6 @@
 // `facet render`: rasterize a scene, optionally time N frames, optionally write a PNG.
 #include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -25,6 +26,7 @@ struct RenderOptions {
   std::string quality = "standard";
   int bin_budget_mib = 64;
   std::vector<std::string> no_skip;
+  std::string region;  // "X,Y,W,H": draw only that band of the frame
   std::string out;
   int frames = 0;
   bool json = false;
@@ -45,21 +47,33 @@ std::uint64_t scene_triangles(const Scene& scene) {
   return n;
 }
 
+// --region X,Y,W,H of a frame_width x frame_height frame: the band, W x H at (X, Y). Its
+// fit in the frame is the renderer's to check (render()'s messages).
+Status parse_region(const std::string& text, int frame_width, int frame_height, FrameRegion& band, int& w, int& h) {
+  int x = 0, y = 0;
+  char tail = 0;
+  if (std::sscanf(text.c_str(), "%d,%d,%d,%d%c", &x, &y, &w, &h, &tail) != 4 || w < 1 || h < 1)
+    return Status::error(StatusCode::invalid_argument,
+                         "--region '" + text + "': expected X,Y,W,H (integers, W and H positive)");
+  band = FrameRegion{frame_width, frame_height, x, y};
+  return Status::success();
+}
+
 // One render call, timed alone (steady_clock around the call and nothing else).
 Status timed_render(RenderBackend& backend, const Scene& scene, Shading mode, Framebuffer& fb,
-                    bool with_ids, FrameStats& stats, double& ms) {
+                    bool with_ids, FrameStats& stats, double& ms, const FrameRegion* band) {
   const ColorView color = fb.color();
   const IdView ids = with_ids ? fb.id_view() : IdView{};
   const auto start = std::chrono::steady_clock::now();
-  const Status status = backend.render(scene, mode, color, ids, stats);
+  const Status status = backend.render(scene, mode, color, ids, stats, band);
   const auto stop = std::chrono::steady_clock::now();
   ms = std::chrono::duration<double, std::milli>(stop - start).count();
   return status;
 }
 
 Status render_mode(const RenderOptions& o, RenderBackend& backend, const Scene& scene, Shading mode,
-                   const std::string& out, RenderRun& run) {
-  Framebuffer fb(scene.width, scene.height);
+                   const std::string& out, RenderRun& run, const FrameRegion* band, int band_w, int band_h) {
+  Framebuffer fb(band ? band_w : scene.width, band ? band_h : scene.height);
   run.scene = o.scene.scene;
   if (o.scene.divs_option->count() || is_builtin_scene(o.scene.scene)) run.divs = o.scene.divs;
   run.width = scene.width;
@@ -81,10 +95,10 @@ Status render_mode(const RenderOptions& o, RenderBackend& backend, const Scene& 
   double warmup_ms = 0;
   FrameStats warmup_stats;
   if (run.timed_run)
-    if (Status s = timed_render(backend, scene, mode, fb, run.ids, warmup_stats, warmup_ms); !s.ok())
+    if (Status s = timed_render(backend, scene, mode, fb, run.ids, warmup_stats, warmup_ms, band); !s.ok())
       return s;
   for (int i = 0; i < timed_frames; ++i)
-    if (Status s = timed_render(backend, scene, mode, fb, run.ids, stats[i], run.frame_ms[i]); !s.ok())
+    if (Status s = timed_render(backend, scene, mode, fb, run.ids, stats[i], run.frame_ms[i], band); !s.ok())
       return s;
   run.stats = summarize_stats(stats);
   run.pixels_covered = fb.covered_pixels();
@@ -107,8 +121,14 @@ int run_render(const RenderOptions& o) {
     if (Status s = check_output_path(o.out); !s.ok()) return report(s);
   Scene scene;
   if (Status s = resolve_scene(o.scene, scene); !s.ok()) return report(s);
+  // A band is drawn by a renderer only as large as the band.
+  FrameRegion band;
+  int band_w = scene.width, band_h = scene.height;
+  if (!o.region.empty())
+    if (Status s = parse_region(o.region, scene.width, scene.height, band, band_w, band_h); !s.ok()) return report(s);
+  const FrameRegion* banded = o.region.empty() ? nullptr : &band;
   std::unique_ptr<RenderBackend> backend;
-  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, scene.width, scene.height, o.quality,
+  if (Status s = make_backend(o.renderer, o.threads, o.isa, o.bin_budget_mib, band_w, band_h, o.quality,
                               backend, o.tasking, o.no_skip);
       !s.ok())
     return report(s);
@@ -116,7 +136,7 @@ int run_render(const RenderOptions& o) {
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (Shading mode : modes) {
     RenderRun run;
-    if (Status s = render_mode(o, *backend, scene, mode, output_for(o.out, all_modes, mode), run); !s.ok())
+    if (Status s = render_mode(o, *backend, scene, mode, output_for(o.out, all_modes, mode), run, banded, band_w, band_h); !s.ok())
       return report(s);
     if (o.json) runs.push_back(to_json(run));
     else std::cout << human_summary(run);
@@ -151,16 +171,17 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::Range(0, kMaxThreads).description(""));
   app->add_option("--tasking", options->tasking,
                   "how the fast renderer runs its parallel loops: automatic (oneTBB when built with it), onetbb, "
-                  "std_threads (a std::thread pool of its own)")
+                  "std_threads (a std::thread pool of its own), none (the calling thread alone); those the build "
+                  "has (FACET_TASKING)")
       ->type_name("NAME")
       ->capture_default_str()
-      ->check(CLI::IsMember({"automatic", "onetbb", "std_threads"}).description(""));
+      ->check(CLI::IsMember(tasking_names()).description(""));
   app->add_option("--isa", options->isa,
                   "kernels of the fast renderer: auto (the best this CPU has), scalar (one lane), "
-                  "sse4.2, avx2 or avx512")
+                  "sse4.2, avx2, avx512 (x86-64) or neon (AArch64); those the build has (FACET_ISAS)")
       ->type_name("NAME")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
+      ->check(CLI::IsMember(isa_names()).description(""));
   app->add_option("--quality", options->quality, std::string(kQualityHelp) + "; fast renderer only")
       ->type_name("LEVEL")
       ->capture_default_str();
@@ -176,6 +197,10 @@ Command add_render_command(CLI::App& parent) {
                   "covered_clear or all; repeatable")
       ->type_name("NAME")
       ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 7)).description(""));
+  app->add_option("--region", options->region,
+                  "draw only the band W x H at (X, Y) of the frame (X a multiple of 64) into a W x H image, with "
+                  "a renderer of that size and the whole frame's pixels there (FrameRegion); fast renderer only")
+      ->type_name("X,Y,W,H");
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");

@@ -398,10 +398,12 @@ Command add_sweep_command(CLI::App& parent) {
       ->type_name("N")
       ->capture_default_str()
       ->check(CLI::Range(0, 256).description(""));
-  app->add_option("--isa", o.isa, "kernels of the fast renderer: auto, scalar, sse4.2, avx2 or avx512")
+  app->add_option("--isa", o.isa,
+                  "kernels of the fast renderer: auto, scalar, sse4.2, avx2, avx512 or neon; those the build has "
+                  "(FACET_ISAS)")
       ->type_name("NAME")
       ->capture_default_str()
-      ->check(CLI::IsMember({"auto", "scalar", "sse4.2", "avx2", "avx512"}).description(""));
+      ->check(CLI::IsMember(isa_names()).description(""));
   app->add_option("--frames", o.frames,
                   "exactly N timed frames a point after one warm-up (default: at least 5, until --min-ms)")
       ->type_name("N")
