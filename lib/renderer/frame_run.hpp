@@ -20,11 +20,13 @@ namespace facet::pipeline {
 class FrameRun {
  public:
   // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
-  // `prepared`: the scene's prepared form (its unit normals are read), or nullptr.
+  // `prepared`: the scene's prepared form (its unit normals are read), or nullptr. `band`:
+  // where the views lie in the frame (the whole frame: {color.width, color.height, 0, 0}).
   // `history`: with RendererSettings::keep_unchanged_tiles, whether the renderer's tile
-  // hashes are the previous frame's, drawn into the same views (Renderer::Impl::history).
+  // hashes are the previous frame's, drawn into the same views and band (Renderer::Impl::history).
   FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
-           const simd::LightSet& lights, const ColorView& color, const IdView& ids, bool history);
+           const simd::LightSet& lights, const ColorView& color, const IdView& ids, const FrameRegion& band,
+           bool history);
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
   void draw_instance(std::size_t index);
@@ -60,7 +62,7 @@ class FrameRun {
   // instance's material is specular. Picks the keyed kernel variants (kernels/kernels.hpp)
   // unless RendererSettings::keyed_kernels is false.
   simd::LightKey key_;
-  ViewSetup view_;
+  ViewSetup view_;  // the whole frame, and the band in it
   TileFrame tiles_;
   ColorView drawn_;  // where the tile stage writes RGBA8
   int tile_count_;

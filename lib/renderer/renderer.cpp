@@ -345,25 +345,53 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
   reset_store();
 }
 
+namespace {
+
+// The band of a frame the views are (FrameRegion), against the frame's limits; the view's
+// size against the renderer's is checked by render_trusted for banded and whole frames alike.
+// Messages are formatted into the Status, with no allocation (status.hpp).
+Status check_band(const FrameRegion& b, const ColorView& color) {
+  if (b.frame_width < 1 || b.frame_height < 1 || b.frame_width > kMaxFramebufferSize ||
+      b.frame_height > kMaxFramebufferSize)
+    return Status::errorf(StatusCode::invalid_argument, "band: frame %dx%d must be in [1, %d] a side", b.frame_width,
+                          b.frame_height, kMaxFramebufferSize);
+  if (b.x < 0 || b.y < 0 || color.width > b.frame_width - b.x || color.height > b.frame_height - b.y)
+    return Status::errorf(StatusCode::invalid_argument,
+                          "band: %dx%d at (%d, %d) (the view's size) lies outside the frame %dx%d", color.width,
+                          color.height, b.x, b.y, b.frame_width, b.frame_height);
+  if (b.x % kBandColumnStep != 0)
+    return Status::errorf(StatusCode::invalid_argument,
+                          "band: x = %d is not a multiple of kBandColumnStep = %d (tiles must start where a "
+                          "whole-frame render starts them)",
+                          b.x, kBandColumnStep);
+  return Status::success();
+}
+
+}  // namespace
+
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
-                        const IdView& ids, FrameStats* stats) {
+                        const IdView& ids, FrameStats* stats, const FrameRegion* band) {
   // The pipeline indexes the caller's arrays with the scene's own indices and converts
   // its floats to integers: only a scene that passed validate() is known to stay in
   // range (docs/design.md section 11). validate() allocates nothing on success.
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
-  return render_trusted(scene, nullptr, shading, color, depth, ids, stats);
+  return render_trusted(scene, nullptr, shading, color, depth, ids, stats, band);
 }
 
 Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
-                        const IdView& ids, FrameStats* stats) {
-  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats);
+                        const IdView& ids, FrameStats* stats, const FrameRegion* band) {
+  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats, band);
 }
 
 Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
-                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats) {
+                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats,
+                                const FrameRegion* band) {
   Impl& m = *impl_;
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (band) {
+    if (Status st = check_band(*band, color); !st.ok()) return st;
+  }
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
     return Status::errorf(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize %d", kMaxFramebufferSize);
   if (color.width > m.settings.max_width || color.height > m.settings.max_height)
@@ -397,16 +425,18 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   // its task pools), so only it can meet an allocation failure, after pixels were written.
   // keep_unchanged_tiles: the last frame's tile hashes apply only to the same views, mode
   // and background; they stop applying while this frame runs, until it has finished.
+  const FrameRegion region = band ? *band : FrameRegion{color.width, color.height, 0, 0};
   const FrameHistoryKey key{color.pixels, color.width,   color.height, color.pitch_bytes,
                             color.format, depth.inv_z,   depth.pitch_floats, depth.unorm16,
                             depth.pitch_unorm16, ids.ids, ids.pitch,   shading,
-                            background_rgba(scene.background)};
+                            background_rgba(scene.background), region.frame_width, region.frame_height,
+                            region.x, region.y};
   const bool keep = m.settings.keep_unchanged_tiles;
   const bool history = keep && m.history_valid && m.history == key;
   m.history_valid = false;
   const auto draw = [&] {
     m.begin_frame(shading, color.width, color.height);
-    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids, history);
+    FrameRun frame(m, scene, prepared, shading, lights, drawn, ids, region, history);
     for (std::size_t i = 0; i < scene.instances.size(); ++i) frame.draw_instance(i);
     frame.finish(color, depth);
     if (keep && !frame.stats.unchanged_flushed) {

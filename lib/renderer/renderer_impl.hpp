@@ -49,6 +49,7 @@ struct FrameHistoryKey {
   std::ptrdiff_t ids_pitch = 0;
   Shading shading = Shading::flat;
   std::uint32_t background = 0;
+  int frame_width = 0, frame_height = 0, band_x = 0, band_y = 0;  // the band (FrameRegion) the views hold
   friend bool operator==(const FrameHistoryKey&, const FrameHistoryKey&) = default;
 };
 
