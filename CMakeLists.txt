@@ -142,7 +142,7 @@ endif()
 facet_library(facet facet
   FOLDERS base scene simd shading records geometry binning tile resolve kernels renderer capi
   HEADERS facet.hpp framebuffer.hpp isa.hpp renderer.hpp scene.hpp shading.hpp status.hpp tasking.hpp quality.hpp
-    prepared_scene.hpp allocator.hpp facet.h)
+    prepared_scene.hpp scene_view.hpp allocator.hpp facet.h)
 # No public header includes oneTBB or xsimd, so both are private; a static library still
 # passes oneTBB on to the final link ($<LINK_ONLY:TBB::tbb> in the export), while header-only
 # xsimd stays out of the export altogether.

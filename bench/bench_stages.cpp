@@ -136,7 +136,7 @@ struct Frame {
     std::uint32_t used = 0;
     for (const InstanceGeometry& g : instances) {
       cache->clear();  // per instance, as the renderer does
-      const std::uint32_t ntri = std::uint32_t(g.model->triangles.size());
+      const std::uint32_t ntri = std::uint32_t(g.mesh.triangle_count);
       for (std::uint32_t begin = 0; begin < ntri;) {
         const std::uint32_t end = std::min(ntri, begin + kChunkTriangles);
         TriangleSink sink{store.raster, store.shade, used, capacity - used, 0};
@@ -196,8 +196,8 @@ Frame* prepare(const Config& c, std::string& error) {
     const std::optional<InstanceGeometry> g = visible_instance(f.scene, ii, c.width, c.height);
     if (!g) continue;
     f.instances.push_back(*g);
-    f.triangles_in += g->model->triangles.size();
-    chunks += (g->model->triangles.size() + kChunkTriangles - 1) / kChunkTriangles;
+    f.triangles_in += g->mesh.triangle_count;
+    chunks += (g->mesh.triangle_count + kChunkTriangles - 1) / kChunkTriangles;
   }
 
   // Store: every input triangle once, plus room for near-clip pieces and each chunk's

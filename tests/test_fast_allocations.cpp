@@ -305,6 +305,51 @@ TEST_CASE("frames 2..N make no heap allocation") {
            measure_frames(*r, frames, fb), frames);
   }
 
+  // A borrowed view (facet/scene_view.hpp) over separate arrays with uint16 indices: its
+  // triangles are read a chunk at a time into the renderer's own buffer, and validation
+  // reads through the strides; neither may allocate.
+  {
+    const Scene& scene = facet::test::builtin_scene("spheres", 150);
+    std::vector<std::vector<std::uint16_t>> indices;
+    std::vector<facet::MeshView> meshes;
+    for (const facet::Model& m : scene.models) {
+      REQUIRE(m.positions.size() <= 65536);
+      std::vector<std::uint16_t>& ix = indices.emplace_back();
+      for (const facet::Triangle& t : m.triangles)
+        for (int k = 0; k < 3; ++k) ix.push_back(std::uint16_t(t.position[k])), ix.push_back(std::uint16_t(t.normal[k]));
+      facet::MeshView v = facet::view_of(m);
+      v.index_type = facet::IndexType::uint16;
+      v.indices = ix.data();
+      v.index_stride = v.normal_index_stride = 12;
+      v.normal_indices = ix.data() + 1;
+      v.colors = nullptr;
+      v.color = {200, 100, 50};
+      meshes.push_back(v);
+    }
+    facet::SceneView view;
+    view.meshes = meshes;
+    view.instances = scene.instances;
+    view.lights = scene.lights;
+    view.camera = scene.camera;
+    auto r = make_renderer(600, 600, 2);
+    FrameBuffers fb(600, 600);
+    const ColorView color = fb.color_view();
+    const DepthView depth = fb.depth_view();
+    const IdView ids = fb.id_view();
+    int failed = 0;
+    const Counts first = count_during([&] { failed += r->render(view, Shading::gouraud, color, depth, ids).ok() ? 0 : 1; });
+    const Counts rest = count_during([&] {
+      for (int i = 0; i < kFrames; ++i)
+        failed += r->render(view, kModes[i % 3], color, depth, ids).ok() ? 0 : 1;
+    });
+    report += "SceneView over uint16 indices, spheres divs 150, all modes: frame 1: " +
+              std::to_string(first.allocations) + " allocations; frames 2.." + std::to_string(kFrames + 1) + ": " +
+              std::to_string(rest.allocations) + " allocations, " + std::to_string(rest.deallocations) + " frees\n";
+    CHECK(failed == 0);
+    CHECK(rest.allocations == 0);
+    CHECK(rest.deallocations == 0);
+  }
+
   // threads 1: no worker threads at all.
   {
     auto r = make_renderer(600, 600, 1);

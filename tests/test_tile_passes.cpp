@@ -55,7 +55,7 @@ struct BinnedFrame {
       if (!visible) continue;
       const InstanceGeometry& g = *visible;
       cache->clear();
-      const std::uint32_t ntri = std::uint32_t(g.model->triangles.size());
+      const std::uint32_t ntri = std::uint32_t(g.mesh.triangle_count);
       for (std::uint32_t begin = 0; begin < ntri;) {
         TriangleSink sink{store.raster, store.shade, records, store.capacity - records, 0};
         ChunkCounts counts;

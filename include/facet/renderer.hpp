@@ -22,6 +22,7 @@
 #include "facet/quality.hpp"
 #include "facet/prepared_scene.hpp"
 #include "facet/scene.hpp"
+#include "facet/scene_view.hpp"
 #include "facet/shading.hpp"
 #include "facet/tasking.hpp"
 
@@ -178,6 +179,13 @@ class Renderer {
   // allocation after the renderer's first frame.
   Status render(const Scene& scene, Shading shading, const ColorView& color,
                 const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
+  // The same pixels for a scene borrowed from the caller's arrays (facet/scene_view.hpp),
+  // read in place during the call: validated first as validate(const SceneView&) does,
+  // normals made unit per frame, the same errors and costs otherwise. Meshes whose
+  // triangles are not laid out as Triangle are read a chunk (4096 triangles) at a time
+  // into a per-thread buffer of the renderer's.
+  Status render(const SceneView& scene, Shading shading, const ColorView& color,
+                const DepthView& depth = {}, const IdView& ids = {}, FrameStats* stats = nullptr);
   // The same pixels for a scene validated once (PreparedScene::prepare): no per-frame
   // validation, and normals made unit once per scene instead of per frame.
   Status render(const PreparedScene& scene, Shading shading, const ColorView& color,
@@ -197,8 +205,6 @@ class Renderer {
 
  private:
   explicit Renderer(Impl* impl);
-  Status render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading, const ColorView& color,
-                        const DepthView& depth, const IdView& ids, FrameStats* stats);
   Impl* impl_;  // from the renderer's allocator, destroyed by ~Renderer
 };
 

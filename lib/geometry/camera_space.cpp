@@ -35,24 +35,24 @@ InstanceTransform instance_to_camera(const Camera& camera, const Instance& in) {
   return out;
 }
 
-simd::LightSet light_set_in_camera_space(const Scene& scene) {
+simd::LightSet light_set_in_camera_space(std::span<const Light> lights, const Camera& camera) {
   simd::LightSet out;
-  for (const Light& l : scene.lights) {
+  for (const Light& l : lights) {
     double v[3] = {l.vector.x, l.vector.y, l.vector.z}, c[3];
     switch (l.type) {
       case LightType::ambient: out.ambient += l.intensity; break;
       case LightType::point:
         if (out.points == simd::LightSet::kMax) { ++out.overflow; break; }
-        v[0] -= scene.camera.position.x;
-        v[1] -= scene.camera.position.y;
-        v[2] -= scene.camera.position.z;
-        to_camera(scene.camera, v, c);
+        v[0] -= camera.position.x;
+        v[1] -= camera.position.y;
+        v[2] -= camera.position.z;
+        to_camera(camera, v, c);
         for (int k = 0; k < 3; ++k) out.point_pos[out.points][k] = float(c[k]);
         out.point_intensity[out.points++] = l.intensity;
         break;
       case LightType::directional:
         if (out.directionals == simd::LightSet::kMax) { ++out.overflow; break; }
-        to_camera(scene.camera, v, c);
+        to_camera(camera, v, c);
         for (int k = 0; k < 3; ++k) out.dir_vec[out.directionals][k] = float(c[k]);
         out.dir_intensity[out.directionals++] = l.intensity;
         break;

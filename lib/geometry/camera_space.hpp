@@ -3,6 +3,8 @@
 // camera space, and the view frustum for culling whole instances.
 #pragma once
 
+#include <span>
+
 #include "facet/scene.hpp"
 #include "shading/light_set.hpp"
 
@@ -19,7 +21,10 @@ InstanceTransform instance_to_camera(const Camera& camera, const Instance& insta
 
 // Sums ambient lights; point positions and directions move to camera space. Lights
 // beyond LightSet::kMax of one kind are counted in `overflow` and left out.
-simd::LightSet light_set_in_camera_space(const Scene& scene);
+simd::LightSet light_set_in_camera_space(std::span<const Light> lights, const Camera& camera);
+inline simd::LightSet light_set_in_camera_space(const Scene& scene) {
+  return light_set_in_camera_space(scene.lights, scene.camera);
+}
 
 // True when the sphere (camera space) lies entirely outside the frustum bounded by the
 // near plane z = 1 and the four planes through the viewport's edges (x = +-W/(2H) z,

@@ -7,6 +7,7 @@
 
 #include <xsimd/xsimd.hpp>
 
+#include "base/scene_parts.hpp"
 #include "base/unit_normal.hpp"
 
 namespace facet::pipeline {
@@ -120,8 +121,9 @@ inline const CameraVertex& camera_vertex(const ViewSetup& view, const InstanceGe
   if (cache.vertex_tag[slot] == index) return v;
   cache.vertex_tag[slot] = index;
   const InstanceTransform& xf = g.transform;
-  const Vec3& p = g.model->positions[index];
-  for (int r = 0; r < 3; ++r) v.p[r] = xf.m[r][0] * p.x + xf.m[r][1] * p.y + xf.m[r][2] * p.z + xf.t[r];
+  float p[3];
+  load_vec3(g.mesh.positions, g.mesh.position_stride, index, p);
+  for (int r = 0; r < 3; ++r) v.p[r] = xf.m[r][0] * p[0] + xf.m[r][1] * p[1] + xf.m[r][2] * p[2] + xf.t[r];
   v.X = v.Y = CameraVertex::kNotProjected;
   if (!(v.p[2] >= 1.0f)) return v;
   // Float projection: |error| ~ 1e-7 relative, 1e-4 px on an 8192 px screen, far below
@@ -147,13 +149,14 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
                    VertexCache& cache) {
   constexpr int kBlock = 64;
   const InstanceTransform& xf = g.transform;
-  const Vec3* pos = g.model->positions.data() + lo;
   alignas(64) float x[kBlock], y[kBlock], z[kBlock], c0[kBlock], c1[kBlock], c2[kBlock], iz[kBlock], sx[kBlock],
       sy[kBlock];
   for (int i = 0; i < n; ++i) {
-    x[i] = pos[i].x;
-    y[i] = pos[i].y;
-    z[i] = pos[i].z;
+    float p[3];
+    load_vec3(g.mesh.positions, g.mesh.position_stride, lo + std::size_t(i), p);
+    x[i] = p[0];
+    y[i] = p[1];
+    z[i] = p[2];
   }
   const float h = float(view.height), half_w = 0.5f * float(view.width), half_h = 0.5f * h;
   for (int i = 0; i < n; ++i) {
@@ -207,11 +210,12 @@ void project_block(const ViewSetup& view, const InstanceGeometry& g, std::uint32
     v.Y = Y[i];
   }
   if (!normals) return;
-  const Vec3* nrm = g.normals + lo;
   for (int i = 0; i < n; ++i) {
-    x[i] = nrm[i].x;
-    y[i] = nrm[i].y;
-    z[i] = nrm[i].z;
+    float q[3];
+    load_vec3(g.normals, g.normal_stride, lo + std::size_t(i), q);
+    x[i] = q[0];
+    y[i] = q[1];
+    z[i] = q[2];
   }
   if (!g.normals_unit)
     for (int i = 0; i < n; ++i) make_unit(x[i], y[i], z[i]);
@@ -255,8 +259,8 @@ void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3])
 // projected into the cache) in SIMD batches and fills the light cache, instead of one
 // corner at a time on first use; corners only culled triangles use are never lit. A
 // corner's light is the same bits in any batch (lanes are independent).
-void light_kept_corners(const ViewSetup& view, const InstanceGeometry& g, const std::uint32_t* keep,
-                        std::uint32_t kept, VertexCache& cache) {
+void light_kept_corners(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris,
+                        const std::uint32_t* keep, std::uint32_t kept, VertexCache& cache) {
   LightBatch batch;
   std::uint32_t batch_slot[LightBatch::kMax];
   auto flush = [&] {
@@ -264,7 +268,6 @@ void light_kept_corners(const ViewSetup& view, const InstanceGeometry& g, const 
     for (int i = 0; i < batch.count; ++i) cache.light[batch_slot[i]] = batch.out[i];
     batch.count = 0;
   };
-  const Triangle* tris = g.model->triangles.data();
   for (std::uint32_t i = 0; i < kept; ++i) {
     for (int k = 0; k < 3; ++k) {
       const std::uint32_t index = tris[keep[i]].position[k];
@@ -293,14 +296,13 @@ struct ChunkCorners {
 // When the chunk's corners span at most kSlots consecutive positions (meshes generated or
 // stored in strips, like the sphere), projects them all up front in blocks; triangles
 // then find every corner in the cache. Otherwise corners are projected on first use.
-ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
-                                    std::uint32_t end, VertexCache& cache) {
+ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris,
+                                    std::uint32_t begin, std::uint32_t end, VertexCache& cache) {
   ChunkCorners out;
   if (begin >= end) return out;
   // One accumulator per corner, so the three min/max chains run side by side; "paired"
   // as an OR of differences rather than a chain of compares.
   std::uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0}, unpaired = 0;
-  const Triangle* tris = g.model->triangles.data();
   for (std::uint32_t t = begin; t < end; ++t) {
     const Triangle& tri = tris[t];
     for (int k = 0; k < 3; ++k) {
@@ -323,8 +325,9 @@ ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometr
 }
 
 void camera_normal(const InstanceGeometry& g, std::uint32_t index, float out[3]) {
-  const Vec3& model_normal = g.normals[index];
-  float x = model_normal.x, y = model_normal.y, z = model_normal.z;
+  float q[3];
+  load_vec3(g.normals, g.normal_stride, index, q);
+  float x = q[0], y = q[1], z = q[2];
   if (!g.normals_unit) make_unit(x, y, z);
   const InstanceTransform& xf = g.transform;
   for (int r = 0; r < 3; ++r) out[r] = xf.n[r][0] * x + xf.n[r][1] * y + xf.n[r][2] * z;
@@ -378,7 +381,7 @@ struct FlatLights {
 struct ChunkState {
   const ViewSetup& view;
   const InstanceGeometry& g;
-  const Triangle* triangles;  // the model's
+  const Triangle* triangles;  // the chunk's: its triangle t is triangles[t]
   VertexCache& cache;
   TriangleSink& sink;
   ChunkCounts& counts;
@@ -602,7 +605,7 @@ std::uint32_t set_up_survivors(ChunkState c, std::uint32_t begin, std::uint32_t 
     CullCounts dropped;
     const std::uint32_t kept =
         cull(c.triangles, block, block_end, c.cache.vertex, c.view.width, c.view.height, c.view.drop_small, keep, dropped);
-    if (Mode == Shading::gouraud && c.from_slots) light_kept_corners(c.view, c.g, keep, kept, c.cache);
+    if (Mode == Shading::gouraud && c.from_slots) light_kept_corners(c.view, c.g, c.triangles, keep, kept, c.cache);
     for (std::uint32_t i = 0; i < kept; ++i) {
       if (!sink_has_room(c.sink)) {
         // The block's causes cover triangles the caller redoes: count only those before
@@ -629,21 +632,38 @@ std::uint32_t set_up_in_mode(ChunkState c, bool cached, std::uint32_t begin, std
   return cached ? set_up_survivors<Mode>(c, begin, end) : set_up_each<Mode>(c, begin, end);
 }
 
+// Triangles [0, n) of `tris` (the chunk's), as setup_triangles; returns the first not set up.
+std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris, std::uint32_t n,
+                          VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
+  const ChunkCorners corners = project_chunk_vertices(view, g, tris, 0, n, cache);
+  FlatLights flat;
+  const ChunkState c{view, g, tris, cache, sink, counts, flat, corners.cached && corners.paired};
+  std::uint32_t next;
+  switch (view.shading) {
+    case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, 0, n); break;
+    case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, 0, n); break;
+    default: next = set_up_in_mode<Shading::phong>(c, corners.cached, 0, n); break;
+  }
+  flush_flat_lights(view, g, flat, sink);
+  return next;
+}
+
 }  // namespace
 
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
                               std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
-  const ChunkCorners corners = project_chunk_vertices(view, g, begin, end, cache);
-  FlatLights flat;
-  const ChunkState c{view, g, g.model->triangles.data(), cache, sink, counts, flat, corners.cached && corners.paired};
-  std::uint32_t next;
-  switch (view.shading) {
-    case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, begin, end); break;
-    case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, begin, end); break;
-    default: next = set_up_in_mode<Shading::phong>(c, corners.cached, begin, end); break;
+  if (g.triangles) return begin + setup_chunk(view, g, g.triangles + begin, end - begin, cache, sink, counts);
+  // Borrowed triangles in another layout: read in pieces of kStaged (a chunk is at most
+  // that many, so one piece), each set up as a chunk of its own; a piece's output does not
+  // depend on where it starts (the caches hold the same bits whichever path filled them).
+  for (std::uint32_t first = begin; first < end;) {
+    const std::uint32_t n = std::min(end - first, VertexCache::kStaged);
+    for (std::uint32_t t = 0; t < n; ++t) cache.staged[t] = load_triangle(g.mesh, first + t);
+    const std::uint32_t done = setup_chunk(view, g, cache.staged, n, cache, sink, counts);
+    if (done < n) return first + done;
+    first += n;
   }
-  flush_flat_lights(view, g, flat, sink);
-  return next;
+  return end;
 }
 
 }  // namespace facet::pipeline

@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "facet/scene.hpp"
+#include "facet/scene_view.hpp"
 #include "facet/shading.hpp"
 #include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
@@ -38,13 +39,18 @@ struct CameraVertex {
   std::int32_t X, Y;
 };
 
-// The instance being set up.
+// The instance being set up. Its mesh is read through base pointers and byte strides
+// (a Model's own vectors at stride 12, or a caller's MeshView), one path for both.
 struct InstanceGeometry {
-  const Model* model;
-  // The corner normals to read, indexed like model->normals: the model's own, made unit
-  // per use (make_unit), or, when `normals_unit`, the same normals already made unit once
-  // per scene (PreparedScene), which are the bits make_unit gives.
-  const Vec3* normals;
+  MeshView mesh;
+  // The mesh's triangles when they are laid out as Triangle (every Model's): read in place;
+  // nullptr: read a chunk at a time into VertexCache::staged (load_triangle).
+  const Triangle* triangles;
+  // The corner normals to read, at `normal_stride` bytes, indexed like the mesh's: its
+  // own, made unit per use (make_unit), or, when `normals_unit`, the same normals already
+  // made unit once per scene (PreparedScene), which are the bits make_unit gives.
+  const void* normals;
+  std::size_t normal_stride;
   bool normals_unit;
   InstanceTransform transform;
   std::uint32_t id;  // instance index + 1
@@ -68,6 +74,10 @@ struct VertexCache {
   // normal_tag: the index project_block last transformed the normal of, per slot.
   float normal[kSlots][3];
   std::uint32_t normal_tag[kSlots];
+  // A chunk's triangles when the mesh's are not a Triangle array (InstanceGeometry::triangles
+  // null): chunks of at most kStaged triangles are read into it first.
+  static constexpr std::uint32_t kStaged = 4096;
+  Triangle staged[kStaged];
   void clear();
 };
 

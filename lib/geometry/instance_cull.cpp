@@ -4,18 +4,21 @@
 
 namespace facet::pipeline {
 
-std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height,
+std::optional<InstanceGeometry> visible_instance(const SceneParts& scene, std::size_t index, int width, int height,
                                                  const Vec3* unit_normals, bool frustum_cull) {
   const Instance& inst = scene.instances[index];
-  const Model& model = scene.models[inst.model];
-  const InstanceTransform xf = instance_to_camera(scene.camera, inst);
+  const MeshView mesh = scene.mesh(inst.model);
+  const InstanceTransform xf = instance_to_camera(*scene.camera, inst);
   float center[3];
-  const Vec3& bc = model.bounds_center;
+  const Vec3& bc = mesh.bounds_center;
   for (int r = 0; r < 3; ++r) center[r] = xf.m[r][0] * bc.x + xf.m[r][1] * bc.y + xf.m[r][2] * bc.z + xf.t[r];
-  if (model.triangles.empty() || (frustum_cull && sphere_outside_frustum(center, model.bounds_radius * inst.scale, width, height)))
+  if (mesh.triangle_count == 0 ||
+      (frustum_cull && sphere_outside_frustum(center, mesh.bounds_radius * inst.scale, width, height)))
     return std::nullopt;
-  return InstanceGeometry{&model,
-                          unit_normals ? unit_normals : model.normals.data(),
+  return InstanceGeometry{mesh,
+                          triangle_array(mesh),
+                          unit_normals ? static_cast<const void*>(unit_normals) : mesh.normals,
+                          unit_normals ? sizeof(Vec3) : mesh.normal_stride,
                           unit_normals != nullptr,
                           xf,
                           std::uint32_t(index + 1),

@@ -5,6 +5,7 @@
 #include <cstddef>
 #include <optional>
 
+#include "base/scene_parts.hpp"
 #include "facet/scene.hpp"
 #include "geometry/geometry_stage.hpp"
 
@@ -15,7 +16,11 @@ namespace facet::pipeline {
 // (a prepared scene's), or nullptr to read the model's own and make them unit per use.
 // `frustum_cull` false (SkipSettings::instance_cull off) culls only instances with no
 // triangles: the others' triangles are then culled one by one, to the same pixels.
-std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height,
+std::optional<InstanceGeometry> visible_instance(const SceneParts& scene, std::size_t index, int width, int height,
                                                  const Vec3* unit_normals = nullptr, bool frustum_cull = true);
+inline std::optional<InstanceGeometry> visible_instance(const Scene& scene, std::size_t index, int width, int height,
+                                                        const Vec3* unit_normals = nullptr, bool frustum_cull = true) {
+  return visible_instance(parts_of(scene), index, width, height, unit_normals, frustum_cull);
+}
 
 }  // namespace facet::pipeline

@@ -19,7 +19,7 @@ double ms_since(Clock::time_point t0) {
 }
 
 // Over every instance, drawn or culled: the key holds for each of the frame's flushes.
-simd::LightKey frame_light_key(const Scene& scene, const simd::LightSet& lights) {
+simd::LightKey frame_light_key(const SceneParts& scene, const simd::LightSet& lights) {
   bool any_specular = false;
   for (const Instance& in : scene.instances) any_specular = any_specular || in.specular != kMatte;
   return simd::light_key_for(lights, any_specular);
@@ -27,7 +27,7 @@ simd::LightKey frame_light_key(const Scene& scene, const simd::LightSet& lights)
 
 }  // namespace
 
-FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
+FrameRun::FrameRun(Renderer::Impl& renderer, const SceneParts& scene, const PreparedScene* prepared, Shading shading,
                    const simd::LightSet& lights, const ColorView& color, const IdView& ids)
     : m_(renderer),
       scene_(scene),
@@ -61,7 +61,7 @@ void FrameRun::draw_instance(std::size_t index) {
     ++stats.instances_culled;
     return;
   }
-  const std::uint32_t ntri = std::uint32_t(g->model->triangles.size());
+  const std::uint32_t ntri = std::uint32_t(g->mesh.triangle_count);
   stats.triangles_in += ntri;
   stats.geometry_ms += ms_since(t0);
   // What a pool thread's vertex cache holds: cleared when the thread moves to another

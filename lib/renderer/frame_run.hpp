@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "base/scene_parts.hpp"
 #include "facet/framebuffer.hpp"
 #include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
@@ -21,7 +22,7 @@ class FrameRun {
  public:
   // The renderer's buffers must be ready for the frame (Renderer::Impl::begin_frame).
   // `prepared`: the scene's prepared form (its unit normals are read), or nullptr.
-  FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
+  FrameRun(Renderer::Impl& renderer, const SceneParts& scene, const PreparedScene* prepared, Shading shading,
            const simd::LightSet& lights, const ColorView& color, const IdView& ids);
 
   // Culls instance `index` whole, or sets up, bins and (when full) flushes its triangles.
@@ -50,7 +51,7 @@ class FrameRun {
   void run_tiles(bool final_pass);
 
   Renderer::Impl& m_;
-  const Scene& scene_;
+  const SceneParts& scene_;
   const PreparedScene* prepared_;
   // The frame's light key (shading/light_key.hpp), chosen once: its lights and whether any
   // instance's material is specular. Picks the keyed kernel variants (kernels/kernels.hpp)

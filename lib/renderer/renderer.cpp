@@ -320,6 +320,15 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
   reset_store();
 }
 
+namespace {
+
+// One frame of a scene known to be valid (validated now, or prepared).
+Status render_valid(Renderer::Impl& m, const pipeline::SceneParts& scene, const PreparedScene* prepared,
+                    Shading shading, const ColorView& color, const DepthView& depth, const IdView& ids,
+                    FrameStats* stats);
+
+}  // namespace
+
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats) {
   // The pipeline indexes the caller's arrays with the scene's own indices and converts
@@ -327,17 +336,26 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   // range (docs/design.md section 11). validate() allocates nothing on success.
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
-  return render_trusted(scene, nullptr, shading, color, depth, ids, stats);
+  return render_valid(*impl_, pipeline::parts_of(scene), nullptr, shading, color, depth, ids, stats);
+}
+
+Status Renderer::render(const SceneView& scene, Shading shading, const ColorView& color, const DepthView& depth,
+                        const IdView& ids, FrameStats* stats) {
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = validate(scene); !st.ok()) return st;
+  return render_valid(*impl_, pipeline::parts_of(scene), nullptr, shading, color, depth, ids, stats);
 }
 
 Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats) {
-  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats);
+  return render_valid(*impl_, pipeline::parts_of(scene.scene()), &scene, shading, color, depth, ids, stats);
 }
 
-Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
-                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats) {
-  Impl& m = *impl_;
+namespace {
+
+Status render_valid(Renderer::Impl& m, const pipeline::SceneParts& scene, const PreparedScene* prepared,
+                    Shading shading, const ColorView& color, const DepthView& depth, const IdView& ids,
+                    FrameStats* stats) {
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (color.width > kMaxFramebufferSize || color.height > kMaxFramebufferSize)
     return Status::error(StatusCode::invalid_argument, "view larger than kMaxFramebufferSize " +
@@ -364,7 +382,7 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   const ColorView drawn = color.format == PixelFormat::rgba8 && words_aligned
                               ? color
                               : ColorView{m.staging.data(), color.width, color.height, 4 * std::ptrdiff_t(color.width)};
-  const simd::LightSet lights = light_set_in_camera_space(scene);
+  const simd::LightSet lights = light_set_in_camera_space(scene.lights, *scene.camera);
   if (lights.overflow)
     return Status::error(StatusCode::capacity_exceeded,
                          "the fast renderer takes at most " + std::to_string(simd::LightSet::kMax) + " point and " +
@@ -390,5 +408,7 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
 #endif
   return Status::success();
 }
+
+}  // namespace
 
 }  // namespace facet

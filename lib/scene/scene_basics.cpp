@@ -18,30 +18,6 @@ Mat3 rotation_y(double degrees) {
   return m;
 }
 
-void compute_bounds(Model& model) {
-  // Center of the axis-aligned box, radius to the farthest vertex: not minimal, but
-  // tight for the book's models (exact for the sphere and the cube).
-  if (model.positions.empty()) {
-    model.bounds_center = {};
-    model.bounds_radius = 0;
-    return;
-  }
-  Vec3 lo = model.positions[0], hi = lo;
-  for (const Vec3& p : model.positions) {
-    lo = {std::min(lo.x, p.x), std::min(lo.y, p.y), std::min(lo.z, p.z)};
-    hi = {std::max(hi.x, p.x), std::max(hi.y, p.y), std::max(hi.z, p.z)};
-  }
-  const Vec3 c = {0.5f * (lo.x + hi.x), 0.5f * (lo.y + hi.y), 0.5f * (lo.z + hi.z)};
-  double r2 = 0;
-  for (const Vec3& p : model.positions) {
-    const double dx = p.x - c.x, dy = p.y - c.y, dz = p.z - c.z;
-    r2 = std::max(r2, dx * dx + dy * dy + dz * dz);
-  }
-  model.bounds_center = c;
-  // Round up so that float round-off never puts a vertex outside the sphere.
-  model.bounds_radius = std::nextafter(float(std::sqrt(r2)), INFINITY);
-}
-
 const char* to_string(StatusCode code) {
   switch (code) {
     case StatusCode::ok: return "ok";
