@@ -315,13 +315,15 @@ TEST_CASE("frames 2..N make no heap allocation") {
     for (const facet::Model& m : scene.models) {
       REQUIRE(m.positions.size() <= 65536);
       std::vector<std::uint16_t>& ix = indices.emplace_back();
-      for (const facet::Triangle& t : m.triangles)
-        for (int k = 0; k < 3; ++k) ix.push_back(std::uint16_t(t.position[k])), ix.push_back(std::uint16_t(t.normal[k]));
+      for (const facet::Triangle& t : m.triangles) {
+        for (int k = 0; k < 3; ++k) ix.push_back(std::uint16_t(t.position[k]));
+        for (int k = 0; k < 3; ++k) ix.push_back(std::uint16_t(t.normal[k]));
+      }
       facet::MeshView v = facet::view_of(m);
       v.index_type = facet::IndexType::uint16;
       v.indices = ix.data();
       v.index_stride = v.normal_index_stride = 12;
-      v.normal_indices = ix.data() + 1;
+      v.normal_indices = ix.data() + 3;
       v.colors = nullptr;
       v.color = {200, 100, 50};
       meshes.push_back(v);
@@ -345,7 +347,7 @@ TEST_CASE("frames 2..N make no heap allocation") {
     report += "SceneView over uint16 indices, spheres divs 150, all modes: frame 1: " +
               std::to_string(first.allocations) + " allocations; frames 2.." + std::to_string(kFrames + 1) + ": " +
               std::to_string(rest.allocations) + " allocations, " + std::to_string(rest.deallocations) + " frees\n";
-    CHECK(failed == 0);
+    CHECK_MESSAGE(failed == 0, describe(validate(view)));
     CHECK(rest.allocations == 0);
     CHECK(rest.deallocations == 0);
   }
