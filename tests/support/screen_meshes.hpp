@@ -72,7 +72,14 @@ inline ScreenMesh jittered_grid(double x0, double y0, int cols, int rows, double
   std::uniform_real_distribution<double> j(-jitter * cell, jitter * cell), z(z_lo, z_hi);
   ScreenMesh m;
   for (int r = 0; r <= rows; ++r)
-    for (int c = 0; c <= cols; ++c) m.add(x0 + c * cell + j(rng), y0 + r * cell + j(rng), z(rng));
+    for (int c = 0; c <= cols; ++c) {
+      // One draw per statement: the order in which a call's arguments are evaluated is
+      // unspecified, and GCC takes them right to left on x86-64 but left to right on
+      // AArch64, which gave the two a different mesh from one seed. This is x86-64's order,
+      // so its meshes keep their bits.
+      const double depth = z(rng), dy = j(rng), dx = j(rng);
+      m.add(x0 + c * cell + dx, y0 + r * cell + dy, depth);
+    }
   const auto at = [&](int c, int r) { return std::uint32_t(r * (cols + 1) + c); };
   for (int r = 0; r < rows; ++r)
     for (int c = 0; c < cols; ++c) {
