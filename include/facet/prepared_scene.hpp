@@ -1,8 +1,9 @@
 // facet: a scene checked once and kept with its per-scene caches, for the fast renderer.
 //
-// Renderer::render takes a Scene or a PreparedScene. A plain Scene is validated on every
-// call (validate(), O(positions + normals + triangles)) and its normals are made unit per
-// frame. A PreparedScene is validated once, when it is made, and owns its scene, read-only
+// Renderer::render takes a Scene, a SceneView (facet/scene_view.hpp) or a PreparedScene.
+// A plain Scene or a view is validated on every call (validate(), O(positions + normals +
+// triangles)) and its normals are made unit per frame; there is no prepared view, since
+// facet cannot keep memory it does not own from changing after the check. A PreparedScene is validated once, when it is made, and owns its scene, read-only
 // from then on, so nothing can change it behind the check: render() trusts it, and reads
 // the unit normals computed once here (docs/design.md section 11).
 #pragma once
