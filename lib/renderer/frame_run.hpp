@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "base/scene_parts.hpp"
 #include "facet/framebuffer.hpp"
 #include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
@@ -24,7 +25,7 @@ class FrameRun {
   // where the views lie in the frame (the whole frame: {color.width, color.height, 0, 0}).
   // `history`: with RendererSettings::keep_unchanged_tiles, whether the renderer's tile
   // hashes are the previous frame's, drawn into the same views and band (Renderer::Impl::history).
-  FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedScene* prepared, Shading shading,
+  FrameRun(Renderer::Impl& renderer, const SceneParts& scene, const PreparedScene* prepared, Shading shading,
            const simd::LightSet& lights, const ColorView& color, const IdView& ids, const FrameRegion& band,
            bool history);
 
@@ -56,7 +57,7 @@ class FrameRun {
   void run_tiles(bool final_pass);
 
   Renderer::Impl& m_;
-  const Scene& scene_;
+  const SceneParts& scene_;
   const PreparedScene* prepared_;
   // The frame's light key (shading/light_key.hpp), chosen once: its lights and whether any
   // instance's material is specular. Picks the keyed kernel variants (kernels/kernels.hpp)

@@ -348,7 +348,7 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
 namespace {
 
 // The band of a frame the views are (FrameRegion), against the frame's limits; the view's
-// size against the renderer's is checked by render_trusted for banded and whole frames alike.
+// size against the renderer's is checked by render_valid for banded and whole frames alike.
 // Messages are formatted into the Status, with no allocation (status.hpp).
 Status check_band(const FrameRegion& b, const ColorView& color) {
   if (b.frame_width < 1 || b.frame_height < 1 || b.frame_width > kMaxFramebufferSize ||
@@ -367,6 +367,12 @@ Status check_band(const FrameRegion& b, const ColorView& color) {
   return Status::success();
 }
 
+// One frame of a scene known to be valid (validated now, or prepared), into `band` of the
+// frame when given.
+Status render_valid(Renderer::Impl& m, const pipeline::SceneParts& scene, const PreparedScene* prepared,
+                    Shading shading, const ColorView& color, const DepthView& depth, const IdView& ids,
+                    FrameStats* stats, const FrameRegion* band);
+
 }  // namespace
 
 Status Renderer::render(const Scene& scene, Shading shading, const ColorView& color, const DepthView& depth,
@@ -376,18 +382,26 @@ Status Renderer::render(const Scene& scene, Shading shading, const ColorView& co
   // range (docs/design.md section 11). validate() allocates nothing on success.
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (Status st = validate(scene); !st.ok()) return st;
-  return render_trusted(scene, nullptr, shading, color, depth, ids, stats, band);
+  return render_valid(*impl_, pipeline::parts_of(scene), nullptr, shading, color, depth, ids, stats, band);
+}
+
+Status Renderer::render(const SceneView& scene, Shading shading, const ColorView& color, const DepthView& depth,
+                        const IdView& ids, FrameStats* stats, const FrameRegion* band) {
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  if (Status st = validate(scene); !st.ok()) return st;
+  return render_valid(*impl_, pipeline::parts_of(scene), nullptr, shading, color, depth, ids, stats, band);
 }
 
 Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats, const FrameRegion* band) {
-  return render_trusted(scene.scene(), &scene, shading, color, depth, ids, stats, band);
+  return render_valid(*impl_, pipeline::parts_of(scene.scene()), &scene, shading, color, depth, ids, stats, band);
 }
 
-Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepared, Shading shading,
-                                const ColorView& color, const DepthView& depth, const IdView& ids, FrameStats* stats,
-                                const FrameRegion* band) {
-  Impl& m = *impl_;
+namespace {
+
+Status render_valid(Renderer::Impl& m, const pipeline::SceneParts& scene, const PreparedScene* prepared,
+                    Shading shading, const ColorView& color, const DepthView& depth, const IdView& ids,
+                    FrameStats* stats, const FrameRegion* band) {
   if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   if (band) {
     if (Status st = check_band(*band, color); !st.ok()) return st;
@@ -415,7 +429,7 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
   const ColorView drawn = color.format == PixelFormat::rgba8 && words_aligned
                               ? color
                               : ColorView{m.staging.data(), color.width, color.height, 4 * std::ptrdiff_t(color.width)};
-  const simd::LightSet lights = light_set_in_camera_space(scene);
+  const simd::LightSet lights = light_set_in_camera_space(scene.lights, *scene.camera);
   if (lights.overflow)
     return Status::errorf(StatusCode::capacity_exceeded,
                           "the fast renderer takes at most %d point and %d directional lights", simd::LightSet::kMax,
@@ -456,5 +470,7 @@ Status Renderer::render_trusted(const Scene& scene, const PreparedScene* prepare
 #endif
   return Status::success();
 }
+
+}  // namespace
 
 }  // namespace facet

@@ -6,7 +6,9 @@
 #include <limits>
 
 #include "base/message_text.hpp"
+#include "base/scene_parts.hpp"
 #include "facet/scene.hpp"
+#include "facet/scene_view.hpp"
 
 namespace facet {
 namespace {
@@ -14,8 +16,20 @@ namespace {
 bool finite(const Vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
 bool finite(const Mat3& m) { return finite(m.row[0]) && finite(m.row[1]) && finite(m.row[2]); }
 
+using pipeline::load_indices;
+using pipeline::load_vec3;
+using pipeline::SceneParts;
+
+Vec3 vec3_at(const void* base, std::size_t stride, std::size_t i) {
+  float v[3];
+  load_vec3(base, stride, i, v);
+  return {v[0], v[1], v[2]};
+}
+Vec3 position(const MeshView& m, std::size_t i) { return vec3_at(m.positions, m.position_stride, i); }
+
 // The messages below are built on the error path only, in the Status itself: validation
-// runs on every Renderer::render of a plain Scene, and neither it nor its errors allocate.
+// runs on every Renderer::render of a plain Scene or a SceneView, and neither it nor its
+// errors allocate.
 
 Status invalid() { return Status::error(StatusCode::invalid_scene, {}); }
 
@@ -36,7 +50,7 @@ Status fail(const char* fmt, ...) {
 
 // "model I 'name': " (the name abbreviated, lib/base/message_text.hpp), "instance I: ",
 // "light I: ": the prefixes of the messages about one object.
-Status model_prefix(std::size_t i, const Model& m) {
+Status model_prefix(std::size_t i, const MeshView& m) {
   Status st = invalid();
   st.message.appendf("model %zu '", i);
   append_abbreviated(st.message, m.name).append("': ");
@@ -48,8 +62,8 @@ Status indexed_prefix(const char* what, std::size_t i) {
   return st;
 }
 
-Status fail_model(std::size_t i, const Model& m, const char* fmt, ...) FACET_PRINTF_FORMAT(3, 4);
-Status fail_model(std::size_t i, const Model& m, const char* fmt, ...) {
+Status fail_model(std::size_t i, const MeshView& m, const char* fmt, ...) FACET_PRINTF_FORMAT(3, 4);
+Status fail_model(std::size_t i, const MeshView& m, const char* fmt, ...) {
   std::va_list args;
   va_start(args, fmt);
   Status st = fail_after(model_prefix(i, m), fmt, args);
@@ -74,24 +88,25 @@ StatusMessage& append_point(StatusMessage& out, const Vec3& p) {
 // Why a model's bounding sphere is not finite. compute_bounds() takes the center of the
 // positions' box and the farthest position from it, in float; recomputed here in double,
 // a sphere that float cannot hold means positions too far out, else the bounds are stale.
-void append_bounds_problem(StatusMessage& out, const Model& m) {
+void append_bounds_problem(StatusMessage& out, const MeshView& m) {
   double lo[3], hi[3];
   for (int a = 0; a < 3; ++a) lo[a] = std::numeric_limits<double>::infinity(), hi[a] = -lo[a];
-  for (const Vec3& p : m.positions) {
+  for (std::size_t i = 0; i < m.position_count; ++i) {
+    const Vec3 p = position(m, i);
     const double c[3] = {p.x, p.y, p.z};
     for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], c[a]), hi[a] = std::max(hi[a], c[a]);
   }
   double r2 = 0;
   std::size_t farthest = 0;
-  for (std::size_t i = 0; i < m.positions.size(); ++i) {
-    const Vec3& p = m.positions[i];
+  for (std::size_t i = 0; i < m.position_count; ++i) {
+    const Vec3 p = position(m, i);
     const double dx = p.x - 0.5 * (lo[0] + hi[0]), dy = p.y - 0.5 * (lo[1] + hi[1]), dz = p.z - 0.5 * (lo[2] + hi[2]);
     if (dx * dx + dy * dy + dz * dz > r2) r2 = dx * dx + dy * dy + dz * dz, farthest = i;
   }
   const double fmax = std::numeric_limits<float>::max();
   const double center_max = std::max({std::abs(lo[0] + hi[0]), std::abs(lo[1] + hi[1]), std::abs(lo[2] + hi[2])}) / 2;
-  if (!m.positions.empty() && (std::sqrt(r2) >= fmax || 2 * center_max >= fmax)) {
-    append_point(out.appendf("position %zu ", farthest), m.positions[farthest])
+  if (m.position_count != 0 && (std::sqrt(r2) >= fmax || 2 * center_max >= fmax)) {
+    append_point(out.appendf("position %zu ", farthest), position(m, farthest))
         .appendf(
             " lies too far out: the bounding sphere of the positions (radius %.4g, center from the box's corner "
             "sum) overflows float, which holds up to %.4g",
@@ -150,23 +165,68 @@ Status& append_orthonormal_problem(Status& st, const OrthonormalCheck& c) {
   return st;
 }
 
-Status validate_model(std::size_t mi, const Model& m) {
-  for (std::size_t i = 0; i < m.positions.size(); ++i)
-    if (!finite(m.positions[i])) return fail_model(mi, m, "position %zu is not finite", i);
-  for (std::size_t i = 0; i < m.normals.size(); ++i) {
-    const Vec3& n = m.normals[i];
+// Whether a strided array of `count` elements of `element` bytes can be read; if not, why
+// (a null base, a stride below the element, or an extent past the address space) is
+// appended to `st`.
+bool array_readable(Status& st, const char* what, const void* base, std::size_t count, std::size_t stride,
+                    std::size_t element, const char* element_name) {
+  if (count == 0) return true;
+  if (base == nullptr) {
+    st.message.appendf("%s: null with count %zu", what, count);
+    return false;
+  }
+  if (stride < element) {
+    st.message.appendf("%s: stride %zu is smaller than %s (%zu bytes)", what, stride, element_name, element);
+    return false;
+  }
+  if (count - 1 > (SIZE_MAX - element) / stride) {
+    st.message.appendf("%s: %zu elements at stride %zu overflow the address space", what, count, stride);
+    return false;
+  }
+  return true;
+}
+
+// The arrays of a mesh can be read as declared: checked before any element is.
+Status validate_layout(std::size_t mi, const MeshView& m) {
+  if (m.index_type != IndexType::uint32 && m.index_type != IndexType::uint16)
+    return fail_model(mi, m, "unknown index type %d", int(m.index_type));
+  const std::size_t index_bytes = m.index_type == IndexType::uint16 ? 2 : 4;
+  if (m.triangle_count > UINT32_MAX)
+    return fail_model(mi, m, "%zu triangles, more than the 2^32 - 1 a model may have", m.triangle_count);
+  Status st = model_prefix(mi, m);
+  const bool readable =
+      array_readable(st, "positions", m.positions, m.position_count, m.position_stride, 12, "a position") &&
+      array_readable(st, "normals", m.normals, m.normal_count, m.normal_stride, 12, "a normal") &&
+      array_readable(st, "indices", m.indices, m.triangle_count, m.index_stride, 3 * index_bytes,
+                     "a triangle's three indices") &&
+      (!m.normal_indices || array_readable(st, "normal indices", m.normal_indices, m.triangle_count,
+                                           m.normal_index_stride, 3 * index_bytes, "a triangle's three indices")) &&
+      (!m.colors || !m.color_stride ||
+       array_readable(st, "colors", m.colors, m.triangle_count, m.color_stride, sizeof(Color8), "a color"));
+  return readable ? Status::success() : st;
+}
+
+Status validate_model(std::size_t mi, const MeshView& m) {
+  if (Status st = validate_layout(mi, m); !st.ok()) return st;
+  for (std::size_t i = 0; i < m.position_count; ++i)
+    if (!finite(position(m, i))) return fail_model(mi, m, "position %zu is not finite", i);
+  for (std::size_t i = 0; i < m.normal_count; ++i) {
+    const Vec3 n = vec3_at(m.normals, m.normal_stride, i);
     if (!finite(n)) return fail_model(mi, m, "normal %zu is not finite", i);
     if (n.x == 0 && n.y == 0 && n.z == 0) return fail_model(mi, m, "normal %zu is zero", i);
   }
-  for (std::size_t t = 0; t < m.triangles.size(); ++t) {
-    const Triangle& tri = m.triangles[t];
+  for (std::size_t t = 0; t < m.triangle_count; ++t) {
+    std::uint32_t position_index[3], normal_index[3];
+    load_indices(m.indices, m.index_stride, m.index_type, t, position_index);
+    if (m.normal_indices) load_indices(m.normal_indices, m.normal_index_stride, m.index_type, t, normal_index);
+    else std::copy(position_index, position_index + 3, normal_index);
     for (int c = 0; c < 3; ++c) {
-      if (tri.position[c] >= m.positions.size())
+      if (position_index[c] >= m.position_count)
         return fail_model(mi, m, "triangle %zu: position index %zu out of range (model has %zu positions)", t,
-                          std::size_t(tri.position[c]), m.positions.size());
-      if (tri.normal[c] >= m.normals.size())
+                          std::size_t(position_index[c]), m.position_count);
+      if (normal_index[c] >= m.normal_count)
         return fail_model(mi, m, "triangle %zu: normal index %zu out of range (model has %zu normals)", t,
-                          std::size_t(tri.normal[c]), m.normals.size());
+                          std::size_t(normal_index[c]), m.normal_count);
     }
   }
   if (!finite(m.bounds_center) || !std::isfinite(m.bounds_radius) || m.bounds_radius < 0) {
@@ -177,17 +237,15 @@ Status validate_model(std::size_t mi, const Model& m) {
   return Status::success();
 }
 
-}  // namespace
-
-Status validate(const Scene& s) {
+Status validate_parts(const SceneParts& s) {
   if (s.width <= 0 || s.height <= 0) return fail("canvas size %dx%d is not positive", s.width, s.height);
-  for (std::size_t i = 0; i < s.models.size(); ++i)
-    if (Status st = validate_model(i, s.models[i]); !st.ok()) return st;
+  for (std::size_t i = 0; i < s.mesh_count(); ++i)
+    if (Status st = validate_model(i, s.mesh(i)); !st.ok()) return st;
   for (std::size_t i = 0; i < s.instances.size(); ++i) {
     const Instance& in = s.instances[i];
-    if (in.model >= s.models.size())
+    if (in.model >= s.mesh_count())
       return fail_indexed("instance", i, "model index %zu out of range (scene has %zu models)", std::size_t(in.model),
-                          s.models.size());
+                          s.mesh_count());
     if (!finite(in.position) || !finite(in.orientation))
       return fail_indexed("instance", i, "position or orientation is not finite");
     if (const OrthonormalCheck c = check_orthonormal(in.orientation); c.bad) {
@@ -204,7 +262,7 @@ Status validate(const Scene& s) {
     }
     // Where the model's vertices can reach in the world: its bounding sphere, scaled and
     // moved (the orientation keeps lengths).
-    const Model& m = s.models[in.model];
+    const MeshView m = s.mesh(in.model);
     const double reach = max_abs(in.position) + double(in.scale) * (length(m.bounds_center) + m.bounds_radius);
     if (!(reach <= kMaxCoordinate)) {
       Status st = indexed_prefix("instance", i);
@@ -219,13 +277,14 @@ Status validate(const Scene& s) {
     if (!std::isfinite(in.reflective) || in.reflective < 0 || in.reflective > 1)
       return fail_indexed("instance", i, "reflective must be in [0, 1], got %f", double(in.reflective));
   }
-  if (!finite(s.camera.position) || !finite(s.camera.orientation))
+  const Camera& camera = *s.camera;
+  if (!finite(camera.position) || !finite(camera.orientation))
     return fail("camera: position or orientation is not finite");
-  if (!in_envelope(s.camera.position)) {
+  if (!in_envelope(camera.position)) {
     Status st = fail("camera: ");
-    return append_coordinate_problem(st, "position", s.camera.position);
+    return append_coordinate_problem(st, "position", camera.position);
   }
-  if (const OrthonormalCheck c = check_orthonormal(s.camera.orientation); c.bad) {
+  if (const OrthonormalCheck c = check_orthonormal(camera.orientation); c.bad) {
     Status st = fail("camera: ");
     return append_orthonormal_problem(st, c);
   }
@@ -258,5 +317,10 @@ Status validate(const Scene& s) {
   }
   return Status::success();
 }
+
+}  // namespace
+
+Status validate(const Scene& scene) { return validate_parts(pipeline::parts_of(scene)); }
+Status validate(const SceneView& scene) { return validate_parts(pipeline::parts_of(scene)); }
 
 }  // namespace facet
