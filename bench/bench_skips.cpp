@@ -9,7 +9,8 @@
 // Scenes:  overdraw_f2b_N, overdraw_b2f_N: N quads filling the view, front to back or back
 //          to front (N = 1, 4, 16, 64); behind_1000: 1,000 spheres behind the camera (and
 //          empty: the same renderer on a scene with no instances, skip "none"); far_sphere:
-//          a divs 700 sphere far away, covering a few hundred pixels; spheres: the book's.
+//          a divs 700 sphere far away, covering a few hundred pixels; spheres: the book's, at
+//          600x600 and 1920x1080.
 // Examples:
 //          bench_skips --benchmark_filter='overdraw_f2b'
 //          bench_skips --benchmark_filter='tile_depth_off'
@@ -90,7 +91,9 @@ constexpr Skip kSkips[] = {{"instance_cull", &SkipSettings::instance_cull},
                            {"accepted_rectangle", &SkipSettings::accepted_rectangle},
                            {"block_level", &SkipSettings::block_level},
                            {"tile_depth", &SkipSettings::tile_depth},
-                           {"covered_clear", &SkipSettings::covered_clear}};
+                           {"covered_clear", &SkipSettings::covered_clear},
+                           {"block_depth", &SkipSettings::block_depth},
+                           {"covered_drop", &SkipSettings::covered_drop}};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;
@@ -141,6 +144,8 @@ void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off
   state.counters["pairs_whole"] = double(stats.tile_pairs_whole);
   state.counters["blocks_rejected"] = double(stats.blocks_rejected);
   state.counters["depth_culled"] = double(stats.triangles_depth_culled);
+  state.counters["blocks_depth_culled"] = double(stats.blocks_depth_culled);
+  state.counters["dropped"] = double(stats.triangles_dropped);
   state.counters["depth_rejected"] = double(stats.fragments_depth_rejected);
   state.counters["clears_skipped"] = double(stats.clears_skipped);
 }
@@ -155,6 +160,7 @@ void register_all() {
   scenes.emplace_back("far_sphere", far_sphere());
   Scene spheres;
   if (make_builtin_scene("spheres", 15, spheres).ok()) {
+    scenes.emplace_back("spheres", spheres);  // 600x600, the book's size
     spheres.width = 1920, spheres.height = 1080;
     scenes.emplace_back("spheres", spheres);
   }

@@ -76,7 +76,8 @@ const char* const kRenderKeys[] = {
     "triangles_clipped", "triangles_drawn", "instances_culled", "culled_back_face", "culled_zero_area",
     "culled_off_screen", "culled_between_centers", "tiles_rasterized", "flushes", "fragments_shaded",
     "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",
-    "tile_pairs_whole", "blocks_accepted", "blocks_rejected", "triangles_depth_culled", "fragments_depth_rejected",
+    "tile_pairs_whole", "blocks_accepted", "blocks_rejected", "triangles_depth_culled",
+    "blocks_depth_culled", "triangles_dropped", "fragments_depth_rejected",
     "pixels_covered", "memory_bytes", "out"};
 
 }  // namespace

@@ -6,7 +6,10 @@
 //     produce: front-to-back overdraw of N view-filling layers rejects N-1 layers in every
 //     tile by hierarchical depth, back to front rejects none; a closed sphere far away
 //     faces about half its triangles away; causes add up to triangles_culled;
-//   - view_cleared leaves the background to the caller, and a covered tile's clear is skipped.
+//   - view_cleared leaves the background to the caller, and a covered tile's clear is skipped;
+//   - a block's hierarchical depth and the drop of a tile's earlier triangles give the same
+//     pixels on every ISA built (the 8x8 blocks of scalar and SSE4.2 take partial
+//     rectangles too), across flushes, with the counts the overdraw scenes must produce.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -16,13 +19,16 @@
 #include <vector>
 
 #include "facet/builtin_scenes.hpp"
+#include "facet/isa.hpp"
 #include "facet/renderer.hpp"
+#include "support/build_flavor.hpp"
 #include "support/describe.hpp"
 #include "support/frame_buffers.hpp"
 #include "support/scene_cache.hpp"
 
 using namespace facet;
 using facet::test::describe;
+using facet::test::kSanitized;
 using facet::test::FrameBuffers;
 using facet::test::name;
 
@@ -58,6 +64,50 @@ Scene overdraw_scene(int layers, bool front_to_back) {
     s.instances.push_back(in);
   }
   s.lights = {Light{LightType::ambient, 0.2f, {}}, Light{LightType::point, 0.6f, {1, 2, 0}}};
+  return s;
+}
+
+// The same with quads (two triangles each, split along a diagonal) reaching past the view:
+// the tiles on the diagonal are covered by no one triangle, and walked in blocks.
+Scene overdraw_quads(int layers, bool front_to_back) {
+  Scene s = overdraw_scene(layers, front_to_back);
+  s.name = front_to_back ? "overdraw quads, front to back" : "overdraw quads, back to front";
+  Model& m = s.models[0];
+  m.positions = {{-0.8f, -0.8f, 0}, {0.8f, -0.8f, 0}, {0.8f, 0.8f, 0}, {-0.8f, 0.8f, 0}};
+  m.triangles = {Triangle{{0, 2, 1}, {0, 0, 0}, Color8{200, 120, 60}},
+                 Triangle{{0, 3, 2}, {0, 0, 0}, Color8{60, 120, 200}}};
+  compute_bounds(m);
+  return s;
+}
+
+// Triangles of assorted shapes in front, each with an edge along a pixel row or column
+// that is no multiple of 8 (blocks that are partly covered), tilted so that their 1/z
+// varies across blocks, then a view-filling layer behind them all: the blocks the front
+// triangles leave uncovered must keep the back layer.
+Scene patchwork_scene() {
+  Scene s = overdraw_scene(1, true);
+  s.name = "patchwork";
+  s.instances[0].position.z = 9, s.instances[0].scale = 9;
+  Model m;
+  m.name = "patches";
+  const float corners[][3][2] = {{{-0.47f, -0.33f}, {0.11f, -0.33f}, {-0.47f, 0.21f}},
+                                 {{0.13f, 0.29f}, {0.61f, -0.37f}, {0.61f, 0.29f}},
+                                 {{-0.23f, 0.37f}, {0.29f, 0.37f}, {0.03f, -0.05f}},
+                                 {{-0.61f, -0.05f}, {-0.17f, 0.33f}, {-0.61f, 0.33f}}};
+  for (const auto& c : corners) {
+    const auto v = std::uint32_t(m.positions.size());
+    for (const auto& p : c) m.positions.push_back({p[0], p[1], 0.3f * p[0] - 0.2f * p[1]});
+    // Both windings, so that each faces the camera one way or the other.
+    m.triangles.push_back(Triangle{{v, v + 1, v + 2}, {0, 0, 0}, Color8{40, 200, 90}});
+    m.triangles.push_back(Triangle{{v, v + 2, v + 1}, {0, 0, 0}, Color8{40, 200, 90}});
+  }
+  m.normals = {{0, 0, -1}};
+  compute_bounds(m);
+  s.models.push_back(m);
+  Instance front;
+  front.model = 1;
+  front.scale = 3, front.position = {0, 0, 3};
+  s.instances.insert(s.instances.begin(), front);
   return s;
 }
 
@@ -114,7 +164,9 @@ std::vector<SkipCase> skips_off() {
   s.block_level = false, out.push_back({"block_level", s}), s = {};
   s.tile_depth = false, out.push_back({"tile_depth", s}), s = {};
   s.covered_clear = false, out.push_back({"covered_clear", s}), s = {};
-  s = SkipSettings{false, false, false, false, false, false};
+  s.block_depth = false, out.push_back({"block_depth", s}), s = {};
+  s.covered_drop = false, out.push_back({"covered_drop", s}), s = {};
+  s = SkipSettings{false, false, false, false, false, false, false, false};
   out.push_back({"all", s});
   return out;
 }
@@ -124,6 +176,9 @@ std::vector<Scene> scenes() {
   for (std::string_view n : facet::test::kFastPathScenes) out.push_back(facet::test::builtin_scene(n, 15));
   out.push_back(overdraw_scene(8, true));
   out.push_back(overdraw_scene(8, false));
+  out.push_back(overdraw_quads(8, true));
+  out.push_back(overdraw_quads(8, false));
+  out.push_back(patchwork_scene());
   out.push_back(far_sphere(150, 40));
   // An instance behind the camera: culled whole, or (instance_cull off) triangle by triangle.
   Scene behind = facet::test::builtin_scene("spheres", 15);
@@ -147,6 +202,7 @@ bool same_counts(const FrameStats& a, const FrameStats& b) {
          a.tile_pairs_out == b.tile_pairs_out && a.tile_pairs_partial == b.tile_pairs_partial &&
          a.tile_pairs_whole == b.tile_pairs_whole && a.blocks_accepted == b.blocks_accepted &&
          a.blocks_rejected == b.blocks_rejected && a.triangles_depth_culled == b.triangles_depth_culled &&
+         a.blocks_depth_culled == b.blocks_depth_culled && a.triangles_dropped == b.triangles_dropped &&
          a.fragments_depth_rejected == b.fragments_depth_rejected && a.flushes == b.flushes;
 }
 
@@ -208,13 +264,122 @@ TEST_CASE("overdraw: front to back, hierarchical depth rejects N - 1 layers in e
       CHECK(f2b.tile_pairs_whole == kTiles);  // only the front layer rasterized
       CHECK(f2b.fragments_depth_rejected == 0);
       CHECK(f2b.fragments_shaded == std::uint64_t(kW) * kH);
-      // Back to front every layer is nearer than the last: none rejected, each shaded once.
+      CHECK(f2b.triangles_dropped == 0);  // each layer is behind the first
+      // Back to front every layer is nearer than the last: none rejected, and the last,
+      // covering every tile and nearer than all before it, drops the N - 1 others.
       CHECK(b2f.triangles_depth_culled == 0);
-      CHECK(b2f.tile_pairs_whole == std::uint64_t(n) * kTiles);
+      CHECK(b2f.triangles_dropped == std::uint64_t(n - 1) * kTiles);
+      CHECK(b2f.tile_pairs_whole == kTiles);
       CHECK(b2f.fragments_depth_rejected == 0);
+      CHECK(b2f.fragments_shaded == std::uint64_t(kW) * kH);
       // Without hierarchical depth the N - 1 hidden layers fail the depth test pixel by pixel.
       CHECK(plain.triangles_depth_culled == 0);
       CHECK(plain.fragments_depth_rejected == std::uint64_t(n - 1) * kW * kH);
+    }
+  }
+}
+
+TEST_CASE("overdraw back to front without the drop: every layer rasterized, each shaded once") {
+  SkipSettings no_drop;
+  no_drop.covered_drop = false;
+  auto r = make_renderer(settings_for(2, no_drop));
+  for (int n : {1, 4, 16}) {
+    FrameStats st;
+    (void)render(*r, overdraw_scene(n, false), Shading::gouraud, &st);
+    INFO("N = ", n);
+    CHECK(st.triangles_dropped == 0);
+    CHECK(st.tile_pairs_whole == std::uint64_t(n) * kTiles);
+    CHECK(st.fragments_depth_rejected == 0);
+  }
+}
+
+// Every (triangle, tile) pair is counted once: out, partial, whole, rejected by the
+// tile's depth or dropped.
+std::uint64_t pairs(const FrameStats& s) {
+  return s.tile_pairs_out + s.tile_pairs_partial + s.tile_pairs_whole + s.triangles_depth_culled + s.triangles_dropped;
+}
+
+TEST_CASE("overdraw quads: the diagonal's blocks keep their depth, the other tiles drop or reject whole") {
+  SkipSettings no_block_depth, no_drop;
+  no_block_depth.block_depth = false;
+  no_drop.covered_drop = false;
+  auto on = make_renderer(settings_for(2, {}));
+  auto off = make_renderer(settings_for(2, no_block_depth));
+  auto keep = make_renderer(settings_for(2, no_drop));
+  for (int n : {1, 4, 16}) {
+    for (Shading mode : kModes) {
+      INFO("N = ", n, ", ", name(mode));
+      FrameStats f2b, plain, b2f, kept;
+      (void)render(*on, overdraw_quads(n, true), mode, &f2b);
+      (void)render(*off, overdraw_quads(n, true), mode, &plain);
+      (void)render(*on, overdraw_quads(n, false), mode, &b2f);
+      (void)render(*keep, overdraw_quads(n, false), mode, &kept);
+      // Front to back: in the tiles the diagonal crosses, each of the front quad's blocks
+      // accepted whole gives its block a bound, and the 2 (N - 1) triangles behind skip
+      // every such block; the tiles one triangle covers reject the later layers whole.
+      REQUIRE(f2b.blocks_accepted > 0);
+      CHECK(f2b.blocks_depth_culled == 2 * std::uint64_t(n - 1) * f2b.blocks_accepted);
+      CHECK(plain.blocks_depth_culled == 0);
+      CHECK(plain.blocks_accepted == std::uint64_t(n) * f2b.blocks_accepted);
+      CHECK(f2b.fragments_shaded == plain.fragments_shaded);
+      // Only where the front quad's covering triangle comes second: the first, rejected.
+      CHECK(f2b.triangles_dropped <= f2b.tiles_whole);
+      // Back to front: a tile one triangle covers drops every earlier layer's two (the
+      // last layer's other triangle too when it comes first); no block is behind a bound.
+      CHECK(b2f.blocks_depth_culled == 0);
+      CHECK(b2f.tiles_whole * 2 * std::uint64_t(n - 1) <= b2f.triangles_dropped);
+      CHECK(b2f.triangles_dropped <= b2f.tiles_whole * (2 * std::uint64_t(n - 1) + 1));
+      CHECK(kept.triangles_dropped == 0);
+      CHECK(pairs(b2f) == pairs(kept));
+      CHECK(pairs(f2b) == pairs(plain));
+    }
+  }
+}
+
+TEST_CASE("block depth and the drop give the same pixels on every ISA built, and across flushes") {
+  std::vector<Isa> isas;
+  for (Isa isa : {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
+    if (isa_built(isa) && isa_supported(isa)) isas.push_back(isa);
+  // Back to front behind one layer in front of them all, drawn first: with a small budget
+  // the later flushes drop their earlier layers behind the tile's depth of the first.
+  Scene sandwich = overdraw_scene(kSanitized ? 60 : 240, false);
+  sandwich.name = "sandwich";
+  Instance front = sandwich.instances.back();
+  front.scale = front.position.z = 1.5f;
+  sandwich.instances.insert(sandwich.instances.begin(), front);
+  const Scene scenes[] = {patchwork_scene(),        overdraw_quads(6, true), overdraw_quads(6, false),
+                          overdraw_scene(6, false), sandwich,                facet::test::builtin_scene("spheres", 15)};
+  SkipSettings none;
+  none.block_depth = none.covered_drop = false;
+  for (Isa isa : isas) {
+    for (bool flushing : {false, true}) {
+      RendererSettings with = settings_for(1, {}), without = settings_for(1, none);
+      with.isa = without.isa = isa;
+      // Near the smallest budget create() takes: spheres and sandwich flush many times.
+      if (flushing) {
+        with.bin_budget_bytes = std::size_t(32) << 10;
+        for (std::unique_ptr<Renderer> probe; !Renderer::create(with, probe).ok();) with.bin_budget_bytes *= 2;
+        with.bin_budget_bytes *= 2;
+        without.bin_budget_bytes = with.bin_budget_bytes;
+      }
+      auto a = make_renderer(with);
+      auto b = make_renderer(without);
+      for (const Scene& scene : scenes) {
+        for (Shading mode : kModes) {
+          INFO(to_string(isa), ", budget ", with.bin_budget_bytes, ", ", scene.name, ", ", name(mode));
+          FrameStats sa, sb;
+          const FrameBuffers want = render(*b, scene, mode, &sb);
+          const FrameBuffers got = render(*a, scene, mode, &sa);
+          CHECK(got.identical(want));
+          CHECK(sa.fragments_shaded == sb.fragments_shaded);
+          CHECK(pairs(sa) == pairs(sb));
+          if (scene.name == std::string("patchwork")) CHECK(sa.blocks_depth_culled > 0);
+          if (flushing && scene.name == std::string("sandwich")) {
+            CHECK(sa.flushes > 0);
+            CHECK(sa.triangles_dropped > 0);
+          }
+        }
+      }
     }
   }
 }

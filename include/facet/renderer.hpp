@@ -53,6 +53,15 @@ struct SkipSettings {
   // A tile that a triangle covers whole in its first pass of the frame is not cleared to
   // the background first: pass 2 writes every one of its pixels (FrameStats::clears_skipped).
   bool covered_clear = true;
+  // Hierarchical depth per 8x8 block (16x8 with 16 lanes) of the block level: a block that
+  // a triangle covered whole keeps a lower bound of its 1/z for the tile pass, and a later
+  // triangle whose largest 1/z over the block is at most that bound skips the block before
+  // its edges are tested (FrameStats::blocks_depth_culled).
+  bool block_depth = true;
+  // A tile drops the triangles binned before the last one that covers it whole and whose
+  // smallest 1/z over it is above every earlier one's largest: pass 1 starts there
+  // (FrameStats::triangles_dropped).
+  bool covered_drop = true;
 };
 
 struct RendererSettings {
@@ -131,6 +140,8 @@ struct FrameStats {
   std::uint64_t blocks_accepted = 0;     // block level: blocks inside all edges (depth test only)
   std::uint64_t blocks_rejected = 0;     // block level: blocks outside an edge (skipped)
   std::uint64_t triangles_depth_culled = 0;     // pairs rejected by the tile's hierarchical depth
+  std::uint64_t blocks_depth_culled = 0;        // block level: blocks rejected by the block's hierarchical depth
+  std::uint64_t triangles_dropped = 0;          // pairs before a nearer triangle covering the tile: skipped
   std::uint64_t fragments_depth_rejected = 0;   // covered pixels failing the depth test in pass 1
   std::uint32_t flushes = 0;             // tile-stage passes beyond the first
   // Wall-clock stage split. Binning runs inside the geometry tasks (each chunk bins its own

@@ -49,6 +49,8 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const Scene& scene, const PreparedS
   const SkipSettings& skips = renderer.settings.skips;
   tiles_.accepted_rectangle = skips.accepted_rectangle;
   tiles_.block_level = skips.block_level;
+  tiles_.block_depth = skips.block_depth;
+  tiles_.covered_drop = skips.covered_drop;
   tiles_.covered_clear = skips.covered_clear;
   tiles_.view_cleared = renderer.settings.view_cleared;
 }
@@ -199,6 +201,8 @@ void FrameRun::run_tiles(bool final_pass) {
     stats.blocks_accepted += tc.blocks_accepted;
     stats.blocks_rejected += tc.blocks_rejected;
     stats.triangles_depth_culled += tc.depth_culled;
+    stats.blocks_depth_culled += tc.blocks_depth_culled;
+    stats.triangles_dropped += tc.dropped;
     stats.fragments_depth_rejected += tc.depth_rejected;
     stats.clears_skipped += tc.clear_skipped;
     if (m_.bins.tile_empty(i)) continue;

@@ -25,7 +25,7 @@ TileFrame make_tile_frame(const TriangleStore& store, const TileBins& bins, cons
   tf.lights = &lights;
   tf.background = background_rgba(background);
   tf.tile_far = depth.tile_far;
-  tf.accepted_rectangle = tf.block_level = tf.covered_clear = true;
+  tf.accepted_rectangle = tf.block_level = tf.block_depth = tf.covered_drop = tf.covered_clear = true;
   tf.view_cleared = false;
   return tf;
 }

@@ -102,6 +102,7 @@ struct TileKernelImpl {
     std::uint32_t* winner;
     I lane;
     F lane_f;
+    float* block_far;  // the blocks' depth bounds (rasterize_blocks); nullptr: SkipSettings::block_depth off
   };
 
   // A triangle's box cut to the tile, in tile pixels: [x0, x1] x [y0, y1]; xs is x0 rounded
@@ -161,13 +162,16 @@ struct TileKernelImpl {
   struct ZRange {
     double lo, hi;
   };
+  [[gnu::always_inline]] static double z_slack(const RasterRecord& r, double xa, double xb, double ya, double yb) {
+    return (std::abs(r.inv_z_c) + std::abs(r.inv_z_dx) * (std::max(std::abs(xa), std::abs(xb)) + 2 * T) +
+            std::abs(r.inv_z_dy) * std::max(std::abs(ya), std::abs(yb))) *
+           0x1p-18;
+  }
   [[gnu::always_inline]] static ZRange z_range(const RasterRecord& r, const TilePlace& at, const Rect& box) {
     const double xa = double(at.ox + box.x0 - r.x0) + 0.5, xb = double(at.ox + box.x1 - r.x0) + 0.5;
     const double ya = double(at.oy + box.y0 - r.y0) + 0.5, yb = double(at.oy + box.y1 - r.y0) + 0.5;
     const double dxa = r.inv_z_dx * xa, dxb = r.inv_z_dx * xb, dya = r.inv_z_dy * ya, dyb = r.inv_z_dy * yb;
-    const double slack = (std::abs(r.inv_z_c) + std::abs(r.inv_z_dx) * (std::max(std::abs(xa), std::abs(xb)) + 2 * T) +
-                          std::abs(r.inv_z_dy) * std::max(std::abs(ya), std::abs(yb))) *
-                         0x1p-18;
+    const double slack = z_slack(r, xa, xb, ya, yb);
     return {r.inv_z_c + std::min(dxa, dxb) + std::min(dya, dyb) - slack,
             r.inv_z_c + std::max(dxa, dxb) + std::max(dya, dyb) + slack};
   }
@@ -177,17 +181,27 @@ struct TileKernelImpl {
   // smallest over the tile (ZRange::lo), and stays so (1/z only grows); a later record
   // whose largest 1/z over its rectangle (ZRange::hi) is at most that bound fails the
   // strict depth test at every pixel, so it is skipped before coverage: same pixels.
+  //
+  // Pass 1 starts at covered_start(): the records before it cannot win a pixel.
   template <int kPlanes>
   static void rasterize_bin(const TileFrame& f, int tile, TileScratch& s, TilePlace at, float* depth) {
     TileCounts& tc = s.counts;
     int cx0 = T, cx1 = -1, cy0 = T, cy1 = -1;
     float far = f.tile_far ? f.tile_far[tile] : 0.0f;
     const I lane = Ops::lane_index();
-    TileTargets tt{at, reinterpret_cast<std::int32_t*>(depth), s.winner, lane, Ops::to_float(lane)};
+    // Block bounds live for one tile pass: 0 (no bound) at its start, whatever earlier
+    // passes held; a bound is a lower bound of the depth buffer, which only grows.
+    // [kBlocks]: the largest bound set, 0 while no block has one.
+    float block_far[kBlocks + 1];
+    if (f.block_depth) std::fill(block_far, block_far + kBlocks + 1, 0.0f);
+    TileTargets tt{at, reinterpret_cast<std::int32_t*>(depth), s.winner, lane, Ops::to_float(lane),
+                   f.block_depth ? block_far : nullptr};
 
-    for (std::uint32_t b = f.bins->head(tile); b != TileBins::kNone; b = f.bins->block(b).next) {
+    const BinStart start = covered_start(f, tile, at);
+    tc.dropped += start.dropped;
+    for (std::uint32_t b = start.block; b != TileBins::kNone; b = f.bins->block(b).next) {
       const BinBlock& block = f.bins->block(b);
-      for (std::uint32_t e = 0; e < block.count; ++e) {
+      for (std::uint32_t e = b == start.block ? start.entry : 0; e < block.count; ++e) {
         const std::uint32_t t = block.entry[e];
         if (kRecordPrefetch > 0 && e + kRecordPrefetch < block.count) {
           prefetch_record<kPlanes>(f, block.entry[e + kRecordPrefetch]);
@@ -227,6 +241,54 @@ struct TileKernelImpl {
     }
     if (f.tile_far) f.tile_far[tile] = far;
     s.cx0 = cx0, s.cx1 = cx1, s.cy0 = cy0, s.cy1 = cy1;
+  }
+
+  // Where pass 1 starts in a tile's bin (SkipSettings::covered_drop): at the last record k
+  // that covers the whole tile and whose smallest 1/z over it (ZRange::lo) is above the
+  // largest (ZRange::hi) of every earlier record whose edges do not reject the tile. Then
+  // at every pixel k's stored 1/z is strictly above every earlier record's, so with the
+  // strict depth test the pixel ends as it would have with them: k (or a later record)
+  // wins wherever it beats what the tile held before the pass, and where the tile's older
+  // depth (an earlier flush's) is at least k's, that depth wins either way, ties included,
+  // being earlier than all of them. The earlier records are skipped whole (`dropped`).
+  // A first look at the records' boxes alone finds most bins without such a record.
+  struct BinStart {
+    std::uint32_t block, entry;
+    std::uint64_t dropped;
+  };
+  static BinStart covered_start(const TileFrame& f, int tile, const TilePlace& at) {
+    const std::uint32_t head = f.bins->head(tile);
+    BinStart start{head, 0, 0};
+    if (!f.covered_drop) return start;
+    bool candidate = false;
+    for (std::uint32_t b = head, n = 0; b != TileBins::kNone && !candidate; b = f.bins->block(b).next) {
+      const BinBlock& block = f.bins->block(b);
+      for (std::uint32_t e = 0; e < block.count; ++e, ++n) {
+        const RasterRecord& r = f.raster[block.entry[e]];
+        if (n > 0 && r.x0 <= at.ox && r.y0 <= at.oy && r.x1 >= at.ox + at.w - 1 && r.y1 >= at.oy + at.h - 1) {
+          candidate = true;
+          break;
+        }
+      }
+    }
+    if (!candidate) return start;
+    double near = 0.0;  // the largest 1/z of the records so far that the edges do not reject
+    std::uint64_t n = 0;
+    for (std::uint32_t b = head; b != TileBins::kNone; b = f.bins->block(b).next) {
+      const BinBlock& block = f.bins->block(b);
+      for (std::uint32_t e = 0; e < block.count; ++e, ++n) {
+        const RasterRecord& r = f.raster[block.entry[e]];
+        const Rect box = clip_to_tile(r, at);
+        if (box.empty()) continue;
+        const Edges ed = classify_edges(r, at, box);
+        if (ed.reject) continue;
+        const ZRange zr = z_range(r, at, box);
+        const bool whole = ed.all_accepted() && box.x0 == 0 && box.y0 == 0 && box.x1 == at.w - 1 && box.y1 == at.h - 1;
+        if (whole && zr.lo > near) start = {b, e, n};
+        near = std::max(near, zr.hi);
+      }
+    }
+    return start;
   }
 
   [[gnu::always_inline]] static TilePlace tile_origin_and_size(const TileFrame& f, int tile) {
@@ -320,7 +382,11 @@ struct TileKernelImpl {
 #endif
     };
     // SkipSettings::accepted_rectangle off: accepted edges (a = b = q = 0) are stepped too.
-    const bool all_accepted = ed.all_accepted() && f.accepted_rectangle;
+    // Once a block of the tile has a depth bound (BlockDepth), a rectangle inside all edges
+    // takes the block level too, whatever its size, so that it skips the blocks behind
+    // their bounds: a view-filling layer behind nearer triangles that cover no whole tile.
+    const bool bounded = tt.block_far && tt.block_far[kBlocks] > 0.0f && f.block_level;
+    const bool all_accepted = ed.all_accepted() && f.accepted_rectangle && !bounded;
     TileCounts& tc = s.counts;
     // Rectangles inside one vector with a stepped edge take the short path; accepted ones
     // (rare there) keep the span path, which gives the same bits.
@@ -335,8 +401,8 @@ struct TileKernelImpl {
     if (all_accepted) {
       // Every edge accepted over the whole rectangle (inside a big triangle): depth only.
       for (int j = y0; j <= y1; ++j) rejected += sp.template row<false>(j, xs, x1, row_z(j));
-    } else if (f.block_level && (x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels) {
-      rejected += rasterize_blocks(sp, x0, x1, y0, y1, row_z, tc);
+    } else if (f.block_level && ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels || (bounded && ed.all_accepted()))) {
+      rejected += rasterize_blocks(sp, x0, x1, y0, y1, row_z, tc, BlockDepth::of(r, tt));
     } else {
       for (int j = y0; j <= y1; ++j) rejected += sp.template row<true>(j, xs, x1, row_z(j));
     }
@@ -553,18 +619,53 @@ struct TileKernelImpl {
   // rectangle have a = b = q = 0: e = 0 accepts every block.
   static constexpr int kBlockH = 8;
   static constexpr int kBlockW = W > 8 ? W : 8;
+  static constexpr int kBlocksX = T / kBlockW, kBlocks = kBlocksX * (T / kBlockH);
+
+  // Hierarchical depth per block (SkipSettings::block_depth): far[block] is 0 or a lower
+  // bound of every 1/z the block holds, set when the block level accepted the block whole
+  // (all kBlockW x kBlockH pixels inside all three edges): each pixel then holds at least
+  // the triangle's smallest 1/z over the block, as for the tile (rasterize_bin). A block
+  // whose largest 1/z of the triangle is at most the bound fails the strict depth test at
+  // every pixel and is skipped before its edges are classified. The plane's range over a
+  // block is its value at the block's first pixel center (v) plus the fixed extremes of
+  // dx i + dy j over the block's offsets, widened by the rectangle's ZRange slack, which
+  // bounds pass 1's rounding at every pixel of the tile: 2 fmas a block, not a ZRange.
+  struct BlockDepth {
+    float* far;  // kBlocks bounds, then the largest of them; nullptr: off
+    double v00, dx, dy, lo_off, hi_off, slack;
+    [[gnu::always_inline]] static BlockDepth of(const RasterRecord& r, const TileTargets& tt) {
+      BlockDepth bd{};
+      bd.far = tt.block_far;
+      if (!bd.far) return bd;
+      // Offsets of the tile's first and last pixel centers from the record's corner.
+      const double xa = double(tt.at.ox - r.x0) + 0.5, ya = double(tt.at.oy - r.y0) + 0.5;
+      bd.dx = r.inv_z_dx, bd.dy = r.inv_z_dy;
+      bd.v00 = r.inv_z_c + bd.dx * xa + bd.dy * ya;
+      const double ex = bd.dx * (kBlockW - 1), ey = bd.dy * (kBlockH - 1);
+      bd.lo_off = std::min(ex, 0.0) + std::min(ey, 0.0);
+      bd.hi_off = std::max(ex, 0.0) + std::max(ey, 0.0);
+      bd.slack = z_slack(r, xa, xa + (T - 1), ya, ya + (T - 1));  // z_range's, over the whole tile
+      return bd;
+    }
+    double value(int bx, int by) const { return v00 + dx * bx + dy * by; }
+  };
 
   // Returns the covered pixels that failed the depth test; counts the blocks in `tc`.
   template <class SpanT, class RowZ>
   static std::uint32_t rasterize_blocks(const SpanT sp, int x0, int x1, int y0, int y1, const RowZ& row_z,
-                                        TileCounts& tc) {
-    std::uint32_t rejected = 0, blocks_in = 0, blocks_out = 0;
+                                        TileCounts& tc, const BlockDepth bd) {
+    std::uint32_t rejected = 0, blocks_in = 0, blocks_out = 0, blocks_hidden = 0;
     float z_rows[T];
     for (int j = y0; j <= y1; ++j) z_rows[j] = row_z(j);
     for (int by = y0 & ~(kBlockH - 1); by <= y1; by += kBlockH) {
       const int j0 = std::max(by, y0), j1 = std::min(by + kBlockH - 1, y1);
       for (int bx = x0 & ~(kBlockW - 1); bx <= x1; bx += kBlockW) {
         const int i0 = std::max(bx, x0), i1 = std::min(bx + kBlockW - 1, x1);
+        float* const block_far = bd.far ? bd.far + (by / kBlockH) * kBlocksX + bx / kBlockW : nullptr;
+        if (block_far && *block_far > 0.0f && bd.value(bx, by) + bd.hi_off + bd.slack <= double(*block_far)) {
+          ++blocks_hidden;
+          continue;
+        }
         bool accept = true, reject = false;
         for (int k = 0; k < 3; ++k) {
           const std::int32_t a = sp.ea[k], b = sp.eb[k];
@@ -590,10 +691,17 @@ struct TileKernelImpl {
         } else {
           for (int j = j0; j <= j1; ++j) rejected += sp.template row<true>(j, ib, i1, z_rows[j]);
         }
+        if (block_far && accept && i0 == bx && i1 == bx + kBlockW - 1 && j0 == by && j1 == by + kBlockH - 1) {
+          // Rounded down to float as the tile's bound is (rasterize_bin).
+          const double lo = (bd.value(bx, by) + bd.lo_off - bd.slack) * (1.0 - 0x1p-20);
+          if (lo > double(*block_far)) *block_far = float(lo);
+          bd.far[kBlocks] = std::max(bd.far[kBlocks], *block_far);
+        }
       }
     }
     tc.blocks_accepted += blocks_in;
     tc.blocks_rejected += blocks_out;
+    tc.blocks_depth_culled += blocks_hidden;
     return rejected;
   }
 

@@ -39,7 +39,7 @@ struct TileFrame {
   // 1/z the tile holds, reset when the tile is cleared; nullptr: off.
   float* tile_far;
   // SkipSettings, as the tile stage reads them (make_tile_frame: all on).
-  bool accepted_rectangle, block_level, covered_clear;
+  bool accepted_rectangle, block_level, block_depth, covered_drop, covered_clear;
   bool view_cleared;          // RendererSettings::view_cleared: clear depth only
 };
 
@@ -50,6 +50,8 @@ struct TileCounts {
   std::uint64_t pairs_out = 0, pairs_partial = 0, pairs_whole = 0;
   std::uint64_t blocks_accepted = 0, blocks_rejected = 0;
   std::uint64_t depth_culled = 0;       // pairs rejected by the tile's hierarchical depth
+  std::uint64_t blocks_depth_culled = 0;  // blocks rejected by their own hierarchical depth
+  std::uint64_t dropped = 0;            // pairs before a nearer record covering the tile: skipped
   std::uint64_t depth_rejected = 0;     // covered pixels that failed the depth test
   std::uint32_t covered_whole = 0;      // 1: a triangle covered the whole tile in this pass
   std::uint32_t clear_skipped = 0;      // 1: the tile's first touch this frame left color and ids alone
@@ -57,6 +59,7 @@ struct TileCounts {
     fragments += o.fragments, pairs_out += o.pairs_out, pairs_partial += o.pairs_partial;
     pairs_whole += o.pairs_whole, blocks_accepted += o.blocks_accepted, blocks_rejected += o.blocks_rejected;
     depth_culled += o.depth_culled, depth_rejected += o.depth_rejected;
+    blocks_depth_culled += o.blocks_depth_culled, dropped += o.dropped;
     covered_whole |= o.covered_whole, clear_skipped |= o.clear_skipped;
     return *this;
   }

@@ -61,8 +61,9 @@ const char* const kQualityHelp =
     "the fast path's shading approximations (include/facet/quality.hpp): standard (the default), exact, fast, "
     "fastest, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
 
-const char* const kSkipNames[7] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
-                                   "tile_depth",    "covered_clear", "all"};
+const char* const kSkipNames[9] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
+                                   "tile_depth",    "covered_clear",       "block_depth",        "covered_drop",
+                                   "all"};
 
 Status make_backend(const std::string& name, int threads, const std::string& isa, int bin_budget_mib, int width,
                     int height, const std::string& quality, std::unique_ptr<RenderBackend>& out,
@@ -109,19 +110,19 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   for (const std::string& skip : no_skip) {
     SkipSettings& k = settings.skips;
     bool* const fields[] = {&k.instance_cull, &k.small_triangle_cull, &k.accepted_rectangle, &k.block_level,
-                            &k.tile_depth, &k.covered_clear};
+                            &k.tile_depth, &k.covered_clear, &k.block_depth, &k.covered_drop};
     bool known = false;
-    for (int i = 0; i < 7; ++i) {
+    for (int i = 0; i < 9; ++i) {
       if (skip != kSkipNames[i]) continue;
       known = true;
-      if (i == 6) k = SkipSettings{false, false, false, false, false, false};
+      if (i == 8) k = SkipSettings{false, false, false, false, false, false, false, false};
       else *fields[i] = false;
     }
     if (!known)
       return Status::error(StatusCode::invalid_argument,
                            "unknown skip '" + skip +
                                "' (expected instance_cull, small_triangle_cull, accepted_rectangle, block_level, "
-                               "tile_depth, covered_clear or all)");
+                               "tile_depth, covered_clear, block_depth, covered_drop or all)");
   }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {

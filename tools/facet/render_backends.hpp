@@ -44,7 +44,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
                     const std::string& tasking = "automatic", const std::vector<std::string>& no_skip = {});
 
 // The names --no-skip takes: each field of SkipSettings, and `all`.
-extern const char* const kSkipNames[7];
+extern const char* const kSkipNames[9];
 
 // What --quality says about the levels, for the help texts.
 extern const char* const kQualityHelp;

@@ -173,9 +173,9 @@ Command add_render_command(CLI::App& parent) {
   app->add_option("--no-skip", options->no_skip,
                   "turn a skip of the fast renderer off (RendererSettings::skips; same pixels, for measuring "
                   "its saving): instance_cull, small_triangle_cull, accepted_rectangle, block_level, tile_depth, "
-                  "covered_clear or all; repeatable")
+                  "covered_clear, block_depth, covered_drop or all; repeatable")
       ->type_name("NAME")
-      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 7)).description(""));
+      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 9)).description(""));
   app->add_option("--out", options->out,
                   "write the image (alpha: object id, see --opaque); nothing written without it")
       ->type_name("FILE.png");

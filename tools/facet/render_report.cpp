@@ -28,6 +28,8 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   tile_pairs_out, tile_pairs_partial, tile_pairs_whole ((triangle, tile) pairs outside
   an edge, crossing one, inside all three), blocks_accepted, blocks_rejected (8x8
   blocks), triangles_depth_culled (pairs rejected by the tile's hierarchical depth),
+  blocks_depth_culled (blocks rejected by the block's hierarchical depth),
+  triangles_dropped (pairs before a nearer triangle covering the tile, skipped),
   fragments_depth_rejected (covered pixels failing the depth test in pass 1),
   pixels_covered (non-background pixels of the image), memory_bytes (held by the
   renderer; 0 for the reference), out (file written, or null).
@@ -110,6 +112,8 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["blocks_accepted"] = run.stats.blocks_accepted;
   j["blocks_rejected"] = run.stats.blocks_rejected;
   j["triangles_depth_culled"] = run.stats.triangles_depth_culled;
+  j["blocks_depth_culled"] = run.stats.blocks_depth_culled;
+  j["triangles_dropped"] = run.stats.triangles_dropped;
   j["fragments_depth_rejected"] = run.stats.fragments_depth_rejected;
   j["pixels_covered"] = run.pixels_covered;
   j["memory_bytes"] = run.memory_bytes;
