@@ -86,7 +86,9 @@ struct Skip {
   const char* name;
   bool SkipSettings::*field;  // nullptr: nothing off (the scene against itself)
 };
-constexpr Skip kSkips[] = {{"instance_cull", &SkipSettings::instance_cull},
+// "none" turns nothing off: its ratio is what the order of the two calls alone gives.
+constexpr Skip kSkips[] = {{"none", nullptr},
+                           {"instance_cull", &SkipSettings::instance_cull},
                            {"small_triangle_cull", &SkipSettings::small_triangle_cull},
                            {"accepted_rectangle", &SkipSettings::accepted_rectangle},
                            {"block_level", &SkipSettings::block_level},

@@ -280,9 +280,12 @@ struct TileKernelImpl {
         const RasterRecord& r = f.raster[block.entry[e]];
         const Rect box = clip_to_tile(r, at);
         if (box.empty()) continue;
+        // A record with hi <= near neither raises near nor can start (lo <= hi): its edges
+        // are not needed. Behind a near first record (front to back), most records are so.
+        const ZRange zr = z_range(r, at, box);
+        if (zr.hi <= near) continue;
         const Edges ed = classify_edges(r, at, box);
         if (ed.reject) continue;
-        const ZRange zr = z_range(r, at, box);
         const bool whole = ed.all_accepted() && box.x0 == 0 && box.y0 == 0 && box.x1 == at.w - 1 && box.y1 == at.h - 1;
         if (whole && zr.lo > near) start = {b, e, n};
         near = std::max(near, zr.hi);
