@@ -322,8 +322,8 @@ TEST_CASE("overdraw quads: the diagonal's blocks keep their depth, the other til
       CHECK(plain.blocks_depth_culled == 0);
       CHECK(plain.blocks_accepted == std::uint64_t(n) * f2b.blocks_accepted);
       CHECK(f2b.fragments_shaded == plain.fragments_shaded);
-      // Only where the front quad's covering triangle comes second: the first, rejected.
-      CHECK(f2b.triangles_dropped <= f2b.tiles_whole);
+      // Only with N = 1, where the quad's covering triangle comes second: the first, rejected.
+      CHECK(f2b.triangles_dropped <= (n == 1 ? f2b.tiles_whole : 0));
       // Back to front: a tile one triangle covers drops every earlier layer's two (the
       // last layer's other triangle too when it comes first); no block is behind a bound.
       CHECK(b2f.blocks_depth_culled == 0);

@@ -244,54 +244,60 @@ struct TileKernelImpl {
   }
 
   // Where pass 1 starts in a tile's bin (SkipSettings::covered_drop): at the last record k
-  // that covers the whole tile and whose smallest 1/z over it (ZRange::lo) is above the
-  // largest (ZRange::hi) of every earlier record whose edges do not reject the tile. Then
-  // at every pixel k's stored 1/z is strictly above every earlier record's, so with the
-  // strict depth test the pixel ends as it would have with them: k (or a later record)
+  // that covers the whole tile, when its smallest 1/z over the tile (ZRange::lo) is above
+  // the largest (ZRange::hi) of every earlier record whose edges do not reject the tile.
+  // Then at every pixel k's stored 1/z is strictly above every earlier record's, so with
+  // the strict depth test the pixel ends as it would have with them: k (or a later record)
   // wins wherever it beats what the tile held before the pass, and where the tile's older
   // depth (an earlier flush's) is at least k's, that depth wins either way, ties included,
   // being earlier than all of them. The earlier records are skipped whole (`dropped`).
-  // A first look at the records' boxes alone finds most bins without such a record.
+  // Only the last covering record is tried: the scan stops at the first earlier record
+  // that is not behind it, at once when the bin runs front to back (the nearest first),
+  // where trying every covering record cost a scan of the whole bin for nothing
+  // (bench_skips: 0.85x at 64 layers). A first look at the records' boxes finds it.
   struct BinStart {
     std::uint32_t block, entry;
     std::uint64_t dropped;
   };
   static BinStart covered_start(const TileFrame& f, int tile, const TilePlace& at) {
     const std::uint32_t head = f.bins->head(tile);
-    BinStart start{head, 0, 0};
-    if (!f.covered_drop) return start;
-    bool candidate = false;
-    for (std::uint32_t b = head, n = 0; b != TileBins::kNone && !candidate; b = f.bins->block(b).next) {
-      const BinBlock& block = f.bins->block(b);
-      for (std::uint32_t e = 0; e < block.count; ++e, ++n) {
-        const RasterRecord& r = f.raster[block.entry[e]];
-        if (n > 0 && r.x0 <= at.ox && r.y0 <= at.oy && r.x1 >= at.ox + at.w - 1 && r.y1 >= at.oy + at.h - 1) {
-          candidate = true;
-          break;
-        }
-      }
-    }
-    if (!candidate) return start;
-    double near = 0.0;  // the largest 1/z of the records so far that the edges do not reject
+    const BinStart none{head, 0, 0};
+    if (!f.covered_drop) return none;
+    // The last two records whose boxes cover the tile (a quad's two triangles both have
+    // such boxes, and either may be the one that covers it), the first record excepted.
+    BinStart last[2] = {none, none};
     std::uint64_t n = 0;
     for (std::uint32_t b = head; b != TileBins::kNone; b = f.bins->block(b).next) {
       const BinBlock& block = f.bins->block(b);
       for (std::uint32_t e = 0; e < block.count; ++e, ++n) {
         const RasterRecord& r = f.raster[block.entry[e]];
-        const Rect box = clip_to_tile(r, at);
-        if (box.empty()) continue;
-        // A record with hi <= near neither raises near nor can start (lo <= hi): its edges
-        // are not needed. Behind a near first record (front to back), most records are so.
-        const ZRange zr = z_range(r, at, box);
-        if (zr.hi <= near) continue;
-        const Edges ed = classify_edges(r, at, box);
-        if (ed.reject) continue;
-        const bool whole = ed.all_accepted() && box.x0 == 0 && box.y0 == 0 && box.x1 == at.w - 1 && box.y1 == at.h - 1;
-        if (whole && zr.lo > near) start = {b, e, n};
-        near = std::max(near, zr.hi);
+        if (n > 0 && r.x0 <= at.ox && r.y0 <= at.oy && r.x1 >= at.ox + at.w - 1 && r.y1 >= at.oy + at.h - 1) {
+          last[0] = last[1];
+          last[1] = {b, e, n};
+        }
       }
     }
-    return start;
+    const Rect tile_box{0, at.w - 1, 0, at.h - 1, 0};
+    BinStart k = none;
+    for (int c = 1; c >= 0 && k.dropped == 0; --c) {
+      if (last[c].dropped == 0) continue;
+      const RasterRecord& r = f.raster[f.bins->block(last[c].block).entry[last[c].entry]];
+      const Edges ed = classify_edges(r, at, tile_box);
+      if (!ed.reject && ed.all_accepted()) k = last[c];
+    }
+    if (k.dropped == 0) return none;
+    const double lo = z_range(f.raster[f.bins->block(k.block).entry[k.entry]], at, tile_box).lo;
+    n = 0;
+    for (std::uint32_t b = head; n < k.dropped; b = f.bins->block(b).next) {
+      const BinBlock& block = f.bins->block(b);
+      for (std::uint32_t e = 0; e < block.count && n < k.dropped; ++e, ++n) {
+        const RasterRecord& r = f.raster[block.entry[e]];
+        const Rect box = clip_to_tile(r, at);
+        if (box.empty() || z_range(r, at, box).hi < lo) continue;
+        if (!classify_edges(r, at, box).reject) return none;  // not behind k: it may win a pixel
+      }
+    }
+    return k;
   }
 
   [[gnu::always_inline]] static TilePlace tile_origin_and_size(const TileFrame& f, int tile) {
