@@ -80,21 +80,23 @@ Scene overdraw_quads(int layers, bool front_to_back) {
   return s;
 }
 
-// Triangles of assorted shapes in front, each with an edge along a pixel row or column
-// that is no multiple of 8 (blocks that are partly covered), tilted so that their 1/z
-// varies across blocks, then a view-filling layer behind them all: the blocks the front
-// triangles leave uncovered must keep the back layer.
+// Triangles in front, with edges along pixel rows and columns at every residue mod 8
+// (blocks that are partly covered), tilted so that their 1/z varies across blocks, then a
+// view-filling layer behind them all: the blocks the front triangles leave uncovered must
+// keep the back layer.
 Scene patchwork_scene() {
   Scene s = overdraw_scene(1, true);
   s.name = "patchwork";
   s.instances[0].position.z = 9, s.instances[0].scale = 9;
   Model m;
   m.name = "patches";
-  const float corners[][3][2] = {{{-0.47f, -0.33f}, {0.11f, -0.33f}, {-0.47f, 0.21f}},
-                                 {{0.13f, 0.29f}, {0.61f, -0.37f}, {0.61f, 0.29f}},
-                                 {{-0.23f, 0.37f}, {0.29f, 0.37f}, {0.03f, -0.05f}},
-                                 {{-0.61f, -0.05f}, {-0.17f, 0.33f}, {-0.61f, 0.33f}}};
-  for (const auto& c : corners) {
+  // 8 right triangles in two rows of 4, apart, with legs of 0.3 (58 pixels: rectangles the
+  // block level of scalar and SSE4.2 takes), their horizontal and vertical edges moved a
+  // pixel (1/192: the viewport is 1 high) further per triangle, so that the rows and
+  // columns they end at take every residue mod 8.
+  for (int k = 0; k < 8; ++k) {
+    const float x = -0.64f + 0.33f * float(k % 4) + float(k) / kH, y = (k < 4 ? -0.45f : 0.05f) + float(k) / kH;
+    const float leg = 0.3f, c[3][2] = {{x, y}, {x + leg, y}, {x, y + leg}};
     const auto v = std::uint32_t(m.positions.size());
     for (const auto& p : c) m.positions.push_back({p[0], p[1], 0.3f * p[0] - 0.2f * p[1]});
     // Both windings, so that each faces the camera one way or the other.
@@ -218,7 +220,7 @@ TEST_CASE("every skip switched off gives bit-identical color, depth and ids") {
         FrameStats on_stats, off_stats;
         const FrameBuffers want = render(*on, scene, mode, &on_stats);
         const FrameBuffers got = render(*off, scene, mode, &off_stats);
-        INFO(c.name, " off, ", scene.name, ", ", name(mode));
+        INFO(std::string(c.name), " off, ", scene.name, ", ", name(mode));
         CHECK(got.identical(want));
         CHECK(off_stats.fragments_shaded == on_stats.fragments_shaded);
       }
@@ -366,14 +368,16 @@ TEST_CASE("block depth and the drop give the same pixels on every ISA built, and
       auto b = make_renderer(without);
       for (const Scene& scene : scenes) {
         for (Shading mode : kModes) {
-          INFO(to_string(isa), ", budget ", with.bin_budget_bytes, ", ", scene.name, ", ", name(mode));
+          INFO(std::string(to_string(isa)), ", budget ", with.bin_budget_bytes, ", ", scene.name, ", ", name(mode));
           FrameStats sa, sb;
           const FrameBuffers want = render(*b, scene, mode, &sb);
           const FrameBuffers got = render(*a, scene, mode, &sa);
           CHECK(got.identical(want));
           CHECK(sa.fragments_shaded == sb.fragments_shaded);
           CHECK(pairs(sa) == pairs(sb));
-          if (scene.name == std::string("patchwork")) CHECK(sa.blocks_depth_culled > 0);
+          // The patches' rectangles are smaller than a tile: the block level of 4 lanes or fewer.
+          const bool few_lanes = isa == Isa::scalar || isa == Isa::sse4_2 || isa == Isa::neon;
+          if (scene.name == std::string("patchwork") && few_lanes) CHECK(sa.blocks_depth_culled > 0);
           if (flushing && scene.name == std::string("sandwich")) {
             CHECK(sa.flushes > 0);
             CHECK(sa.triangles_dropped > 0);
