@@ -1,4 +1,5 @@
-// facet: the three shading modes of the book's chapter 13 (docs/design.md section 2).
+// facet: the three shading modes of the book's chapter 13, and a fourth that lights the
+// curved surface the corner normals describe (docs/design.md section 2).
 #pragma once
 
 #include <optional>
@@ -10,6 +11,8 @@ enum class Shading {
   flat,     // once per triangle: centroid, normalized mean of the corner normals
   gouraud,  // at the three corners; illumination interpolated perspective-correctly
   phong,    // normals interpolated and normalized per pixel, P recovered from (x', y', 1/z)
+  curved,   // Phong on the sphere fitted to each triangle's corners and normals, where the
+            // view ray meets it; plain Phong where the fit does not hold (section 2)
 };
 
 const char* to_string(Shading s);

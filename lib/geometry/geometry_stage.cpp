@@ -8,6 +8,7 @@
 #include <xsimd/xsimd.hpp>
 
 #include "base/unit_normal.hpp"
+#include "geometry/curved_fit.hpp"
 
 namespace facet::pipeline {
 
@@ -490,6 +491,14 @@ template <Shading Mode, bool Culled>
     count_cull(c.counts, CullCause::kZeroArea);
     return;
   }
+  // Curved frames run Phong's set-up (one instance of these loops fewer) and add the sphere.
+  if (Mode == Shading::phong && c.view.shading == Shading::curved) {
+    const float n[3][3] = {{sv[0].attr[0], sv[0].attr[1], sv[0].attr[2]},
+                           {sv[1].attr[0], sv[1].attr[1], sv[1].attr[2]},
+                           {sv[2].attr[0], sv[2].attr[1], sv[2].attr[2]}};
+    const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
+    fit_curved(p, n, planes.curved);
+  }
   store_triangle(snapped, planes, material(c.g, tri), c.sink);
   if constexpr (Mode == Shading::flat) queue_flat_light(c);
 }
@@ -529,6 +538,13 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   well_conditioned_triple(sv, n, triple);
   PlaneSet planes;
   if (!make_planes(triple, attribute_planes(Mode), planes)) { count_cull(c.counts, CullCause::kZeroArea); return; }
+  // Curved: the sphere of the whole (unclipped) triangle, so its pieces share it.
+  if (Mode == Shading::phong && c.view.shading == Shading::curved) {
+    const float n[3][3] = {{cv[0].attr[0], cv[0].attr[1], cv[0].attr[2]},
+                           {cv[1].attr[0], cv[1].attr[1], cv[1].attr[2]},
+                           {cv[2].attr[0], cv[2].attr[1], cv[2].attr[2]}};
+    fit_curved(p, n, planes.curved);
+  }
   const TriangleMaterial mat = material(c.g, tri);
   int written = 0;
   for (int k = 1; k + 1 < n; ++k) {

@@ -25,6 +25,7 @@ struct PlaneSet {
   double x0, y0;
   double v[4], dx[4], dy[4];  // [0] = 1/z, [1 + k] = attr k / z
   int attrs;
+  float curved[ShadeStore::kCurvedFields];  // curved shading's sphere (geometry/curved_fit.hpp)
 };
 
 // False when the three points are collinear on screen (nothing to draw). Inline: the
@@ -224,6 +225,8 @@ inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const 
       plane[2] = float(p.dy[1 + k]);
     }
   }
+  if (s.curved)
+    for (int k = 0; k < ShadeStore::kCurvedFields; ++k) s.curved[std::size_t(k) * s.curved_stride + t] = p.curved[k];
   if (s.specular) {
     s.specular[t] = mat.specular;
     s.specular_cut[t] = mat.specular_cut;

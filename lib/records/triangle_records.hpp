@@ -53,7 +53,12 @@ struct RasterRecord {
 //   value(X, Y) = c + dx (X - ref_x) + dy (Y - ref_y).
 //   Gouraud: plane 0 = I/z.   Phong: planes 0..2 = n/z (camera-space corner normals).
 // The rest is structure of arrays, gathered per lane by pass 2. What the frame's mode does
-// not read is null (flat: planes, specular; Gouraud: specular).
+// not read is null (flat: planes, specular, curved; Gouraud: specular, curved; Phong: curved).
+// Curved (docs/design.md section 2): the sphere fitted to the triangle's corners and
+// normals, kCurvedFields arrays of `capacity` floats each, curved[k * curved_stride + t]:
+// centre c (camera space), r^2, 1/r (signed: r < 0 when the normals point toward c; 0
+// when the triangle falls back to plain Phong) and the largest squared distance along
+// the view ray from the chord to the sphere that a pixel still takes (beyond: Phong).
 struct ShadeStore {
   static constexpr int kPlanes = 3;
   static constexpr int kRefX = 0, kRefY = 1;
@@ -64,23 +69,35 @@ struct ShadeStore {
   float* specular_cut = nullptr;    // simd::specular_cut(specular)
   std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
   std::uint32_t* id = nullptr;      // instance index + 1
+  static constexpr int kCurvedFields = 6;
+  static constexpr int kCx = 0, kCy = 1, kCz = 2, kR2 = 3, kInvR = 4, kReach2 = 5;
+  float* curved = nullptr;          // Curved only: kCurvedFields arrays
+  std::uint32_t curved_stride = 0;  // floats between two of those arrays (the capacity)
 
   float* plane_block(std::uint32_t t) const { return planes + std::size_t(t) * std::size_t(plane_stride); }
+  const float* curved_field(int k) const { return curved + std::size_t(k) * curved_stride; }
 };
 
 // Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):
 // flat keeps the color and id only, Gouraud adds the reference point and one plane, Phong
-// three planes and the specular exponent. The store is laid out per frame for its mode,
-// so a bin budget holds more flat and Gouraud triangles than Phong ones.
-constexpr std::size_t record_bytes(int planes) {
+// three planes and the specular exponent, curved Phong's and the fitted sphere. The store
+// is laid out per frame for its mode, so a bin budget holds more flat and Gouraud
+// triangles than Phong ones.
+constexpr std::size_t record_bytes(int planes, bool curved = false) {
   return sizeof(RasterRecord) + 2 * sizeof(std::uint32_t) +
-         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) + (planes == ShadeStore::kPlanes ? 2 * sizeof(float) : 0);
+         (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) +
+         (planes == ShadeStore::kPlanes ? 2 * sizeof(float) : 0) +
+         (curved ? sizeof(float) * std::size_t(ShadeStore::kCurvedFields) : 0);
 }
-// The attribute planes a shading mode interpolates: flat none, Gouraud I/z, Phong n/z.
+// The attribute planes a shading mode interpolates: flat none, Gouraud I/z, Phong and
+// curved n/z.
 constexpr int attribute_planes(Shading shading) {
-  return shading == Shading::phong ? ShadeStore::kPlanes : shading == Shading::gouraud ? 1 : 0;
+  return shading == Shading::phong || shading == Shading::curved ? ShadeStore::kPlanes
+         : shading == Shading::gouraud                           ? 1
+                                                                 : 0;
 }
-// The most any mode costs (Phong).
-constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes);
+// The most any mode costs (curved: 164 bytes).
+constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes, true);
+static_assert(record_bytes(ShadeStore::kPlanes) == 140 && kTriangleRecordBytes == 164);
 
 }  // namespace facet::pipeline

@@ -16,8 +16,8 @@ T* carve(std::byte*& p, std::size_t n) {
 
 }  // namespace
 
-TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int planes) {
-  const std::size_t records = std::min<std::size_t>(bytes / record_bytes(planes), std::size_t(1) << 30);
+TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int planes, bool curved) {
+  const std::size_t records = std::min<std::size_t>(bytes / record_bytes(planes, curved), std::size_t(1) << 30);
   // Raster records first (sizeof(RasterRecord) is a multiple of 8, so every later array
   // stays aligned), then the mode's arrays.
   TriangleStore out;
@@ -33,6 +33,10 @@ TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int pl
   if (planes == ShadeStore::kPlanes) {
     out.shade.specular = carve<float>(p, records);
     out.shade.specular_cut = carve<float>(p, records);
+  }
+  if (curved) {
+    out.shade.curved_stride = std::uint32_t(records);
+    out.shade.curved = carve<float>(p, records * ShadeStore::kCurvedFields);
   }
   return out;
 }

@@ -17,9 +17,10 @@ struct TriangleStore {
   std::uint32_t capacity = 0;  // records
 };
 
-// Lays a store for `planes` attribute planes (attribute_planes(mode)) out in `arena`,
-// `bytes` long and 8-byte aligned: min(bytes / record_bytes(planes), 2^30) records. No
-// allocation; the arena's bytes implicitly hold the arrays (std::byte storage).
-TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int planes);
+// Lays a store for `planes` attribute planes (attribute_planes(mode)), with the fitted
+// spheres when `curved`, out in `arena`, `bytes` long and 8-byte aligned:
+// min(bytes / record_bytes(planes, curved), 2^30) records. No allocation; the arena's
+// bytes implicitly hold the arrays (std::byte storage).
+TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int planes, bool curved = false);
 
 }  // namespace facet::pipeline

@@ -176,7 +176,7 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   store_arena_bytes = z.store_arena_bytes;
   store_arena.assign(heap, store_arena_bytes, std::byte{0});  // zeroed: touched now, not in a frame
   store_planes = -1;
-  lay_out_store(ShadeStore::kPlanes);
+  lay_out_store(Shading::phong);
   bins.allocate(heap, z.blocks, max_tiles);
   chunks.assign(heap, max_chunks, GeometryChunk{});
   local_bins.assign(heap, max_chunks);
@@ -192,10 +192,12 @@ Status Renderer::Impl::configure(const RendererSettings& s) {
   return Status::success();
 }
 
-void Renderer::Impl::lay_out_store(int planes) {
-  if (planes == store_planes) return;
-  store_planes = planes;
-  store = lay_out_triangle_store(store_arena.data(), store_arena_bytes, planes);
+void Renderer::Impl::lay_out_store(Shading shading) {
+  const int layout = attribute_planes(shading) + (shading == Shading::curved ? 8 : 0);
+  if (layout == store_planes) return;
+  store_planes = layout;
+  store = lay_out_triangle_store(store_arena.data(), store_arena_bytes, attribute_planes(shading),
+                                 shading == Shading::curved);
   // Chunks of 4096 triangles (fewer when the budget is small).
   chunk_triangles = std::uint32_t(std::clamp<std::size_t>(store.capacity / 8, 16, 4096));
   chunk_records_max = chunk_triangles + 2 * kMaxPiecesPerTriangle;
@@ -315,7 +317,7 @@ void Renderer::Impl::begin_frame(Shading shading, int width, int height) {
     std::fill(vertex_cache_owner.begin(), vertex_cache_owner.end(), ~std::uint64_t(0));
     epoch = 1;
   }
-  lay_out_store(attribute_planes(shading));
+  lay_out_store(shading);
   bins.reset(tiles_for(width), tiles_for(height));
   reset_store();
 }

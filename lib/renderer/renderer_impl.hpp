@@ -45,7 +45,7 @@ struct Renderer::Impl {
   // frame for the frame's shading mode (lay_out_store).
   pipeline::Buffer<std::byte> store_arena;
   std::size_t store_arena_bytes = 0;
-  int store_planes = -1;  // the mode's plane count the store is laid out for
+  int store_planes = -1;  // the layout the store has: the mode's plane count, + 8 for curved
   pipeline::TriangleStore store;
   // A chunk: up to chunk_triangles triangles, writing at most chunk_records_max records
   // (every triangle visible and unclipped, plus room for one clipped into pieces).
@@ -80,7 +80,7 @@ struct Renderer::Impl {
   Status configure(const RendererSettings& s);
   // Lays the store out for `planes` attribute planes (0 flat, 1 Gouraud, 3 Phong), and
   // sizes the chunks and store blocks from its capacity. No allocation.
-  void lay_out_store(int planes);
+  void lay_out_store(Shading shading);
   // Starts a frame: a new epoch (tiles and vertex caches of older frames are stale), the
   // store laid out for the mode and emptied, empty bins for the view's tile grid.
   void begin_frame(Shading shading, int width, int height);

@@ -61,6 +61,7 @@ const char* to_string(Shading s) {
     case Shading::flat: return "flat";
     case Shading::gouraud: return "gouraud";
     case Shading::phong: return "phong";
+    case Shading::curved: return "curved";
   }
   return "unknown";
 }
@@ -69,6 +70,7 @@ std::optional<Shading> parse_shading(std::string_view name) {
   if (name == "flat") return Shading::flat;
   if (name == "gouraud") return Shading::gouraud;
   if (name == "phong") return Shading::phong;
+  if (name == "curved") return Shading::curved;
   return std::nullopt;
 }
 

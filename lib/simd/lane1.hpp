@@ -31,6 +31,7 @@ inline Lane1Float operator-(Lane1Float a, Lane1Float b) { return a.v - b.v; }
 inline Lane1Float operator*(Lane1Float a, Lane1Float b) { return a.v * b.v; }
 inline Lane1Float operator/(Lane1Float a, Lane1Float b) { return a.v / b.v; }
 inline Lane1Bool operator>(Lane1Float a, Lane1Float b) { return {a.v > b.v}; }
+inline Lane1Bool operator>=(Lane1Float a, Lane1Float b) { return {a.v >= b.v}; }
 
 struct Lane1Int {
   static constexpr std::size_t size = 1;

@@ -84,7 +84,8 @@ struct TileKernelImpl {
   static void rasterize(const TileFrame& f, int tile, TileScratch& s) {
     switch (f.shading) {
       case Shading::gouraud: return rasterize_planes<1>(f, tile, s);
-      case Shading::phong: return rasterize_planes<3>(f, tile, s);
+      case Shading::phong:
+      case Shading::curved: return rasterize_planes<3>(f, tile, s);
       default: return rasterize_planes<0>(f, tile, s);
     }
   }
@@ -597,6 +598,32 @@ struct TileKernelImpl {
     return rejected;
   }
 
+  // Curved shading (docs/design.md section 2): moves the chord point p = z d (d = (x', y', 1),
+  // the pixel's view ray) to where the ray meets the triangle's sphere |X - c|^2 = r^2, and
+  // n to that point's normal (X - c) / r. With w = p - c the ray p + s d meets it where
+  //   a s^2 + 2 beta s + q = 0,  a = |d|^2, beta = d.w, q = |w|^2 - r^2,
+  // whose roots are -h / a and -q / h with h = beta + sign(beta) sqrt(beta^2 - a q) (no
+  // cancellation, Vieta's product q / a). A convex patch (r > 0) shows the ray's entry, the
+  // smaller s; a concave one (r < 0, normals toward c) its exit. Lanes where the ray misses
+  // the sphere or the hit lies more than the reach from the chord, s^2 a > reach^2, keep
+  // p and n: plain Phong (a triangle that fell back has reach^2 = -1, so all its lanes).
+  static void curve(const F d[3], F cx, F cy, F cz, F r2, F inv_r, F reach2, F p[3], F n[3]) {
+    const F w[3] = {p[0] - cx, p[1] - cy, p[2] - cz};
+    const F a = simd::dot3<Ops>(d, d), beta = simd::dot3<Ops>(d, w), q = simd::dot3<Ops>(w, w) - r2;
+    const F disc = beta * beta - a * q;
+    const F root = Ops::sqrt(Ops::max(disc, F(0.0f)));
+    const F h = Ops::select(F(0.0f) > beta, beta - root, beta + root);
+    const F s1 = F(0.0f) - h / a, s2 = F(0.0f) - q / h;
+    const F s = Ops::select(inv_r > F(0.0f), Ops::min(s1, s2), Ops::max(s1, s2));
+    // NaN s (h = 0: the chord point on the sphere and the ray tangent) fails the reach test.
+    const auto take = (disc >= F(0.0f)) & (reach2 >= s * s * a);
+    for (int k = 0; k < 3; ++k) {
+      const F hit = s * d[k];
+      n[k] = Ops::select(take, (w[k] + hit) * inv_r, n[k]);
+      p[k] = Ops::select(take, p[k] + hit, p[k]);
+    }
+  }
+
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
   // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
   // frame's light key: the general key is the general kernel; any other is a variant for
@@ -666,18 +693,26 @@ struct TileKernelImpl {
             rgba = shade(material, plane(0) / iz);
           } else {
             F p[3] = {F(0.0f), F(0.0f), F(0.0f)};
+            const F view_x = (px + F(x_bias)) * F(inv_h);
             if constexpr (kNeedP) {
               // Recip::estimate (the fastest level): P scales uniformly with the estimate's
               // relative error r, so V's direction is exact and only the point lights' L
               // moves, by r |P| (include/facet/quality.hpp gives the image error).
               const F z = simd::recip<Ops, Q.recip>(iz);
-              p[0] = (px + F(x_bias)) * F(inv_h) * z;
+              p[0] = view_x * z;
               p[1] = F(view_y) * z;
               p[2] = z;
             }
             F n[3] = {plane(0), plane(1), plane(2)};
             const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
             for (auto& c : n) c = c * inv_len;
+            // The general kernel only: the keyed variants draw Phong frames (kernels.hpp).
+            if (K == simd::kGeneralLightKey && mode == Shading::curved) {
+              const F d[3] = {view_x, F(view_y), F(1.0f)};
+              curve(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                    fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                    fetch(s.curved_field(ShadeStore::kInvR)), fetch(s.curved_field(ShadeStore::kReach2)), p, n);
+            }
             F spec(-1.0f), cut(2.0f);
             bool specular = false;
             if constexpr (K.specular) {

@@ -135,10 +135,10 @@ Command add_render_command(CLI::App& parent) {
   CLI::App* app = parent.add_subcommand("render", "rasterize a scene; time it with --frames");
   add_scene_options(*app, options->scene);
   app->add_option("--shading", options->shading,
-                  "flat, gouraud or phong; all: the three in turn, to <out stem>-<mode>.png")
+                  "flat, gouraud, phong or curved (docs/design.md section 2); all: the first three in turn, to <out stem>-<mode>.png")
       ->type_name("MODE")
       ->capture_default_str()
-      ->check(CLI::IsMember({"flat", "gouraud", "phong", "all"}).description(""));
+      ->check(CLI::IsMember({"flat", "gouraud", "phong", "curved", "all"}).description(""));
   app->add_option("--renderer", options->renderer,
                   "fast (facet::Renderer) or reference (the scalar double-precision one)")
       ->type_name("NAME")

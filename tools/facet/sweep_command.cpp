@@ -240,7 +240,8 @@ Status measure_cell(const SweepOptions& o, const SweepPlan& plan, const Size& si
     progress.point_done(run.points.back());
     if (q == 0) fast.frame_ms = point.frame_ms;  // the peer's frame count follows the first point's
   }
-  if (!plan.with_peer) return Status::success();
+  // The peer draws the book's three modes; it has no curved shading, so that series is facet's alone.
+  if (!plan.with_peer || mode == Shading::curved) return Status::success();
 
   SweepPoint peer = fast;
   peer.renderer = "llvmpipe";
@@ -364,7 +365,7 @@ Command add_sweep_command(CLI::App& parent) {
       ->type_name("MODES")
       ->delimiter(',')
       ->capture_default_str()
-      ->check(CLI::IsMember({"flat", "gouraud", "phong"}).description(""));
+      ->check(CLI::IsMember({"flat", "gouraud", "phong", "curved"}).description(""));
   o.divs_option = app->add_option("--divs", o.divs, "sphere tessellations, comma-separated, each 3..4096")
                       ->type_name("LIST")
                       ->delimiter(',')

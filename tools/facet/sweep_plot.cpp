@@ -20,6 +20,7 @@ const char* mode_color(Shading mode) {
   switch (mode) {
     case Shading::flat: return "#d62728";
     case Shading::gouraud: return "#2ca02c";
+    case Shading::curved: return "#9467bd";
     default: return "#1f77b4";
   }
 }
@@ -96,7 +97,7 @@ std::string gnuplot_script(const std::vector<SweepPoint>& points, const std::str
         tessellations.emplace_back(p.rings, p.floor_divs, p.quality);
     for (const char* renderer : {"facet", "llvmpipe"})
       for (std::size_t t = 0; t < tessellations.size(); ++t)
-        for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong}) {
+        for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved}) {
           const auto& [rings, floor_divs, quality] = tessellations[t];
           std::vector<std::size_t> series;
           for (std::size_t i = 0; i < points.size(); ++i) {

@@ -1,0 +1,27 @@
+// Curved shading's per-triangle sphere (docs/design.md section 2, "Curved"): fitted once per
+// triangle in set-up, read per pixel by tile pass 2.
+#pragma once
+
+#include "records/triangle_records.hpp"
+
+namespace facet::pipeline {
+
+// The fallback thresholds of the fit, relative to the triangle's longest edge L and the
+// fitted radius r (docs/design.md section 2 states the rule and why).
+struct CurvedLimits {
+  static constexpr double kFlatSpread = 1e-10;  // sum |n_i - n_mean|^2 at most this: a plane
+  static constexpr double kMaxRadius = 1024;    // |r| > 1024 L: the sphere is the plane to L/8192
+  static constexpr double kMinRadius = 0.25;    // |r| < L/4: no sphere through the corners is that small
+  static constexpr double kResidualOfEdge = 1.0 / 64;     // a corner off the sphere by more than L/64,
+  static constexpr double kResidualOfRadius = 1.0 / 256;  // or |r|/256 (its normal turns 0.22 degrees)
+  static constexpr double kReachOfEdge = 1;               // per pixel: the hit at most L from the chord
+};
+
+// The sphere c + r n_i ~ p_i fitted to the camera-space corners `p` and unit normals `n`
+// by least squares (r = sum (p_i - p_mean).(n_i - n_mean) / sum |n_i - n_mean|^2,
+// c = p_mean - r n_mean), in double, into the ShadeStore::curved fields of one record:
+// c, r^2, 1/r, the squared reach. A triangle that falls back to plain Phong gets
+// 1/r = 0 and reach^2 = -1 (no pixel takes the sphere).
+void fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields]);
+
+}  // namespace facet::pipeline
