@@ -707,11 +707,13 @@ struct TileKernelImpl {
             const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
             for (auto& c : n) c = c * inv_len;
             // The general kernel only: the keyed variants draw Phong frames (kernels.hpp).
-            if (K == simd::kGeneralLightKey && mode == Shading::curved) {
-              const F d[3] = {view_x, F(view_y), F(1.0f)};
-              curve(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                    fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
-                    fetch(s.curved_field(ShadeStore::kInvR)), fetch(s.curved_field(ShadeStore::kReach2)), p, n);
+            if constexpr (K == simd::kGeneralLightKey) {
+              if (mode == Shading::curved) {
+                const F d[3] = {view_x, F(view_y), F(1.0f)};
+                curve(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                      fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                      fetch(s.curved_field(ShadeStore::kInvR)), fetch(s.curved_field(ShadeStore::kReach2)), p, n);
+              }
             }
             F spec(-1.0f), cut(2.0f);
             bool specular = false;
