@@ -25,7 +25,7 @@ struct PlaneSet {
   double x0, y0;
   double v[4], dx[4], dy[4];  // [0] = 1/z, [1 + k] = attr k / z
   int attrs;
-  float curved[ShadeStore::kCurvedFields];  // curved shading's sphere (geometry/curved_fit.hpp)
+  float curved[ShadeStore::kCurvedFields] = {};  // curved shading's sphere (geometry/curved_fit.hpp)
 };
 
 // False when the three points are collinear on screen (nothing to draw). Inline: the
