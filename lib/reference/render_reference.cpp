@@ -16,6 +16,7 @@
 
 #include "reference/camera_vertex.hpp"
 #include "reference/clip_near.hpp"
+#include "reference/curved_surface.hpp"
 #include "reference/illumination.hpp"
 #include "reference/projection.hpp"
 #include "reference/raster_triangle.hpp"
@@ -107,6 +108,9 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
       if (shading == Shading::flat) flat = flat_illumination(lights, corners, specular);
       if (shading == Shading::gouraud) light_corners(lights, corners, specular);
 
+      CurvedSphere sphere;  // of the original triangle, shared by its clipped pieces
+      if (shading == Shading::curved) sphere = fit_sphere(corners);
+
       std::array<CameraTriangle, 2> pieces;
       const int piece_count = clip_near(corners, pieces);
       const bool crosses_near = corners[0].position.z < kNearZ || corners[1].position.z < kNearZ ||
@@ -132,9 +136,15 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
           if (shading == Shading::gouraud) {
             illumination = (w[0] * piece[0].illumination + w[1] * piece[1].illumination +
                             w[2] * piece[2].illumination) / inv_z;
-          } else if (shading == Shading::phong) {
-            const glm::dvec3 normal = (w[0] * piece[0].normal + w[1] * piece[1].normal + w[2] * piece[2].normal) / inv_z;
-            illumination = phong_illumination(lights, point_at_pixel(px, py, inv_z, width, height), normal, specular);
+          } else if (shading == Shading::phong || shading == Shading::curved) {
+            glm::dvec3 normal = (w[0] * piece[0].normal + w[1] * piece[1].normal + w[2] * piece[2].normal) / inv_z;
+            glm::dvec3 point = point_at_pixel(px, py, inv_z, width, height);
+            if (shading == Shading::curved) {
+              glm::dvec3 surface_point, surface_normal;
+              if (curved_point(sphere, point, surface_point, surface_normal))
+                point = surface_point, normal = surface_normal;
+            }
+            illumination = phong_illumination(lights, point, normal, specular);
           }
           const auto rgb = modulate(triangle.color, illumination);
           std::uint8_t* pixel = target.color.row(py) + 4 * px;

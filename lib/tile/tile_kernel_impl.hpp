@@ -607,19 +607,29 @@ struct TileKernelImpl {
   // smaller s; a concave one (r < 0, normals toward c) its exit. Lanes where the ray misses
   // the sphere or the hit lies more than the reach from the chord, s^2 a > reach^2, keep
   // p and n: plain Phong (a triangle that fell back has reach^2 = -1, so all its lanes).
+  // `n` comes in as interpolated and leaves unit: Phong's normalization runs only when a
+  // lane keeps it.
+  template <ShadingQuality Q>
   static void curve(const F d[3], F cx, F cy, F cz, F r2, F inv_r, F reach2, F p[3], F n[3]) {
     const F w[3] = {p[0] - cx, p[1] - cy, p[2] - cz};
     const F a = simd::dot3<Ops>(d, d), beta = simd::dot3<Ops>(d, w), q = simd::dot3<Ops>(w, w) - r2;
     const F disc = beta * beta - a * q;
     const F root = Ops::sqrt(Ops::max(disc, F(0.0f)));
     const F h = Ops::select(F(0.0f) > beta, beta - root, beta + root);
-    const F s1 = F(0.0f) - h / a, s2 = F(0.0f) - q / h;
+    // One divide for both roots: -h / a = -h^2 / (a h), -q / h = -q a / (a h).
+    const F inv_ah = F(1.0f) / (a * h);
+    const F s1 = F(0.0f) - h * h * inv_ah, s2 = F(0.0f) - q * a * inv_ah;
     const F s = Ops::select(inv_r > F(0.0f), Ops::min(s1, s2), Ops::max(s1, s2));
     // NaN s (h = 0: the chord point on the sphere and the ray tangent) fails the reach test.
     const auto take = (disc >= F(0.0f)) & (reach2 >= s * s * a);
+    F keep[3] = {n[0], n[1], n[2]};
+    if (!Ops::all(take)) {
+      const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(keep, keep));
+      for (auto& c : keep) c = c * inv_len;
+    }
     for (int k = 0; k < 3; ++k) {
       const F hit = s * d[k];
-      n[k] = Ops::select(take, (w[k] + hit) * inv_r, n[k]);
+      n[k] = Ops::select(take, (w[k] + hit) * inv_r, keep[k]);
       p[k] = Ops::select(take, p[k] + hit, p[k]);
     }
   }
@@ -704,16 +714,21 @@ struct TileKernelImpl {
               p[2] = z;
             }
             F n[3] = {plane(0), plane(1), plane(2)};
-            const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
-            for (auto& c : n) c = c * inv_len;
+            bool phong_normal = true;
             // The general kernel only: the keyed variants draw Phong frames (kernels.hpp).
+            // A vector on one triangle that fell back skips the sphere.
             if constexpr (K == simd::kGeneralLightKey) {
-              if (mode == Shading::curved) {
+              if (mode == Shading::curved && !(uniform && s.curved_field(ShadeStore::kReach2)[t0] < 0.0f)) {
                 const F d[3] = {view_x, F(view_y), F(1.0f)};
-                curve(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                      fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
-                      fetch(s.curved_field(ShadeStore::kInvR)), fetch(s.curved_field(ShadeStore::kReach2)), p, n);
+                curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                         fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                         fetch(s.curved_field(ShadeStore::kInvR)), fetch(s.curved_field(ShadeStore::kReach2)), p, n);
+                phong_normal = false;
               }
+            }
+            if (phong_normal) {
+              const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
+              for (auto& c : n) c = c * inv_len;
             }
             F spec(-1.0f), cut(2.0f);
             bool specular = false;
