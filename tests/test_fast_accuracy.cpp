@@ -42,7 +42,7 @@ constexpr double kMaxCoverageMismatchPercent = 0.01;
 constexpr double kMinShareWithin1 = 0.999;
 constexpr int kMaxAbsError = 4;
 
-constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 
 struct Cell {
   std::string_view scene;
@@ -204,7 +204,7 @@ TEST_CASE("fast path matches the reference within the accuracy bar on every buil
   if (facet::test::kSanitized) {
     sizes = {{600, 600}};
     divs_list = {15};
-    MESSAGE("sanitizer build: running only the 600x600 divs 15 cells (9 of 36)");
+    MESSAGE("sanitizer build: running only the 600x600 divs 15 cells (12 of 48)");
   }
 
   auto fast = make_renderer(Isa::automatic, 1920, 1080);

@@ -331,6 +331,9 @@ inline RandomScene make_random_scene(std::uint64_t seed) {
   out.kind = r.pick(kinds);
   const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong};
   out.shading = r.pick(modes);
+  // Curved shading on odd seeds' Phong scenes, decided from the seed so that every draw
+  // after this one (and so every scene) stays what it was.
+  if (out.shading == Shading::phong && (seed & 1)) out.shading = Shading::curved;
   Scene& s = out.scene;
   s.name = "random";
   canvas(r, s, out.kind == SceneKind::aligned);
