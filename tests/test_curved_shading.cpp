@@ -24,6 +24,7 @@
 
 using namespace facet;
 using facet::test::FrameBuffers;
+using facet::test::kSanitized;
 
 namespace {
 
@@ -186,11 +187,13 @@ TEST_CASE("curved: inconsistent normals and creases give finite output, no worse
             for (int dx = -2; dx <= 2; ++dx) edge = edge || traced.ids[i + dy * kSize + dx] != id;
           if (edge) phong_silhouette = std::max(phong_silhouette, channel_error(traced, phong, i));
         }
+      std::size_t uncovered = 0;
       for (std::size_t i = 0; i < phong.ids.size(); ++i) {
         if (phong.ids[i] == 0) continue;
-        CHECK(curved.color[4 * i + 3] == 255);
+        uncovered += curved.color[4 * i + 3] != 255;
         worst = std::max(worst, channel_error(phong, curved, i));
       }
+      CHECK(uncovered == 0);
       std::printf("curved %-6s noise %.2f: largest difference from Phong %d levels (Phong at silhouettes: %d)\n",
                   to_string(isa), noise, worst, phong_silhouette);
       CHECK(worst <= phong_silhouette);
