@@ -81,9 +81,10 @@ TEST_CASE("curved: spheres divs 8 and 15 at 600x600, interior RMSE against the r
       const ImageMetrics p = compare_images(with_ids(truth), with_ids(spheres_only(phong)), 2);
       const ImageMetrics c = compare_images(with_ids(truth), with_ids(spheres_only(curved)), 2);
       const ImageMetrics all = compare_images(with_ids(traced), with_ids(curved), 2);
-      std::printf("curved %-6s divs %2d: spheres' interior RMSE %.4f (Phong %.4f), max %d (Phong %d); "
-                  "all objects %.3f\n",
-                  to_string(isa), divs, c.rmse, p.rmse, c.max_abs_error, p.max_abs_error, all.rmse);
+      std::printf(
+          "curved %-6s divs %2d: spheres' interior RMSE %.4f (Phong %.4f), max %d (Phong %d); "
+          "all objects %.3f\n",
+          to_string(isa), divs, c.rmse, p.rmse, c.max_abs_error, p.max_abs_error, all.rmse);
       REQUIRE(c.pixels_compared > 90000);
       // The issue's goal is 3.9 levels, aiming for 1; the sphere is exact up to float.
       CHECK(c.rmse <= 0.1);
@@ -102,12 +103,14 @@ TEST_CASE("curved: a cube's faces are plain Phong, bit for bit, every ISA") {
       auto renderer = make_renderer(isa);
       FrameBuffers phong(kSize, kSize), curved(kSize, kSize);
       REQUIRE(renderer->render(scene, Shading::phong, phong.color_view(), phong.depth_view(), phong.id_view()).ok());
-      REQUIRE(renderer->render(scene, Shading::curved, curved.color_view(), curved.depth_view(), curved.id_view()).ok());
+      REQUIRE(
+          renderer->render(scene, Shading::curved, curved.color_view(), curved.depth_view(), curved.id_view()).ok());
       CHECK(curved.ids == phong.ids);
       CHECK(curved.depth == phong.depth);
       std::size_t cube_pixels = 0, differ = 0;
       for (std::size_t i = 0; i < phong.ids.size(); ++i) {
-        const bool cube = std::string_view(name) == "shading" ? phong.ids[i] == 1 || phong.ids[i] == 2 : phong.ids[i] == 1;
+        const bool cube =
+            std::string_view(name) == "shading" ? phong.ids[i] == 1 || phong.ids[i] == 2 : phong.ids[i] == 1;
         if (!cube) continue;
         ++cube_pixels;
         differ += channel_error(phong, curved, i) != 0;
@@ -142,11 +145,12 @@ Scene crease() {
   scene.width = scene.height = kSize;
   Model m;
   m.positions = {{-1, -1, 0}, {0, -1, -1}, {0, 1, -1}, {-1, 1, 0}, {1, -1, 0}, {1, 1, 0}};
-  const float h = std::sqrt(0.5f);
-  const float a = 1.0f;  // face normals (-h, 0, -h) and (h, 0, -h); their mean is (0, 0, -1)
-  m.normals = {{-h, 0, -h}, {0, 0, -a}, {h, 0, -h}};
-  m.triangles = {{{0, 3, 2}, {0, 0, 1}, {200, 200, 200}}, {{0, 2, 1}, {0, 1, 1}, {200, 200, 200}},
-                 {{1, 2, 5}, {1, 1, 2}, {200, 200, 200}}, {{1, 5, 4}, {1, 2, 2}, {200, 200, 200}}};
+  const float h = std::sqrt(0.5f);  // the faces' normals (-h, 0, -h) and (h, 0, -h), their mean (0, 0, -1)
+  m.normals = {{-h, 0, -h}, {0, 0, -1}, {h, 0, -h}};
+  m.triangles = {{{0, 3, 2}, {0, 0, 1}, {200, 200, 200}},
+                 {{0, 2, 1}, {0, 1, 1}, {200, 200, 200}},
+                 {{1, 2, 5}, {1, 1, 2}, {200, 200, 200}},
+                 {{1, 5, 4}, {1, 2, 2}, {200, 200, 200}}};
   m.bounds_radius = 2;
   scene.models.push_back(m);
   Instance inst;
@@ -154,8 +158,8 @@ Scene crease() {
   inst.position = {0, 0, 4};
   inst.specular = 50;
   scene.instances.push_back(inst);
-  scene.lights = {{LightType::ambient, 0.2f, {}}, {LightType::point, 0.6f, {2, 1, 0}},
-                  {LightType::directional, 0.2f, {1, 4, 4}}};
+  scene.lights = {
+      {LightType::ambient, 0.2f, {}}, {LightType::point, 0.6f, {2, 1, 0}}, {LightType::directional, 0.2f, {1, 4, 4}}};
   return scene;
 }
 

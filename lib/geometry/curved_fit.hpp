@@ -9,9 +9,9 @@ namespace facet::pipeline {
 // The fallback thresholds of the fit, relative to the triangle's longest edge L and the
 // fitted radius r (docs/design.md section 2 states the rule and why).
 struct CurvedLimits {
-  static constexpr double kFlatSpread = 1e-10;  // sum |n_i - n_mean|^2 at most this: a plane
-  static constexpr double kMaxRadius = 1024;    // |r| > 1024 L: the sphere is the plane to L/8192
-  static constexpr double kMinRadius = 0.25;    // |r| < L/4: no sphere through the corners is that small
+  static constexpr double kFlatSpread = 1e-10;            // sum |n_i - n_mean|^2 at most this: a plane
+  static constexpr double kMaxRadius = 1024;              // |r| > 1024 L: the sphere is the plane to L/8192
+  static constexpr double kMinRadius = 0.25;              // |r| < L/4: no sphere through the corners is that small
   static constexpr double kResidualOfEdge = 1.0 / 64;     // a corner off the sphere by more than L/64,
   static constexpr double kResidualOfRadius = 1.0 / 256;  // or |r|/256 (its normal turns 0.22 degrees)
   static constexpr double kReachOfEdge = 1;               // per pixel: the hit at most L from the chord

@@ -13,8 +13,8 @@ namespace facet::reference {
 struct CurvedSphere {
   bool fitted = false;  // false: plain Phong for the whole triangle
   glm::dvec3 center{0.0};
-  double radius = 0;    // signed: < 0 when the corner normals point toward the center
-  double reach = 0;     // the farthest a pixel's hit may lie from its chord point
+  double radius = 0;  // signed: < 0 when the corner normals point toward the center
+  double reach = 0;   // the farthest a pixel's hit may lie from its chord point
 };
 
 // The least-squares sphere through the original (unclipped) corners, or fitted = false
