@@ -29,7 +29,7 @@ struct ViewSetup {
   bool drop_small = true;
   // The band of the width x height frame being drawn: projection, snapping and culls are
   // the whole frame's, and records are moved into the band (to_band) or culled off screen.
-  BandWindow band;
+  BandWindow band{};
 };
 
 // A model position in camera space, and when in front of the near plane and inside the
