@@ -88,6 +88,16 @@ if(FACET_SANITIZE)
   add_compile_options(-fsanitize=${FACET_SANITIZE} -fno-omit-frame-pointer -g1)  # -g1: line tables for reports
   add_link_options(-fsanitize=${FACET_SANITIZE})
 endif()
+# Under sanitizers the command-line programs (facet, the llvmpipe peer, the viewer) compile
+# at -O1, the level the sanitizers' documentation recommends: their code is option parsing,
+# JSON and orchestration, whose instrumented -O2/-O3 builds took 40-120 s of CPU a file (as
+# long as the libraries' kernels), while the rendering they run stays in the optimized
+# libraries.
+function(facet_sanitized_tool target)
+  if(FACET_SANITIZE)
+    target_compile_options(${target} PRIVATE -O1)
+  endif()
+endfunction()
 if(FACET_BUILD_FUZZERS)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "FACET_BUILD_FUZZERS needs clang, which ships libFuzzer: configure with "
@@ -236,6 +246,7 @@ if(FACET_BUILD_TOOLS)
   file(GLOB FACET_CLI_SOURCES CONFIGURE_DEPENDS tools/facet/*.cpp)
   add_executable(facet_cli ${FACET_CLI_SOURCES})
   set_target_properties(facet_cli PROPERTIES OUTPUT_NAME facet)
+  facet_sanitized_tool(facet_cli)
   target_include_directories(facet_cli PRIVATE lib)
   target_link_libraries(facet_cli PRIVATE facet facet_reference facet_io ${FACET_TBB} CLI11::CLI11
                         nlohmann_json::nlohmann_json)
@@ -251,6 +262,7 @@ if(FACET_BUILD_TOOLS)
   if(OSMESA_FOUND)
     file(GLOB FACET_PEER_SOURCES CONFIGURE_DEPENDS bench/llvmpipe_peer/*.cpp)
     add_executable(facet_llvmpipe_peer ${FACET_PEER_SOURCES})
+    facet_sanitized_tool(facet_llvmpipe_peer)
     target_link_libraries(facet_llvmpipe_peer PRIVATE facet facet_reference facet_io CLI11::CLI11
                           nlohmann_json::nlohmann_json PkgConfig::OSMESA)
     message(STATUS "facet: OSMesa ${OSMESA_VERSION} found, building facet_llvmpipe_peer")
@@ -266,6 +278,7 @@ if(FACET_BUILD_TOOLS)
   if(SDL2_FOUND)
     file(GLOB FACET_VIEWER_SOURCES CONFIGURE_DEPENDS tools/viewer/*.cpp)
     add_executable(facet_viewer ${FACET_VIEWER_SOURCES})
+    facet_sanitized_tool(facet_viewer)
     target_link_libraries(facet_viewer PRIVATE facet facet_reference facet_io CLI11::CLI11 PkgConfig::SDL2)
     message(STATUS "facet: SDL2 ${SDL2_VERSION} found, building facet_viewer")
   elseif(FACET_BUILD_VIEWER)
