@@ -24,6 +24,7 @@ std::size_t StatusMessage::write_tail(std::size_t dst, std::size_t a, std::size_
 }
 
 StatusMessage& StatusMessage::append(std::string_view t) {
+  if (t.empty()) return *this;  // its data() may be null, which memcpy must not get
   constexpr std::size_t kMarker = kCutMarker.size();
   if (!cut_ && size_ + t.size() <= kCapacity) {
     std::memcpy(text_ + size_, t.data(), t.size());

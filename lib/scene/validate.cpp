@@ -165,25 +165,28 @@ Status& append_orthonormal_problem(Status& st, const OrthonormalCheck& c) {
   return st;
 }
 
-// Whether a strided array of `count` elements of `element` bytes can be read; if not, why
-// (a null base, a stride below the element, or an extent past the address space) is
-// appended to `st`.
-bool array_readable(Status& st, const char* what, const void* base, std::size_t count, std::size_t stride,
-                    std::size_t element, const char* element_name) {
-  if (count == 0) return true;
-  if (base == nullptr) {
-    st.message.appendf("%s: null with count %zu", what, count);
-    return false;
-  }
-  if (stride < element) {
-    st.message.appendf("%s: stride %zu is smaller than %s (%zu bytes)", what, stride, element_name, element);
-    return false;
-  }
-  if (count - 1 > (SIZE_MAX - element) / stride) {
-    st.message.appendf("%s: %zu elements at stride %zu overflow the address space", what, count, stride);
-    return false;
-  }
-  return true;
+// One strided array of a mesh: `count` elements of `element` bytes, `stride` bytes apart.
+struct StridedArray {
+  const char* what;
+  const void* base;
+  std::size_t count, stride, element;
+  const char* element_name;
+};
+
+// Whether the array can be read: not null with a count, a stride at least the element, an
+// extent inside the address space. Runs every frame a view or a Scene is rendered, so the
+// message is formatted only on failure (array_problem).
+bool readable(const StridedArray& a) {
+  return a.count == 0 ||
+         (a.base != nullptr && a.stride >= a.element && a.count - 1 <= (SIZE_MAX - a.element) / a.stride);
+}
+
+Status array_problem(std::size_t mi, const MeshView& m, const StridedArray& a) {
+  if (a.base == nullptr) return fail_model(mi, m, "%s: null with count %zu", a.what, a.count);
+  if (a.stride < a.element)
+    return fail_model(mi, m, "%s: stride %zu is smaller than %s (%zu bytes)", a.what, a.stride, a.element_name,
+                      a.element);
+  return fail_model(mi, m, "%s: %zu elements at stride %zu overflow the address space", a.what, a.count, a.stride);
 }
 
 // The arrays of a mesh can be read as declared: checked before any element is.
@@ -193,17 +196,18 @@ Status validate_layout(std::size_t mi, const MeshView& m) {
   const std::size_t index_bytes = m.index_type == IndexType::uint16 ? 2 : 4;
   if (m.triangle_count > UINT32_MAX)
     return fail_model(mi, m, "%zu triangles, more than the 2^32 - 1 a model may have", m.triangle_count);
-  Status st = model_prefix(mi, m);
-  const bool readable =
-      array_readable(st, "positions", m.positions, m.position_count, m.position_stride, 12, "a position") &&
-      array_readable(st, "normals", m.normals, m.normal_count, m.normal_stride, 12, "a normal") &&
-      array_readable(st, "indices", m.indices, m.triangle_count, m.index_stride, 3 * index_bytes,
-                     "a triangle's three indices") &&
-      (!m.normal_indices || array_readable(st, "normal indices", m.normal_indices, m.triangle_count,
-                                           m.normal_index_stride, 3 * index_bytes, "a triangle's three indices")) &&
-      (!m.colors || !m.color_stride ||
-       array_readable(st, "colors", m.colors, m.triangle_count, m.color_stride, sizeof(Color8), "a color"));
-  return readable ? Status::success() : st;
+  const StridedArray arrays[] = {
+      {"positions", m.positions, m.position_count, m.position_stride, 12, "a position"},
+      {"normals", m.normals, m.normal_count, m.normal_stride, 12, "a normal"},
+      {"indices", m.indices, m.triangle_count, m.index_stride, 3 * index_bytes, "a triangle's three indices"},
+      {"normal indices", m.normal_indices, m.normal_indices ? m.triangle_count : 0, m.normal_index_stride,
+       3 * index_bytes, "a triangle's three indices"},
+      {"colors", m.colors, m.colors && m.color_stride ? m.triangle_count : 0, m.color_stride, sizeof(Color8),
+       "a color"},
+  };
+  for (const StridedArray& a : arrays)
+    if (!readable(a)) return array_problem(mi, m, a);
+  return Status::success();
 }
 
 Status validate_model(std::size_t mi, const MeshView& m) {
