@@ -396,6 +396,7 @@ Status Renderer::render(const SceneView& scene, Shading shading, const ColorView
 
 Status Renderer::render(const PreparedScene& scene, Shading shading, const ColorView& color, const DepthView& depth,
                         const IdView& ids, FrameStats* stats, const FrameRegion* band) {
+  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
   return render_valid(*impl_, pipeline::parts_of(scene.scene()), &scene, shading, color, depth, ids, stats, band);
 }
 
@@ -404,7 +405,8 @@ namespace {
 Status render_valid(Renderer::Impl& m, const pipeline::SceneParts& scene, const PreparedScene* prepared,
                     Shading shading, const ColorView& color, const DepthView& depth, const IdView& ids,
                     FrameStats* stats, const FrameRegion* band) {
-  if (Status st = check_views(color, depth, ids); !st.ok()) return st;
+  // The views passed check_views() in the public overload (before validation, whose errors
+  // come second).
   if (band) {
     if (Status st = check_band(*band, color); !st.ok()) return st;
   }
