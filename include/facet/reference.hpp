@@ -23,6 +23,7 @@ struct ReferenceStats {
   std::uint64_t triangles_clipped = 0;   // split or shortened by the near plane
   std::uint64_t triangles_rasterized = 0;
   std::uint64_t fragments_shaded = 0;    // pixels that passed the depth test
+  std::uint64_t patches = 0;             // curved: triangles drawn as sphere patches (back faces too)
 };
 
 // Renders `scene` into `color` (whose size sets the canvas; the viewport keeps height 1

@@ -160,6 +160,10 @@ struct FrameStats {
   // (a ray missing the sphere or hitting it beyond the reach) are not counted.
   std::uint64_t curved_planar = 0;  // the corner normals agree, or the sphere is their plane to L/8192
   std::uint64_t curved_misfit = 0;  // |r| < L/4 or a corner off the sphere: a crease, inconsistent normals
+  // Shading::curved only: of triangles_binned, the sphere patches (docs/design.md section 2,
+  // "Sphere patches"): drawn where their sphere is, with its depth; back faces included,
+  // whose patch shows at a silhouette (they are not in culled_back_face).
+  std::uint64_t curved_patches = 0;
   std::uint64_t tiles_rasterized = 0;    // tile passes (a tile counts once per flush)
   std::uint64_t fragments_shaded = 0;    // pixels shaded (visible after depth)
   // Tile stage, per tile pass (flushes included):

@@ -1,11 +1,13 @@
 #include "geometry/curved_fit.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 
 namespace facet::pipeline {
 
-CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields]) {
+CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields],
+                     double sphere[4]) {
   using L = CurvedLimits;
   out[ShadeStore::kCx] = out[ShadeStore::kCy] = out[ShadeStore::kCz] = 0.0f;
   out[ShadeStore::kR2] = 0.0f;
@@ -49,7 +51,141 @@ CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[Sha
   out[ShadeStore::kR2] = float(radius * radius);
   out[ShadeStore::kInvR] = float(1.0 / radius);
   out[ShadeStore::kReach2] = float(L::kReachOfEdge * L::kReachOfEdge * edge2);
+  if (sphere) {
+    for (int r = 0; r < 3; ++r) sphere[r] = pm[r] - radius * nm[r];
+    sphere[3] = radius;
+  }
   return CurvedFit::sphere;
+}
+
+namespace {
+using V3 = std::array<double, 3>;
+V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
+double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+V3 cross(const V3& a, const V3& b) {
+  return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+V3 scaled(const V3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+// Whether no point of the patch with corner directions `unit` faces the camera (see
+// make_patch).
+bool hidden(const V3& c, double r, const V3 unit[3]) {
+  using L = PatchLimits;
+  V3 mean{unit[0][0] + unit[1][0] + unit[2][0], unit[0][1] + unit[1][1] + unit[2][1],
+          unit[0][2] + unit[1][2] + unit[2][2]};
+  const double mlen = std::sqrt(dot(mean, mean));
+  if (!(mlen > 0)) return false;
+  mean = scaled(mean, 1.0 / mlen);
+  double cos_s = 1;
+  for (int k = 0; k < 3; ++k) cos_s = std::min(cos_s, dot(mean, unit[k]));
+  cos_s = std::max(cos_s, -1.0);
+  const double sin_s = std::sqrt(std::max(0.0, 1 - cos_s * cos_s));
+  const double clen = std::sqrt(dot(c, c));
+  const double cos_h = r / clen, sin_h = std::sqrt(std::max(0.0, 1 - cos_h * cos_h));
+  const double cos_sh = cos_s * cos_h - sin_s * sin_h, sin_sh = sin_s * cos_h + cos_s * sin_h;
+  const double cos_e = 1 - 0.5 * L::kHorizonSlack * L::kHorizonSlack, sin_e = L::kHorizonSlack;  // to 1e-12
+  const double cos_t = cos_sh * cos_e - sin_sh * sin_e, sin_t = sin_sh * cos_e + cos_sh * sin_e;
+  return sin_t > 0 && !(-dot(mean, c) / clen > cos_t);
+}
+}  // namespace
+
+// The patch is {c + r u : u in the cone from c through the corners}. Each of its points is
+// c + l (Y - c) for a point Y of the triangle and l = r / |Y - c| in [r / max |p_i - c|,
+// r / d], d the distance from c to the triangle's plane: so it lies in the convex hull of
+// the corners scaled from c by those two factors, and its projection in the box of theirs.
+// A point c + r u faces the camera (at the origin) where u.(c + r u) < 0, u.c < -r: the
+// patch has one when the cap around its mean direction that holds its corners comes
+// within the horizon's angle, acos(r / |c|), of -c.
+PatchSetup make_patch(const double sphere[4], const float* const p[3], bool front, int width, int height,
+                      Patch& out) {
+  using L = PatchLimits;
+  const V3 c{sphere[0], sphere[1], sphere[2]};
+  const double r = sphere[3];
+  const double q = dot(c, c) - r * r;
+  if (!(r > 0) || !(q > 0)) return PatchSetup::none;
+  V3 u[3], unit[3];
+  double far_corner = 0;
+  for (int k = 0; k < 3; ++k) {
+    u[k] = sub(V3{p[k][0], p[k][1], p[k][2]}, c);
+    const double len = std::sqrt(dot(u[k], u[k]));
+    if (!(len > 0)) return PatchSetup::none;
+    unit[k] = scaled(u[k], 1.0 / len);
+    far_corner = std::max(far_corner, len);
+  }
+  // Visibility (back faces: a front face's patch has points that face the camera, and one
+  // that had none would draw nothing), without an arccosine: with S the cap's radius, H
+  // the horizon's angle and E the slack, visible when angle(mean, -c) < S + H + E, i.e.
+  // when S + H + E >= pi or mean.(-c/|c|) > cos(S + H + E), by the angle-sum formulas.
+  if (!front && hidden(c, r, unit)) return PatchSetup::hidden;
+  V3 normal = cross(sub(u[1], u[0]), sub(u[2], u[0]));
+  const double nlen = std::sqrt(dot(normal, normal));
+  if (!(nlen > 0)) return PatchSetup::none;
+  const double d = std::fabs(dot(scaled(normal, 1.0 / nlen), u[0]));
+  if (!(d >= L::kMinPlaneDistance * r)) return PatchSetup::none;
+  // The box of the hull, and the nearest z on it.
+  const double scale[2] = {std::min(1.0, r / far_corner), r / d};
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, near_z = 1e300;
+  for (int k = 0; k < 3; ++k)
+    for (double l : scale) {
+      const V3 h{c[0] + l * u[k][0], c[1] + l * u[k][1], c[2] + l * u[k][2]};
+      if (!(h[2] >= 1.0)) return PatchSetup::none;  // behind the near plane
+      const double sx = 0.5 * width + h[0] / h[2] * height, sy = 0.5 * height - h[1] / h[2] * height;
+      lo_x = std::min(lo_x, sx), hi_x = std::max(hi_x, sx);
+      lo_y = std::min(lo_y, sy), hi_y = std::max(hi_y, sy);
+      near_z = std::min(near_z, h[2]);
+    }
+  constexpr double kGuard = 16000;
+  if (!(lo_x >= -kGuard && hi_x <= kGuard && lo_y >= -kGuard && hi_y <= kGuard)) return PatchSetup::none;
+  // Pixel centers px + 0.5 in [lo, hi], widened by one pixel each way for the float lanes.
+  out.x0 = std::max(0, int(std::floor(lo_x - 0.5)));
+  out.x1 = std::min(width - 1, int(std::ceil(hi_x - 0.5)));
+  out.y0 = std::max(0, int(std::floor(lo_y - 0.5)));
+  out.y1 = std::min(height - 1, int(std::ceil(hi_y - 0.5)));
+  if (out.x0 > out.x1 || out.y0 > out.y1) return PatchSetup::off_screen;
+  float* b = out.block;
+  b[ShadeStore::kPatchMaxInvZ] = float((1.0 / near_z) * (1.0 + 0x1p-16));
+  for (int k = 0; k < 3; ++k) b[ShadeStore::kPatchC + k] = float(c[k]);
+  b[ShadeStore::kPatchQ] = float(q);
+  b[ShadeStore::kPatchInvQ] = float(1.0 / q);
+  for (int k = 0; k < 3; ++k) {
+    // Side k: the plane through c and corners k and k + 1, its normal toward corner k + 2.
+    V3 m = cross(u[k], u[(k + 1) % 3]);
+    const double len = std::sqrt(dot(m, m));
+    if (!(len > 0)) return PatchSetup::none;
+    m = scaled(m, 1.0 / len);
+    if (dot(m, u[(k + 2) % 3]) < 0) m = scaled(m, -1.0);
+    float* side = b + ShadeStore::patch_side(k);
+    side[0] = float(m[0]), side[1] = float(m[1]), side[2] = float(m[2]);
+    side[3] = float(dot(m, c) - L::kSideTolerance * r);
+  }
+  return PatchSetup::patch;
+}
+
+}  // namespace facet::pipeline
+
+namespace facet::pipeline {
+
+// A patch point X = c + r u faces the camera where u.X < 0. Over the patch, u stays within
+// the cap of the corner directions u_k (angle at most 2 S from each, S the cap's radius),
+// u_k within 1/256 radian of n_k (the fit's residual rule), and X's direction within V of
+// p_k's (V: the longest edge over the nearest corner's distance, twice for the bulge): so
+// u.X/|X| >= n_k.p_k/|p_k| - 2 S - 2/256 - V. The cap's radius is bounded by its chords,
+// S <= (pi/2) max |n_k - n_mean| (an angle a has chord 2 sin(a/2) >= 2a/pi for a <= pi).
+bool surely_hidden(const float* const p[3], const float n[3][3]) {
+  float mean[3], g = 2.0f, near = 3.4e38f, edge = 0.0f, spread = 0.0f;
+  for (int r = 0; r < 3; ++r) mean[r] = (n[0][r] + n[1][r] + n[2][r]) * (1.0f / 3.0f);
+  for (int k = 0; k < 3; ++k) {
+    const float len = std::sqrt(p[k][0] * p[k][0] + p[k][1] * p[k][1] + p[k][2] * p[k][2]);
+    g = std::min(g, (n[k][0] * p[k][0] + n[k][1] * p[k][1] + n[k][2] * p[k][2]) / len);
+    near = std::min(near, len);
+    float e2 = 0.0f, s2 = 0.0f;
+    for (int r = 0; r < 3; ++r) {
+      const float e = p[(k + 1) % 3][r] - p[k][r], s = n[k][r] - mean[r];
+      e2 += e * e, s2 += s * s;
+    }
+    edge = std::max(edge, e2), spread = std::max(spread, s2);
+  }
+  const float turn = 3.1416f * std::sqrt(spread) + 2.0f / 256 + 2.0f * std::sqrt(edge) / near;
+  return g > turn + 0.01f;  // 0.01: float rounding, with room
 }
 
 }  // namespace facet::pipeline

@@ -28,6 +28,39 @@ enum class CurvedFit : unsigned char {
   planar,  // the normals agree, or the sphere is the plane to L/8192: Phong
   misfit,  // |r| < L/4 or a corner off the sphere (a crease, inconsistent normals), or no triangle: Phong
 };
-CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields]);
+// `sphere`, when given, receives the fit in double (c, r) for make_patch.
+CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields],
+                     double sphere[4] = nullptr);
+
+// Sphere patches (docs/design.md section 2, "Sphere patches"): a convex fit (r > 0) of a
+// triangle with every corner in front of the near plane is drawn as the part of its
+// sphere inside the cone from c through its corners, with the sphere's depth, besides its
+// mesh coverage (front-facing triangles only).
+struct PatchLimits {
+  static constexpr double kSideTolerance = 1e-4;  // a pixel inside side k where m_k.(X - c) >= -1e-4 r
+  static constexpr double kMinPlaneDistance = 0.05;  // c at least 0.05 r from the triangle's plane
+  static constexpr double kHorizonSlack = 1e-3;      // radians added to the visibility cap test
+};
+enum class PatchSetup : unsigned char {
+  patch,       // `box` and `block` hold the patch
+  hidden,      // no point of the patch faces the camera: culled as a back face
+  off_screen,  // its box misses the view
+  none,        // not a patch (camera inside the sphere, a corner or the patch behind the near
+               // plane or beyond the guard band, c too near the plane): the triangle as before
+};
+struct Patch {
+  int x0, y0, x1, y1;  // pixel box in the frame, scissored to the view
+  float block[ShadeStore::kPatchFloats];  // ShadeStore::patch's block
+};
+// `sphere`: fit_curved's; `p`: the camera-space corners; `front`: the snapped triangle
+// faces the camera (only a back face's patch is tested for visibility); width x height:
+// the frame.
+PatchSetup make_patch(const double sphere[4], const float* const p[3], bool front, int width, int height,
+                      Patch& out);
+
+// A cheap test, before any fit, that a back face's patch cannot face the camera (it draws
+// nothing): every corner's normal n_k points away from its view ray, n_k.p_k / |p_k|, by
+// more than the normals' spread and the view angle the triangle subtends can turn it.
+bool surely_hidden(const float* const p[3], const float n[3][3]);
 
 }  // namespace facet::pipeline

@@ -568,15 +568,10 @@ void set_up_clipped(ChunkState c, const Triangle& tri, const CameraVertex* const
   else if constexpr (Mode == Shading::flat) queue_flat_light(c);
 }
 
-// One triangle from its corners to its records (or to nothing: culled), corners projected
-// on first use.
-template <Shading Mode>
-void set_up_any(ChunkState c, std::uint32_t t) {
-  const Triangle& tri = c.triangles[t];
-  // Pointers into the direct-mapped cache, or copies when two corners share a slot (a
-  // later corner would evict an earlier one).
-  CameraVertex copies[3];
-  const CameraVertex* v[3];
+// A triangle's corners, projected on first use: pointers into the direct-mapped cache, or
+// copies when two corners share a slot (a later corner would evict an earlier one).
+[[gnu::always_inline]] inline void corners_of(ChunkState c, const Triangle& tri, CameraVertex copies[3],
+                                              const CameraVertex* v[3]) {
   constexpr std::uint32_t kMask = VertexCache::kSlots - 1;
   const std::uint32_t i0 = tri.position[0], i1 = tri.position[1], i2 = tri.position[2];
   if (((i0 ^ i1) & kMask) && ((i1 ^ i2) & kMask) && ((i0 ^ i2) & kMask)) {
@@ -591,6 +586,16 @@ void set_up_any(ChunkState c, std::uint32_t t) {
     v[1] = &copies[1];
     v[2] = &copies[2];
   }
+}
+
+// One triangle from its corners to its records (or to nothing: culled), corners projected
+// on first use.
+template <Shading Mode>
+void set_up_any(ChunkState c, std::uint32_t t) {
+  const Triangle& tri = c.triangles[t];
+  CameraVertex copies[3];
+  const CameraVertex* v[3];
+  corners_of(c, tri, copies, v);
   if (all_projected(v)) set_up_projected<Mode, false>(c, tri, v);
   else set_up_clipped<Mode>(c, tri, v);
 }
@@ -604,6 +609,67 @@ template <Shading Mode>
                               &c.cache.vertex[tri.position[2] & kMask]};
   if (all_projected(v)) set_up_projected<Mode, true>(c, tri, v);
   else set_up_clipped<Mode>(c, tri, v);
+}
+
+// A sphere patch's record (geometry/curved_fit.hpp): the triangle's edges when its snapped
+// area is positive (its mesh coverage is drawn too), else edges that reject every pixel;
+// the patch's box, moved into the band; Phong's planes re-based at it (pass 2 reads them
+// only where the sphere cannot be taken), zero when the triangle is edge-on; the patch.
+void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[3], bool front, const float n[3][3],
+                 PlaneSet& planes, const Patch& patch) {
+  SnappedTriangle snapped;
+  for (int k = 0; k < 3; ++k) {
+    snapped.X[k] = v[k]->X;
+    snapped.Y[k] = v[k]->Y;
+  }
+  snapped.x0 = patch.x0, snapped.y0 = patch.y0, snapped.x1 = patch.x1, snapped.y1 = patch.y1;
+  if (!to_band(snapped, c.view.band)) {
+    count_cull(c.counts, CullCause::kOffScreen);
+    return;
+  }
+  ScreenVertex sv[3];
+  for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {n[k][0], n[k][1], n[k][2]}};
+  if (!make_planes(sv, ShadeStore::kPlanes, planes)) {
+    planes.x0 = planes.y0 = 0;
+    planes.attrs = ShadeStore::kPlanes;
+    std::fill_n(planes.v, 4, 0.0), std::fill_n(planes.dx, 4, 0.0), std::fill_n(planes.dy, 4, 0.0);
+  }
+  store_triangle(snapped, planes, material(c.g, tri), c.sink, c.view.band);
+  const std::uint32_t t = c.sink.first + c.sink.count - 1;
+  if (!front)
+    for (auto& e : c.sink.raster[t].edge) e = {-1, 0, 0};
+  std::copy_n(patch.block, ShadeStore::kPatchFloats, c.sink.store.patch_block(t));
+  ++c.counts.curved_patches;
+}
+
+// Curved frames, one triangle at a time: a convex fit with every corner projected becomes
+// a sphere patch whichever way the triangle faces (a back face's patch can show at the
+// silhouette, so the SIMD cull, which drops back faces, is not run); any other triangle
+// takes Phong's set-up with its sphere, as before patches.
+void set_up_curved(ChunkState c, std::uint32_t t) {
+  const Triangle& tri = c.triangles[t];
+  CameraVertex copies[3];
+  const CameraVertex* v[3];
+  corners_of(c, tri, copies, v);
+  if (!all_projected(v)) return set_up_clipped<Shading::phong>(c, tri, v);
+  float n[3][3];
+  for (int k = 0; k < 3; ++k) corner_normal(c, tri, k, n[k]);
+  const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
+  const std::int64_t X[3] = {v[0]->X, v[1]->X, v[2]->X}, Y[3] = {v[0]->Y, v[1]->Y, v[2]->Y};
+  const bool front = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]) > 0;
+  if (!front && surely_hidden(p, n)) return count_cull(c.counts, CullCause::kBackFace);
+  PlaneSet planes;
+  double sphere[4];
+  if (fit_curved(p, n, planes.curved, sphere) == CurvedFit::sphere) {
+    Patch patch;
+    switch (make_patch(sphere, p, front, c.view.width, c.view.height, patch)) {
+      case PatchSetup::hidden: return count_cull(c.counts, CullCause::kBackFace);
+      case PatchSetup::off_screen: return count_cull(c.counts, CullCause::kOffScreen);
+      case PatchSetup::patch: return store_patch(c, tri, v, front, n, planes, patch);
+      case PatchSetup::none: break;
+    }
+  }
+  set_up_projected<Shading::phong, false>(c, tri, v);
 }
 
 // Room for the most records one more triangle can write.
@@ -702,6 +768,10 @@ std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, cons
   switch (view.shading) {
     case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, 0, n); break;
     case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, 0, n); break;
+    case Shading::curved:
+      next = 0;
+      for (; next < n && sink_has_room(c.sink); ++next) set_up_curved(c, next);
+      break;
     default: next = set_up_in_mode<Shading::phong>(c, corners.cached, 0, n); break;
   }
   flush_flat_lights(view, g, flat, sink);

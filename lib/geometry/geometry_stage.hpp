@@ -91,6 +91,7 @@ struct VertexCache {
 struct ChunkCounts {
   std::uint64_t culled = 0, clipped = 0;
   std::uint64_t curved_planar = 0, curved_misfit = 0;  // records of a curved frame drawn as Phong, by rule
+  std::uint64_t curved_patches = 0;                    // records of a curved frame that are sphere patches
   CullCounts cause;  // culled, by cause: cause.total() == culled
 };
 

@@ -272,6 +272,7 @@ inline void store_triangle(const SnappedTriangle& tri, const PlaneSet& p, const 
   }
   if (s.curved)
     for (int k = 0; k < ShadeStore::kCurvedFields; ++k) s.curved[std::size_t(k) * s.curved_stride + t] = p.curved[k];
+  if (s.patch) std::fill_n(s.patch_block(t), ShadeStore::kPatchFloats, 0.0f);  // no patch (curved_fit.hpp)
   store_material(mat, s, t);
 }
 

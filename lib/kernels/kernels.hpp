@@ -44,7 +44,7 @@ struct ShadeKernels {
   // false. Pass 2's variants are Phong kernels: other modes take index 0 there
   // (tile_index); batch lighting (flat, Gouraud) takes light_batch_index.
   static int tile_index(Shading shading, const simd::LightKey& key, bool keyed) {
-    return keyed && shading == Shading::phong ? simd::light_key_index(key) : 0;
+    return keyed && (shading == Shading::phong || shading == Shading::curved) ? simd::light_key_index(key) : 0;
   }
   static int light_batch_index(const simd::LightKey& key, bool keyed) {
     return keyed ? simd::light_key_index(key) : 0;

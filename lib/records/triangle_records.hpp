@@ -45,6 +45,7 @@ struct RasterRecord {
   std::int16_t x0, y0, x1, y1;        // inclusive pixel bounding box, scissored to the view
 };
 
+
 // The rest of a stored triangle, by the same index t as RasterRecord t.
 // Planes: per triangle, its reference point and the mode's attribute planes side by side
 // (pass 1 reads them all for every triangle it rasterizes: one cache line, not one per
@@ -73,9 +74,21 @@ struct ShadeStore {
   static constexpr int kCx = 0, kCy = 1, kCz = 2, kR2 = 3, kInvR = 4, kReach2 = 5;
   float* curved = nullptr;          // Curved only: kCurvedFields arrays
   std::uint32_t curved_stride = 0;  // floats between two of those arrays (the capacity)
+  // Curved only: a sphere patch's block (docs/design.md section 2, "Sphere patches"),
+  // kPatchFloats per record side by side (pass 1 reads them together): q = |c|^2 - r^2
+  // (0: the record is no patch, and the rest is 0), centre c, 1/q, the patch's largest
+  // 1/z (a bound for hierarchical depth), then per side k the inward unit normal m_k of the
+  // cone plane through c and the triangle's corners k, k + 1, and d_k = m_k.c - 1e-4 r. A
+  // patch whose triangle faces away has edges that reject every pixel (a = b = 0, c = -1):
+  // only its patch is drawn.
+  static constexpr int kPatchFloats = 18;
+  static constexpr int kPatchQ = 0, kPatchC = 1, kPatchInvQ = 4, kPatchMaxInvZ = 5;
+  static constexpr int patch_side(int k) { return 6 + 4 * k; }
+  float* patch = nullptr;
 
   float* plane_block(std::uint32_t t) const { return planes + std::size_t(t) * std::size_t(plane_stride); }
   const float* curved_field(int k) const { return curved + std::size_t(k) * curved_stride; }
+  float* patch_block(std::uint32_t t) const { return patch + std::size_t(t) * kPatchFloats; }
 };
 
 // Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):
@@ -87,7 +100,7 @@ constexpr std::size_t record_bytes(int planes, bool curved = false) {
   return sizeof(RasterRecord) + 2 * sizeof(std::uint32_t) +
          (planes > 0 ? sizeof(float) * (2 + 3 * std::size_t(planes)) : 0) +
          (planes == ShadeStore::kPlanes ? 2 * sizeof(float) : 0) +
-         (curved ? sizeof(float) * std::size_t(ShadeStore::kCurvedFields) : 0);
+         (curved ? sizeof(float) * std::size_t(ShadeStore::kCurvedFields + ShadeStore::kPatchFloats) : 0);
 }
 // The attribute planes a shading mode interpolates: flat none, Gouraud I/z, Phong and
 // curved n/z.
@@ -96,8 +109,8 @@ constexpr int attribute_planes(Shading shading) {
          : shading == Shading::gouraud                           ? 1
                                                                  : 0;
 }
-// The most any mode costs (curved: 164 bytes).
+// The most any mode costs (curved: 236 bytes).
 constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes, true);
-static_assert(record_bytes(ShadeStore::kPlanes) == 140 && kTriangleRecordBytes == 164);
+static_assert(record_bytes(ShadeStore::kPlanes) == 140 && kTriangleRecordBytes == 236);
 
 }  // namespace facet::pipeline

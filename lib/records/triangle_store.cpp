@@ -37,6 +37,7 @@ TriangleStore lay_out_triangle_store(std::byte* arena, std::size_t bytes, int pl
   if (curved) {
     out.shade.curved_stride = std::uint32_t(records);
     out.shade.curved = carve<float>(p, records * ShadeStore::kCurvedFields);
+    out.shade.patch = carve<float>(p, records * ShadeStore::kPatchFloats);
   }
   return out;
 }

@@ -7,7 +7,9 @@
 // triangles_clipped those with a corner nearer than z = 1 of which a part survives;
 // triangles_rasterized the screen triangles handed to coverage after clipping (a triangle
 // split by the near plane counts twice, one wholly nearer than z = 1 not at all);
-// fragments_shaded the pixels that passed the depth test, overdraw included.
+// fragments_shaded the pixels that passed the depth test, overdraw included; patches the
+// curved triangles drawn as sphere patches (a back face among them is not in
+// triangles_culled).
 #include "facet/reference.hpp"
 
 #include <string>
@@ -21,6 +23,7 @@
 #include "reference/projection.hpp"
 #include "reference/raster_triangle.hpp"
 #include "reference/shade.hpp"
+#include "reference/sphere_patch.hpp"
 
 namespace facet {
 namespace {
@@ -100,16 +103,42 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
       CameraTriangle corners;
       for (int i = 0; i < 3; ++i)
         corners[i] = {camera_model.positions[triangle.position[i]], camera_model.normals[triangle.normal[i]], 0.0};
+      CurvedSphere sphere;  // of the original triangle, shared by its clipped pieces
+      SpherePatch patch;
+      bool patched = false;
+      if (shading == Shading::curved) {
+        sphere = fit_sphere(corners);
+        patched = make_sphere_patch(sphere, corners, width, height, patch);
+      }
+      // A sphere patch first, whichever way the triangle faces; then a front face's mesh,
+      // as for any triangle (its chord lies inside the sphere: it wins no pixel the patch
+      // covers, save for rounding, and covers any gap between patches).
+      if (patched) {
+        ++stats.patches;
+        for (int py = patch.y0; py <= patch.y1; ++py)
+          for (int px = patch.x0; px <= patch.x1; ++px) {
+            glm::dvec3 point;
+            if (!patch_hit(patch, px, py, width, height, point)) continue;
+            const double inv_z = 1.0 / point.z;
+            double& stored = target.inv_z[std::size_t(py) * width + px];
+            if (!(inv_z > stored)) continue;
+            stored = inv_z;
+            ++stats.fragments_shaded;
+            const double illumination =
+                phong_illumination(lights, point, (point - patch.center) / patch.radius, specular);
+            const auto rgb = modulate(triangle.color, illumination);
+            std::uint8_t* pixel = target.color.row(py) + 4 * px;
+            pixel[0] = rgb[0], pixel[1] = rgb[1], pixel[2] = rgb[2], pixel[3] = 255;
+            if (target.ids.ids) target.ids.row(py)[px] = id;
+          }
+      }
       if (faces_away_or_degenerate(corners)) {
-        ++stats.triangles_culled;
+        if (!patched) ++stats.triangles_culled;
         continue;
       }
       double flat = 0;
       if (shading == Shading::flat) flat = flat_illumination(lights, corners, specular);
       if (shading == Shading::gouraud) light_corners(lights, corners, specular);
-
-      CurvedSphere sphere;  // of the original triangle, shared by its clipped pieces
-      if (shading == Shading::curved) sphere = fit_sphere(corners);
 
       std::array<CameraTriangle, 2> pieces;
       const int piece_count = clip_near(corners, pieces);

@@ -56,7 +56,9 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const SceneParts& scene, const Prep
   tiles_.accepted_rectangle = skips.accepted_rectangle;
   tiles_.block_level = skips.block_level;
   tiles_.block_depth = skips.block_depth;
-  tiles_.covered_drop = skips.covered_drop;
+  // Not in curved frames: a sphere patch lies nearer than its record's plane, which the
+  // drop's depth comparison reads (tile/tile_kernel_impl.hpp, covered_start).
+  tiles_.covered_drop = skips.covered_drop && shading != Shading::curved;
   tiles_.covered_clear = skips.covered_clear;
   tiles_.view_cleared = renderer.settings.view_cleared;
   stats.unchanged_no_history = keep_unchanged_ && !history_;
@@ -125,7 +127,10 @@ std::uint32_t FrameRun::plan_wave(SceneCursor& at) {
     ch.geometry = at.geometry;
     ch.instance = at.instance;
     ch.begin = at.triangle;
-    ch.end = std::min(ntri, ch.begin + m_.chunk_triangles);
+    // Curved frames fit a sphere to every triangle (about 100 ns each, 5 times Phong's
+    // set-up): chunks of a sixteenth, so that a small scene's spheres spread over threads.
+    const std::uint32_t size = view_.shading == Shading::curved ? std::max(16u, m_.chunk_triangles / 16) : m_.chunk_triangles;
+    ch.end = std::min(ntri, ch.begin + size);
     at.triangle = ch.end;
     if (at.triangle == ntri) at.open = false;
   }
@@ -183,6 +188,7 @@ std::uint32_t FrameRun::splice_wave(std::uint32_t nchunks) {
     stats.triangles_binned += ch.sink.count;
     stats.curved_planar += ch.counts.curved_planar;
     stats.curved_misfit += ch.counts.curved_misfit;
+    stats.curved_patches += ch.counts.curved_patches;
     const std::uint32_t sink_end = ch.sink.first + ch.sink.count;
     if (dry) {
       bin_serially(ch.sink.first, sink_end, 0);

@@ -18,6 +18,7 @@ struct Lane1Bool {
   Lane1Bool(bool x) : v(x) {}
 };
 inline Lane1Bool operator&(Lane1Bool a, Lane1Bool b) { return {a.v && b.v}; }
+inline Lane1Bool operator|(Lane1Bool a, Lane1Bool b) { return {a.v || b.v}; }
 inline Lane1Bool operator^(Lane1Bool a, Lane1Bool b) { return {a.v != b.v}; }
 
 struct Lane1Float {
@@ -32,6 +33,8 @@ inline Lane1Float operator*(Lane1Float a, Lane1Float b) { return a.v * b.v; }
 inline Lane1Float operator/(Lane1Float a, Lane1Float b) { return a.v / b.v; }
 inline Lane1Bool operator>(Lane1Float a, Lane1Float b) { return {a.v > b.v}; }
 inline Lane1Bool operator>=(Lane1Float a, Lane1Float b) { return {a.v >= b.v}; }
+inline Lane1Bool operator==(Lane1Float a, Lane1Float b) { return {a.v == b.v}; }
+inline Lane1Bool operator!=(Lane1Float a, Lane1Float b) { return {a.v != b.v}; }
 
 struct Lane1Int {
   static constexpr std::size_t size = 1;

@@ -126,6 +126,23 @@ struct XsimdOps {
   }
   template <class M, class V>
   static V select(M m, V a, V b) { return xsimd::select(m, a, b); }
+  // A float comparison's lanes as an int32 lane mask (the same bits: all ones or zeros).
+  static typename I::batch_bool_type int_mask(typename F::batch_bool_type m) {
+    using IM = typename I::batch_bool_type;
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return IM(__mmask16(m));
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return IM(_mm256_castps_si256(m));
+    else
+#endif
+#if defined(FACET_SIMD_NEON)
+    return IM(uint32x4_t(m));
+#else
+    return IM(_mm_castps_si128(m));
+#endif
+  }
   // a * b + c, rounded once wherever the ISA has FMA (AVX2, AVX-512), twice otherwise.
   // The project builds with -ffp-contract=off, so this is the only way a kernel fuses.
   // xsimd 8.1 has no AVX-512 fma kernel (its generic one is a * b + c), so AVX-512 calls
@@ -268,6 +285,7 @@ struct Lane1Ops {
   static void store(std::uint32_t* p, I v) { *p = std::uint32_t(v.v); }
   static F gather(const float* p, I idx) { return p[idx.v]; }
   static I gather(const std::uint32_t* p, I idx) { return std::int32_t(p[idx.v]); }
+  static Lane1Bool int_mask(Lane1Bool m) { return m; }
   static F select(Lane1Bool m, F a, F b) { return m.v ? a : b; }
   static I select(Lane1Bool m, I a, I b) { return m.v ? a : b; }
   static F fma(F a, F b, F c) { return a.v * b.v + c.v; }  // baseline x86-64: no FMA (unfused on AArch64 too)

@@ -213,6 +213,23 @@ struct TileKernelImpl {
           ++tc.pairs_out;
           continue;
         }
+        // A curved frame's sphere patch: its sphere first, then (front faces) its mesh,
+        // which wins only the pixels its chord holds nearer (none on a convex patch whose
+        // corners lie on the sphere: the chord is inside it).
+        if constexpr (kPlanes == ShadeStore::kPlanes) {
+          if (f.store.patch) {
+            const float* pb = f.store.patch_block(t);
+            if (pb[ShadeStore::kPatchQ] > 0.0f) {
+              // Behind the tile's bound (its nearest point is): nothing, as for a triangle.
+              if (!(far > 0.0f && pb[ShadeStore::kPatchMaxInvZ] <= far)) {
+                reset_winner_rows(tt.winner, box, cy0, cy1);
+                cx0 = std::min(cx0, box.x0);
+                cx1 = std::max(cx1, box.x1);
+                tc.depth_rejected += rasterize_patch(f, s, t, pb, tt, box);
+              }
+            }
+          }
+        }
         Edges ed = classify_edges(r, at, box);
         if (ed.reject) {
           ++tc.pairs_out;
@@ -424,6 +441,68 @@ struct TileKernelImpl {
       for (int j = y0; j <= y1; ++j) rejected += sp.template row<true>(j, xs, x1, row_z(j));
     }
     tc.depth_rejected += rejected;
+  }
+
+  // A sphere patch over a rectangle (docs/design.md section 2, "Sphere patches"). Per
+  // pixel, the view ray t D, D = (x', y', 1) (the pixel's viewport point, as pass 2 finds
+  // it), enters the sphere |X - c|^2 = r^2 at 1/t = (b + sqrt(b^2 - a q)) / q, with
+  // b = D.c, a = |D|^2, q = |c|^2 - r^2 > 0 (Vieta: the entry root q / (b + sqrt(...)),
+  // no cancellation and no divide); the pixel is the patch's where the ray meets the sphere
+  // in front (b > 0) and the entry X = D / iz lies inside the cone's three sides,
+  // m_k.(X - c) >= -1e-4 r, i.e. m_k.D - d_k iz >= 0 (iz > 0). Then the depth test, the
+  // winner, and instead of Phong's planes the mark kOnSphereBits in plane 0 (planes 1 and
+  // 2 are not written: pass 2 reads no arithmetic from them there): pass 2 lights the
+  // pixel at P = D / iz itself, on the sphere. Returns the covered pixels that failed the
+  // depth test.
+  // Plane 0's value at a pixel a sphere patch won: -FLT_MAX, which no n/z reaches.
+  static constexpr std::int32_t kOnSphereBits = std::int32_t(0xff7fffffu);
+
+  template <class = void>
+  static std::uint32_t rasterize_patch(const TileFrame& f, TileScratch& s, std::uint32_t t, const float* pb,
+                                       const TileTargets& tt, const Rect& box) {
+    const int ox = tt.at.ox, oy = tt.at.oy;
+    const F cx(pb[ShadeStore::kPatchC]), cy(pb[ShadeStore::kPatchC + 1]), cz(pb[ShadeStore::kPatchC + 2]);
+    const F q(pb[ShadeStore::kPatchQ]), inv_q(pb[ShadeStore::kPatchInvQ]);
+    F mx[3], my[3], mz[3], md[3];
+    for (int k = 0; k < 3; ++k) {
+      const float* side = pb + ShadeStore::patch_side(k);
+      mx[k] = F(side[0]), my[k] = F(side[1]), mz[k] = F(side[2]), md[k] = F(side[3]);
+    }
+    const float inv_h = 1.0f / float(f.frame_height);
+    const F x_bias(0.5f - 0.5f * float(f.frame_width)), inv_hv(inv_h), step(float(W) * inv_h);
+    const I lo(box.x0), hi(box.x1), id = I(std::int32_t(t));
+    std::uint32_t rejected = 0;
+    for (int j = box.y0; j <= box.y1; ++j) {
+      const F y((0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + oy + j)) * inv_h);
+      const F b_y = Ops::fma(cy, y, cz), a_y = Ops::fma(y, y, F(1.0f));
+      F side_y[3];
+      for (int k = 0; k < 3; ++k) side_y[k] = Ops::fma(my[k], y, mz[k]);
+      std::int32_t* drow = tt.depth_bits + j * T;
+      std::uint32_t* wrow = tt.winner + j * T;
+      F x = (Ops::to_float(I(f.frame_x + ox + box.xs) + tt.lane) + x_bias) * inv_hv;
+      for (int i = box.xs; i <= box.x1; i += W, x = x + step) {
+        const I col = I(i) + tt.lane;
+        const F b = Ops::fma(cx, x, b_y), a = Ops::fma(x, x, a_y);
+        const F disc = Ops::fnma(a, q, b * b);
+        // sqrt(disc) as disc / sqrt(disc), the estimate and a Newton step (about 22 bits,
+        // against the IEEE root's slower issue on every ISA); 2^-100 keeps it finite at 0.
+        const F dm = Ops::max(disc, F(0x1p-100f));
+        const F iz = Ops::fma(dm, Ops::rsqrt(dm), b) * inv_q;
+        auto cover = (col >= lo) & (hi >= col) & Ops::int_mask((disc >= F(0.0f)) & (b > F(0.0f)));
+        for (int k = 0; k < 3; ++k)
+          cover = cover & Ops::int_mask(Ops::fnma(md[k], iz, Ops::fma(mx[k], x, side_y[k])) >= F(0.0f));
+        // No branch on `cover`: it is data-dependent, and the stores below are masked.
+        const I zb = Ops::as_int(iz);
+        const I d = Ops::load(drow + i);
+        const auto pass = cover & (zb > d);
+        rejected += std::uint32_t(Ops::count(cover) - Ops::count(pass));
+        Ops::store(drow + i, Ops::select(pass, zb, d));
+        Ops::store(wrow + i, Ops::select(pass, id, Ops::load(wrow + i)));
+        float* mark = s.plane[0] + j * T + i;
+        Ops::store(mark, Ops::as_float(Ops::select(pass, I(kOnSphereBits), Ops::as_int(Ops::load(mark)))));
+      }
+    }
+    return rejected;
   }
 
   // A rectangle inside one vector (x0..x1 within [xs, xs + W)): most records of a finely
@@ -733,8 +812,8 @@ struct TileKernelImpl {
   // p and n: plain Phong (a triangle that fell back has reach^2 = -1, so all its lanes).
   // `n` comes in as interpolated and leaves unit: Phong's normalization runs only when a
   // lane keeps it.
-  template <ShadingQuality Q>
-  static void curve(const F d[3], F cx, F cy, F cz, F r2, F inv_r, F reach2, F p[3], F n[3]) {
+  template <ShadingQuality Q, class FloatMask>
+  static void curve(const F d[3], F cx, F cy, F cz, F r2, F inv_r, F reach2, FloatMask on_sphere, F p[3], F n[3]) {
     const F w[3] = {p[0] - cx, p[1] - cy, p[2] - cz};
     const F a = simd::dot3<Ops>(d, d), beta = simd::dot3<Ops>(d, w), q = simd::dot3<Ops>(w, w) - r2;
     const F disc = beta * beta - a * q;
@@ -743,9 +822,11 @@ struct TileKernelImpl {
     // One divide for both roots: -h / a = -h^2 / (a h), -q / h = -q a / (a h).
     const F inv_ah = F(1.0f) / (a * h);
     const F s1 = F(0.0f) - h * h * inv_ah, s2 = F(0.0f) - q * a * inv_ah;
-    const F s = Ops::select(inv_r > F(0.0f), Ops::min(s1, s2), Ops::max(s1, s2));
+    // Lanes a sphere patch won in pass 1 (`on_sphere`) hold their point on the sphere
+    // already: s = 0, whatever rounding left of the root.
+    const F s = Ops::select(on_sphere, F(0.0f), Ops::select(inv_r > F(0.0f), Ops::min(s1, s2), Ops::max(s1, s2)));
     // NaN s (h = 0: the chord point on the sphere and the ray tangent) fails the reach test.
-    const auto take = (disc >= F(0.0f)) & (reach2 >= s * s * a);
+    const auto take = ((disc >= F(0.0f)) & (reach2 >= s * s * a)) | on_sphere;
     F keep[3] = {n[0], n[1], n[2]};
     if (!Ops::all(take)) {
       const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(keep, keep));
@@ -856,7 +937,7 @@ struct TileKernelImpl {
           } else {
             F p[3] = {F(0.0f), F(0.0f), F(0.0f)};
             const F view_x = (px + F(x_bias)) * F(inv_h);
-            if constexpr (kNeedP) {
+            if (kNeedP || mode == Shading::curved) {
               // Recip::estimate (the fastest level): P scales uniformly with the estimate's
               // relative error r, so V's direction is exact and only the point lights' L
               // moves, by r |P| (include/facet/quality.hpp gives the image error).
@@ -867,19 +948,29 @@ struct TileKernelImpl {
             }
             F n[3] = {plane(0), plane(1), plane(2)};
             bool phong_normal = true;
-            // The general kernel only: the keyed variants draw Phong frames (kernels.hpp).
             // A vector whose lanes all lie on triangles that fell back (reach^2 = -1) skips
             // the sphere and its five other fetches: curve() would keep every lane's Phong
             // point and normal, normalized by the same operations as below.
-            if constexpr (K == simd::kGeneralLightKey) {
+            {
               if (mode == Shading::curved) {
-                const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
-                if (Ops::any(reach2 >= F(0.0f))) {
-                  const F d[3] = {view_x, F(view_y), F(1.0f)};
-                  curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                           fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
-                           fetch(s.curved_field(ShadeStore::kInvR)), reach2, p, n);
+                // Pixels sphere patches won (pass 1's mark): the sphere's normal at P.
+                const F mark = Ops::as_float(I(kOnSphereBits));
+                const auto on_sphere = n[0] == mark;
+                if (!Ops::any(Ops::int_mask(n[0] != mark) & valid)) {
+                  const F c[3] = {fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                                  fetch(s.curved_field(ShadeStore::kCz))};
+                  const F inv_r = fetch(s.curved_field(ShadeStore::kInvR));
+                  for (int k = 0; k < 3; ++k) n[k] = (p[k] - c[k]) * inv_r;
                   phong_normal = false;
+                } else {
+                  const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
+                  if (Ops::any(reach2 >= F(0.0f))) {
+                    const F d[3] = {view_x, F(view_y), F(1.0f)};
+                    curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                             fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                             fetch(s.curved_field(ShadeStore::kInvR)), reach2, on_sphere, p, n);
+                    phong_normal = false;
+                  }
                 }
               }
             }
