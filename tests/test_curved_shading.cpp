@@ -1,9 +1,11 @@
-// Curved shading (docs/design.md section 2, "Curved"): the sphere fitted to each triangle's
-// corners and normals, met by the pixel's view ray. On the sphere meshes it is the true
-// sphere, so against the analytic ray tracer the spheres' interior error all but vanishes;
-// where the fit does not hold (a cube, creases, inconsistent normals) it is plain Phong or
-// no worse than Phong is at silhouettes; coverage and ids are Phong's everywhere. The fast
-// path against the reference rasterizer is in tests/test_fast_accuracy.cpp.
+// Curved shading (docs/design.md section 2, "Curved" and "Sphere patches"): the sphere
+// fitted to each triangle's corners and normals, met by the pixel's view ray, and drawn as
+// a patch with the sphere's coverage and depth where the fit is convex. On the sphere
+// meshes it is the true sphere, so against the analytic ray tracer the whole image's error
+// all but vanishes, silhouettes and intersections included; where the fit does not hold (a
+// cube, creases) it is plain Phong, and with inconsistent normals it covers all that Phong
+// covers and is no worse than Phong against the truth. The fast path against the
+// reference rasterizer is in tests/test_fast_accuracy.cpp and tests/test_differential.cpp.
 #include <doctest/doctest.h>
 
 #include <algorithm>
@@ -65,7 +67,7 @@ int channel_error(const FrameBuffers& a, const FrameBuffers& b, std::size_t i) {
 
 }  // namespace
 
-TEST_CASE("curved: spheres divs 8 and 15 at 600x600, interior RMSE against the ray tracer, every ISA") {
+TEST_CASE("curved: spheres divs 8 and 15 at 600x600, the whole image against the ray tracer, every ISA") {
   for (int divs : {8, 15}) {
     Scene scene;
     REQUIRE(make_builtin_scene("spheres", divs, scene).ok());
@@ -75,29 +77,43 @@ TEST_CASE("curved: spheres divs 8 and 15 at 600x600, interior RMSE against the r
     for (Isa isa : isas()) {
       auto renderer = make_renderer(isa);
       FrameBuffers phong(kSize, kSize), curved(kSize, kSize);
+      FrameStats stats;
       REQUIRE(renderer->render(scene, Shading::phong, phong.color_view(), {}, phong.id_view()).ok());
-      REQUIRE(renderer->render(scene, Shading::curved, curved.color_view(), {}, curved.id_view()).ok());
-      CHECK(curved.ids == phong.ids);  // coverage and depth order are the mesh's
+      REQUIRE(renderer->render(scene, Shading::curved, curved.color_view(), {}, curved.id_view(), &stats).ok());
       const ImageMetrics p = compare_images(with_ids(truth), with_ids(spheres_only(phong)), 2);
       const ImageMetrics c = compare_images(with_ids(truth), with_ids(spheres_only(curved)), 2);
       const ImageMetrics all = compare_images(with_ids(traced), with_ids(curved), 2);
+      const ImageMetrics all_phong = compare_images(with_ids(traced), with_ids(phong), 2);
+      std::size_t ids_off = 0;
+      for (std::size_t i = 0; i < traced.ids.size(); ++i) ids_off += curved.ids[i] != traced.ids[i];
       std::printf(
-          "curved %-6s divs %2d: spheres' interior RMSE %.4f (Phong %.4f), max %d (Phong %d); "
-          "all objects %.3f\n",
-          to_string(isa), divs, c.rmse, p.rmse, c.max_abs_error, p.max_abs_error, all.rmse);
+          "curved %-6s divs %2d: all objects' interior RMSE %.4f (Phong %.3f), max %d; spheres' %.4f (Phong "
+          "%.4f); ids unlike the ray tracer's at %zu px (Phong's sphere outlines: %lld px off), %llu patches\n",
+          to_string(isa), divs, all.rmse, all_phong.rmse, all.max_abs_error, c.rmse, p.rmse, ids_off,
+          static_cast<long long>(all_phong.coverage_mismatch), static_cast<unsigned long long>(stats.curved_patches));
       REQUIRE(c.pixels_compared > 90000);
-      // The issue's goal is 3.9 levels, aiming for 1; the sphere is exact up to float.
+      // The goal was 3.9 levels over the whole image, aiming for 1: the patches draw the
+      // true spheres, silhouettes and the floor's intersections included, up to float.
+      CHECK(all.rmse <= 0.1);
+      CHECK(all.max_abs_error <= 2);
+      CHECK(all.coverage_mismatch == 0);
+      CHECK(ids_off <= 20);
       CHECK(c.rmse <= 0.1);
       CHECK(c.rmse < p.rmse / 10);
+      CHECK(stats.curved_patches > 0);
     }
   }
 }
 
 TEST_CASE("curved: a cube's faces are plain Phong, bit for bit, every ISA") {
-  // `shading` holds two cubes (ids 1 and 2) beside a sphere; `close-light` a cube face.
+  // `shading` holds two cubes (ids 1 and 2) beside a sphere (3); `close-light` a cube face
+  // (1) and a small sphere at the light (2).
+  // Where curved shows a cube, it is Phong's pixel; a cube pixel curved does not show is
+  // the sphere's, whose true outline reaches past its mesh's.
   for (const char* name : {"shading", "close-light"}) {
     Scene scene;
     REQUIRE(make_builtin_scene(name, 15, scene).ok());
+    const bool two_cubes = std::string_view(name) == "shading";
     for (Isa isa : isas()) {
       INFO(name << " " << to_string(isa));
       auto renderer = make_renderer(isa);
@@ -105,18 +121,22 @@ TEST_CASE("curved: a cube's faces are plain Phong, bit for bit, every ISA") {
       REQUIRE(renderer->render(scene, Shading::phong, phong.color_view(), phong.depth_view(), phong.id_view()).ok());
       REQUIRE(
           renderer->render(scene, Shading::curved, curved.color_view(), curved.depth_view(), curved.id_view()).ok());
-      CHECK(curved.ids == phong.ids);
-      CHECK(curved.depth == phong.depth);
-      std::size_t cube_pixels = 0, differ = 0;
+      auto is_cube = [&](std::uint32_t id) { return two_cubes ? id == 1 || id == 2 : id == 1; };
+      std::size_t cube_pixels = 0, differ = 0, taken = 0, other = 0;
       for (std::size_t i = 0; i < phong.ids.size(); ++i) {
-        const bool cube =
-            std::string_view(name) == "shading" ? phong.ids[i] == 1 || phong.ids[i] == 2 : phong.ids[i] == 1;
-        if (!cube) continue;
-        ++cube_pixels;
-        differ += channel_error(phong, curved, i) != 0;
+        if (is_cube(curved.ids[i])) {
+          ++cube_pixels;
+          differ += curved.ids[i] != phong.ids[i] || curved.depth[i] != phong.depth[i] ||
+                    channel_error(phong, curved, i) != 0;
+        } else if (is_cube(phong.ids[i])) {
+          ++taken;
+          other += curved.ids[i] != (two_cubes ? 3u : 2u);
+        }
       }
       CHECK(cube_pixels > 1000);
       CHECK(differ == 0);
+      CHECK(other == 0);
+      CHECK(taken * 100 <= cube_pixels);
     }
   }
 }
@@ -177,10 +197,12 @@ TEST_CASE("curved: inconsistent normals and creases give finite output, no worse
       REQUIRE(raytrace(scene, {}, traced.color_view(), {}, traced.id_view()).ok());
       REQUIRE(renderer->render(scene, Shading::phong, phong.color_view(), {}, phong.id_view()).ok());
       REQUIRE(renderer->render(scene, Shading::curved, curved.color_view(), {}, curved.id_view()).ok());
-      CHECK(curved.ids == phong.ids);
-      // Phong's own error where a sphere meets its silhouette: pixels within 2 of a change
-      // of id in the truth, showing that sphere in both.
+      // Curved covers every pixel Phong covers (a patch's triangle keeps its mesh), is no
+      // worse than Phong against the truth over the whole image, and where both show the
+      // same sphere away from the truth's outlines differs from Phong by no more than
+      // Phong's own error at those outlines.
       int phong_silhouette = 0, worst = 0;
+      std::size_t uncovered = 0;
       for (int y = 2; y < kSize - 2; ++y)
         for (int x = 2; x < kSize - 2; ++x) {
           const std::size_t i = std::size_t(y) * kSize + x;
@@ -190,16 +212,17 @@ TEST_CASE("curved: inconsistent normals and creases give finite output, no worse
           for (int dy = -2; dy <= 2; ++dy)
             for (int dx = -2; dx <= 2; ++dx) edge = edge || traced.ids[i + dy * kSize + dx] != id;
           if (edge) phong_silhouette = std::max(phong_silhouette, channel_error(traced, phong, i));
+          else if (curved.ids[i] == id) worst = std::max(worst, channel_error(phong, curved, i));
         }
-      std::size_t uncovered = 0;
-      for (std::size_t i = 0; i < phong.ids.size(); ++i) {
-        if (phong.ids[i] == 0) continue;
-        uncovered += curved.color[4 * i + 3] != 255;
-        worst = std::max(worst, channel_error(phong, curved, i));
-      }
+      for (std::size_t i = 0; i < phong.ids.size(); ++i) uncovered += phong.ids[i] != 0 && curved.ids[i] == 0;
+      const ImageMetrics mp = compare_images(with_ids(traced), with_ids(phong), 2);
+      const ImageMetrics mc = compare_images(with_ids(traced), with_ids(curved), 2);
+      std::printf(
+          "curved %-6s noise %.2f: interior RMSE against the truth %.3f (Phong %.3f); largest difference from Phong "
+          "inside the spheres %d levels (Phong at silhouettes: %d)\n",
+          to_string(isa), noise, mc.rmse, mp.rmse, worst, phong_silhouette);
       CHECK(uncovered == 0);
-      std::printf("curved %-6s noise %.2f: largest difference from Phong %d levels (Phong at silhouettes: %d)\n",
-                  to_string(isa), noise, worst, phong_silhouette);
+      CHECK(mc.rmse <= mp.rmse);
       CHECK(worst <= phong_silhouette);
     }
     FrameBuffers phong(kSize, kSize), curved(kSize, kSize);
@@ -217,9 +240,16 @@ TEST_CASE("curved: the reference rasterizer's sphere against the ray tracer") {
   scene.width = scene.height = size;
   FrameBuffers traced(size, size), ref(size, size);
   REQUIRE(raytrace(scene, {}, traced.color_view(), {}, traced.id_view()).ok());
-  REQUIRE(render_reference(scene, Shading::curved, ref.color_view(), {}, ref.id_view()).ok());
-  const ImageMetrics m = compare_images(with_ids(spheres_only(traced)), with_ids(spheres_only(ref)), 2);
-  std::printf("curved reference divs 15 at %dx%d: spheres' interior RMSE %.4f\n", size, size, m.rmse);
+  ReferenceStats stats;
+  REQUIRE(render_reference(scene, Shading::curved, ref.color_view(), {}, ref.id_view(), &stats).ok());
+  const ImageMetrics m = compare_images(with_ids(traced), with_ids(ref), 0);
+  std::printf("curved reference divs 15 at %dx%d: every pixel against the ray tracer, RMSE %.4f, max %d, %lld "
+              "covered by one only, %llu patches\n",
+              size, size, m.rmse, m.max_abs_error, static_cast<long long>(m.coverage_mismatch),
+              static_cast<unsigned long long>(stats.patches));
   CHECK(m.pixels_compared > 5000);
-  CHECK(m.rmse <= 0.1);
+  // Both evaluate the same equation at the same sphere point in double.
+  CHECK(m.max_abs_error <= 1);
+  CHECK(m.coverage_mismatch == 0);
+  CHECK(stats.patches > 0);
 }

@@ -23,7 +23,9 @@
 //   - exact depth ties (a second instance repeating the first's geometry): the second
 //     instance wins no pixel, in either renderer.
 // Across ISAs (each against the scalar build): coverage and ids identical, colors within
-// kMaxIsaColorDifference, 1/z within kMaxIsaDepthRelative.
+// kMaxIsaColorDifference, 1/z within kMaxIsaDepthRelative; in curved frames the pixels at
+// an id edge over that color bar (a sphere patch's grazing rays, isa_difference) at most
+// as many as the coverage bar allows, kMaxEdgeFlipShare of those edge pixels.
 //
 // FACET_DIFF_SEEDS=N runs seeds 0..N-1 (default kDefaultSeeds, fewer in sanitizer builds);
 // FACET_DIFF_SEED=S runs seed S alone and prints its scene. A failing seed prints its
@@ -154,14 +156,28 @@ long twin_pixels(const FrameBuffers& img) {
   return n;
 }
 
-// The cross-ISA difference of `b` against `a` (the scalar build).
+// Whether (x, y) of `img` has a 3x3 neighbour with another id (the canvas border counts).
+bool id_edge(const FrameBuffers& img, int x, int y) {
+  for (int dy = -1; dy <= 1; ++dy)
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int u = x + dx, v = y + dy;
+      if (u < 0 || v < 0 || u >= img.width || v >= img.height || img.id_at(u, v) != img.id_at(x, y)) return true;
+    }
+  return false;
+}
+
+// The cross-ISA difference of `b` against `a` (the scalar build). Curved frames
+// (`silhouettes_apart`): a sphere patch's pixel where the view ray grazes the sphere has a
+// hit that moves by sqrt(rounding) (the root of b^2 - a q near 0), so its color differs
+// between ISAs by more than elsewhere; those pixels, at an id edge, are counted apart
+// (silhouette_over), and `color` is the largest difference over the others.
 struct IsaDifference {
-  long coverage = 0, ids = 0;
+  long coverage = 0, ids = 0, edges = 0, silhouette_over = 0;
   int color = 0;
   double depth_relative = 0;
 };
 
-IsaDifference isa_difference(const FrameBuffers& a, const FrameBuffers& b) {
+IsaDifference isa_difference(const FrameBuffers& a, const FrameBuffers& b, bool silhouettes_apart) {
   IsaDifference d;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
@@ -171,7 +187,13 @@ IsaDifference isa_difference(const FrameBuffers& a, const FrameBuffers& b) {
       }
       if (!a.covered(x, y)) continue;
       d.ids += a.id_at(x, y) != b.id_at(x, y);
-      d.color = std::max(d.color, channel_error(a, x, y, b, x, y));
+      const int e = channel_error(a, x, y, b, x, y);
+      if (silhouettes_apart && id_edge(a, x, y)) {
+        ++d.edges;
+        d.silhouette_over += e > kMaxIsaColorDifference;
+      } else {
+        d.color = std::max(d.color, e);
+      }
       const double za = a.depth_at(x, y), zb = b.depth_at(x, y);
       d.depth_relative = std::max(d.depth_relative, std::fabs(za - zb) / std::max(std::fabs(za), 1e-30));
     }
@@ -295,17 +317,22 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
       outputs.push_back(std::move(out));
     }
     for (std::size_t k = 1; k < outputs.size(); ++k) {
-      const IsaDifference d = isa_difference(outputs[0], outputs[k]);
+      const IsaDifference d = isa_difference(outputs[0], outputs[k], rs.shading == Shading::curved);
       t.isa.coverage = std::max(t.isa.coverage, d.coverage);
       t.isa.ids = std::max(t.isa.ids, d.ids);
       t.isa.color = std::max(t.isa.color, d.color);
+      t.isa.silhouette_over += d.silhouette_over;
       t.isa.depth_relative = std::max(t.isa.depth_relative, d.depth_relative);
+      const long silhouette_allowed = std::max<long>(kSmallImageAllowance, long(kMaxEdgeFlipShare * double(d.edges)));
       if (d.coverage != 0 || d.ids != 0 || d.color > kMaxIsaColorDifference ||
-          d.depth_relative > kMaxIsaDepthRelative) {
+          d.silhouette_over > silhouette_allowed || d.depth_relative > kMaxIsaDepthRelative) {
         ok = false;
         char buf[200];
-        std::snprintf(buf, sizeof buf, "%s vs %s: coverage differs at %ld px, ids at %ld, color by %d, 1/z by %.3g\n",
-                      to_string(isas[k]), to_string(isas[0]), d.coverage, d.ids, d.color, d.depth_relative);
+        std::snprintf(buf, sizeof buf,
+                      "%s vs %s: coverage differs at %ld px, ids at %ld, color by %d, curved silhouette pixels over "
+                      "%d levels %ld, 1/z by %.3g\n",
+                      to_string(isas[k]), to_string(isas[0]), d.coverage, d.ids, d.color, kMaxIsaColorDifference,
+                      d.silhouette_over, d.depth_relative);
         report += buf;
       }
     }
@@ -325,14 +352,14 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
                 "of the edge pixels "
                 "(seed %llu); pixels over 1 level (3x3) %ld; worst error %d strict, %d against the 3x3 neighbourhood, "
                 "%d leaving out flips (seed %llu);\nacross ISAs vs scalar: coverage %ld px, ids %ld px, color %d "
-                "levels, 1/z %.3g "
+                "levels (curved silhouette pixels over it: %ld in all), 1/z %.3g "
                 "relative (largest over all scenes); %ld failing seeds",
                 t.scenes, static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + count - 1),
                 kinds.c_str(), t.pixels, isas.size(), t.compared, seconds, t.mismatch, t.flips,
                 100 * t.worst_mismatch_share, static_cast<unsigned long long>(t.worst_mismatch_seed), t.over_1,
                 t.worst_error, t.worst_error_neighbourhood, t.worst_shading_error,
                 static_cast<unsigned long long>(t.worst_error_seed), t.isa.coverage, t.isa.ids, t.isa.color,
-                t.isa.depth_relative, t.failures);
+                t.isa.silhouette_over, t.isa.depth_relative, t.failures);
   MESSAGE(std::string(buf));
   CHECK(t.failures == 0);
 }

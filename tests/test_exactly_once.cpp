@@ -43,11 +43,16 @@ namespace {
 
 constexpr Isa kAllIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon};
 
-// The smallest budget create() accepts for a canvas: one bin block per tile plus one, and
-// 16 + 2 kMaxPiecesPerTriangle Phong records (lib/renderer/renderer.cpp).
+// The smallest budget create() accepts for a canvas: its bin blocks (one per tile plus one,
+// or an eighth of the budget when that is more) and 16 + 2 kMaxPiecesPerTriangle records
+// of the largest layout (lib/renderer/renderer.cpp).
 std::size_t min_budget(int w, int h) {
   const std::size_t tiles = std::size_t(pipeline::tiles_for(w)) * std::size_t(pipeline::tiles_for(h));
-  return (tiles + 1) * sizeof(pipeline::BinBlock) + (16 + 2 * pipeline::kMaxPiecesPerTriangle) * pipeline::kTriangleRecordBytes;
+  const std::size_t block = sizeof(pipeline::BinBlock);
+  const std::size_t records = (16 + 2 * pipeline::kMaxPiecesPerTriangle) * pipeline::kTriangleRecordBytes;
+  std::size_t budget = (tiles + 1) * block + records;
+  while (budget < std::max(tiles + 1, budget / 8 / block) * block + records) budget += block;
+  return budget;
 }
 
 struct Case {
