@@ -74,7 +74,7 @@ const char* const kRenderKeys[] = {
     "scene", "divs", "width", "height", "shading", "renderer", "isa", "quality", "threads", "tasking", "frames",
     "warmup_frames", "ids", "median_ms", "p99_ms", "min_ms", "frame_ms", "geometry_ms", "binning_ms",
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
-    "triangles_clipped", "triangles_drawn", "curved_planar", "curved_misfit", "instances_culled",
+    "triangles_clipped", "triangles_drawn", "curved_planar", "curved_misfit", "curved_patches", "instances_culled",
     "culled_back_face", "culled_zero_area", "culled_off_screen", "culled_between_centers", "tiles_rasterized",
     "flushes", "fragments_shaded",
     "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",
@@ -164,12 +164,17 @@ TEST_CASE("render --shading curved counts the triangles shaded as Phong, by rule
   CHECK(j["curved_planar"].get<int>() > 0);
   CHECK(j["curved_planar"].get<int>() < j["triangles_drawn"].get<int>());
   const Run text = run_facet(dir, "render --scene spheres --shading curved --size 64x64 --divs 8 --frames 1");
-  CHECK(contains(text.out, "curved: " + std::to_string(j["curved_planar"].get<int>()) + " of the drawn"));
+  // The spheres' triangles are patches (back faces at the outlines too).
+  CHECK(j["curved_patches"].get<int>() > 0);
+  CHECK(j["curved_patches"].get<int>() + j["curved_planar"].get<int>() <= j["triangles_drawn"].get<int>());
+  CHECK(contains(text.out, "curved: " + std::to_string(j["curved_patches"].get<int>()) + " sphere patches; " +
+                               std::to_string(j["curved_planar"].get<int>()) + " of the drawn"));
   const Run phong = run_facet(dir, "render --scene spheres --shading phong --size 64x64 --divs 8 --frames 1 --json");
   REQUIRE(phong.exit_code == 0);
   const nlohmann::json p = nlohmann::json::parse(phong.out);
   CHECK(p["curved_planar"] == 0);
   CHECK(p["curved_misfit"] == 0);
+  CHECK(p["curved_patches"] == 0);
   CHECK(!contains(run_facet(dir, "render --scene spheres --size 64x64 --divs 8 --frames 1").out, "curved:"));
 }
 

@@ -21,7 +21,9 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   rasterized), curved_planar, curved_misfit (curved shading, fast renderer: of
   triangles_drawn, those shaded as plain Phong because their corner normals agree or
   describe their plane, and because no sphere fits them, a crease or inconsistent
-  normals; 0 in other modes and for the reference), instances_culled,
+  normals; 0 in other modes and for the reference), curved_patches (curved shading,
+  fast renderer: of triangles_drawn, the sphere patches, drawn with their sphere's
+  coverage and depth, back faces at a silhouette included), instances_culled,
   culled_back_face, culled_zero_area, culled_off_screen, culled_between_centers
   (triangles_culled by cause; they add up to it),
   tiles_rasterized, flushes, fragments_shaded (pixels shaded after the depth test),
@@ -101,6 +103,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["triangles_drawn"] = run.stats.triangles_binned;
   j["curved_planar"] = run.stats.curved_planar;
   j["curved_misfit"] = run.stats.curved_misfit;
+  j["curved_patches"] = run.stats.curved_patches;
   j["instances_culled"] = run.stats.instances_culled;
   j["culled_back_face"] = run.stats.culled_back_face;
   j["culled_zero_area"] = run.stats.culled_zero_area;
@@ -162,9 +165,11 @@ std::string human_summary(const RenderRun& run) {
                  (unsigned long long)s.triangles_culled, (unsigned long long)s.triangles_clipped,
                  (unsigned long long)s.triangles_binned);
   if (run.shading == Shading::curved && run.renderer == "fast")
-    text += format("  curved: %llu of the drawn triangles shaded as Phong: %llu planar, %llu misfit (no sphere fits)\n",
-                   (unsigned long long)(s.curved_planar + s.curved_misfit), (unsigned long long)s.curved_planar,
-                   (unsigned long long)s.curved_misfit);
+    text += format(
+        "  curved: %llu sphere patches; %llu of the drawn triangles shaded as Phong: %llu planar, %llu misfit (no "
+        "sphere fits)\n",
+        (unsigned long long)s.curved_patches, (unsigned long long)(s.curved_planar + s.curved_misfit),
+        (unsigned long long)s.curved_planar, (unsigned long long)s.curved_misfit);
   text += format("  pixels: %llu covered, %llu fragments shaded; renderer memory %.1f MiB\n",
                  (unsigned long long)run.pixels_covered, (unsigned long long)s.fragments_shaded,
                  double(run.memory_bytes) / (1024.0 * 1024.0));
