@@ -217,7 +217,7 @@ Frame* prepare(const Config& c, std::string& error) {
   // Laid out for the mode, as the renderer lays its arena out per frame.
   const int planes = attribute_planes(c.shading);
   f.arena.assign(std::size_t(capacity) * record_bytes(planes), std::byte{0});
-  f.store = lay_out_triangle_store(f.arena.data(), f.arena.size(), planes);
+  f.store = lay_out_triangle_store(f.arena.data(), f.arena.size(), planes, c.shading == Shading::curved);
   f.capacity = f.store.capacity;
   if (!f.run_geometry()) return fail("geometry: the bench's triangle store ran full");
 
@@ -331,7 +331,7 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQ
 }
 
 void register_matrix() {
-  const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+  const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
   const std::pair<int, int> sizes[] = {{600, 600}, {1920, 1080}, {3840, 2160}};
   const int divs_list[] = {15, 150, 700};
   const Stage stages[] = {Stage::geometry, Stage::binning, Stage::raster, Stage::shade};

@@ -102,20 +102,23 @@ PatchSetup make_patch(const double sphere[4], const float* const p[3], bool fron
   const double r = sphere[3];
   const double q = dot(c, c) - r * r;
   if (!(r > 0) || !(q > 0)) return PatchSetup::none;
-  V3 u[3], unit[3];
-  double far_corner = 0;
+  V3 u[3];
+  double far2 = 0, len[3];
   for (int k = 0; k < 3; ++k) {
     u[k] = sub(V3{p[k][0], p[k][1], p[k][2]}, c);
-    const double len = std::sqrt(dot(u[k], u[k]));
-    if (!(len > 0)) return PatchSetup::none;
-    unit[k] = scaled(u[k], 1.0 / len);
-    far_corner = std::max(far_corner, len);
+    len[k] = std::sqrt(dot(u[k], u[k]));
+    if (!(len[k] > 0)) return PatchSetup::none;
+    far2 = std::max(far2, len[k]);
   }
+  const double far_corner = far2;
   // Visibility (back faces: a front face's patch has points that face the camera, and one
   // that had none would draw nothing), without an arccosine: with S the cap's radius, H
   // the horizon's angle and E the slack, visible when angle(mean, -c) < S + H + E, i.e.
   // when S + H + E >= pi or mean.(-c/|c|) > cos(S + H + E), by the angle-sum formulas.
-  if (!front && hidden(c, r, unit)) return PatchSetup::hidden;
+  if (!front) {
+    const V3 unit[3] = {scaled(u[0], 1.0 / len[0]), scaled(u[1], 1.0 / len[1]), scaled(u[2], 1.0 / len[2])};
+    if (hidden(c, r, unit)) return PatchSetup::hidden;
+  }
   V3 normal = cross(sub(u[1], u[0]), sub(u[2], u[0]));
   const double nlen = std::sqrt(dot(normal, normal));
   if (!(nlen > 0)) return PatchSetup::none;
@@ -128,18 +131,19 @@ PatchSetup make_patch(const double sphere[4], const float* const p[3], bool fron
     for (double l : scale) {
       const V3 h{c[0] + l * u[k][0], c[1] + l * u[k][1], c[2] + l * u[k][2]};
       if (!(h[2] >= 1.0)) return PatchSetup::none;  // behind the near plane
-      const double sx = 0.5 * width + h[0] / h[2] * height, sy = 0.5 * height - h[1] / h[2] * height;
+      const double to_screen = height / h[2];
+      const double sx = 0.5 * width + h[0] * to_screen, sy = 0.5 * height - h[1] * to_screen;
       lo_x = std::min(lo_x, sx), hi_x = std::max(hi_x, sx);
       lo_y = std::min(lo_y, sy), hi_y = std::max(hi_y, sy);
       near_z = std::min(near_z, h[2]);
     }
   constexpr double kGuard = 16000;
   if (!(lo_x >= -kGuard && hi_x <= kGuard && lo_y >= -kGuard && hi_y <= kGuard)) return PatchSetup::none;
-  // Pixel centers px + 0.5 in [lo, hi], widened by one pixel each way for the float lanes.
-  out.x0 = std::max(0, int(std::floor(lo_x - 0.5)));
-  out.x1 = std::min(width - 1, int(std::ceil(hi_x - 0.5)));
-  out.y0 = std::max(0, int(std::floor(lo_y - 0.5)));
-  out.y1 = std::min(height - 1, int(std::ceil(hi_y - 0.5)));
+  // Pixel centers px + 0.5 in [lo, hi], widened by a thousandth of a pixel for rounding.
+  out.x0 = std::max(0, int(std::ceil(lo_x - 0.501)));
+  out.x1 = std::min(width - 1, int(std::floor(hi_x - 0.499)));
+  out.y0 = std::max(0, int(std::ceil(lo_y - 0.501)));
+  out.y1 = std::min(height - 1, int(std::floor(hi_y - 0.499)));
   if (out.x0 > out.x1 || out.y0 > out.y1) return PatchSetup::off_screen;
   float* b = out.block;
   b[ShadeStore::kPatchMaxInvZ] = float((1.0 / near_z) * (1.0 + 0x1p-16));

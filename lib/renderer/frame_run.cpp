@@ -56,9 +56,7 @@ FrameRun::FrameRun(Renderer::Impl& renderer, const SceneParts& scene, const Prep
   tiles_.accepted_rectangle = skips.accepted_rectangle;
   tiles_.block_level = skips.block_level;
   tiles_.block_depth = skips.block_depth;
-  // Not in curved frames: a sphere patch lies nearer than its record's plane, which the
-  // drop's depth comparison reads (tile/tile_kernel_impl.hpp, covered_start).
-  tiles_.covered_drop = skips.covered_drop && shading != Shading::curved;
+  tiles_.covered_drop = skips.covered_drop && tiles_.covered_drop;  // never in curved frames (make_tile_frame)
   tiles_.covered_clear = skips.covered_clear;
   tiles_.view_cleared = renderer.settings.view_cleared;
   stats.unchanged_no_history = keep_unchanged_ && !history_;

@@ -28,7 +28,10 @@ TileFrame make_tile_frame(const TriangleStore& store, const TileBins& bins, cons
   tf.lights = &lights;
   tf.background = background_rgba(background);
   tf.tile_far = depth.tile_far;
-  tf.accepted_rectangle = tf.block_level = tf.block_depth = tf.covered_drop = tf.covered_clear = true;
+  tf.accepted_rectangle = tf.block_level = tf.block_depth = tf.covered_clear = true;
+  // Not in curved frames: a sphere patch lies nearer than its record's plane, which the
+  // drop's depth comparison reads (tile/tile_kernel_impl.hpp, covered_start).
+  tf.covered_drop = shading != Shading::curved;
   tf.view_cleared = false;
   return tf;
 }
