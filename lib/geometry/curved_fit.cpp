@@ -168,28 +168,32 @@ PatchSetup make_patch(const double sphere[4], const float* const p[3], bool fron
 
 namespace facet::pipeline {
 
-// A patch point X = c + r u faces the camera where u.X < 0. Over the patch, u stays within
-// the cap of the corner directions u_k (angle at most 2 S from each, S the cap's radius),
-// u_k within 1/256 radian of n_k (the fit's residual rule), and X's direction within V of
-// p_k's (V: the longest edge over the nearest corner's distance, twice for the bulge): so
-// u.X/|X| >= n_k.p_k/|p_k| - 2 S - 2/256 - V. The cap's radius is bounded by its chords,
-// S <= (pi/2) max |n_k - n_mean| (an angle a has chord 2 sin(a/2) >= 2a/pi for a <= pi).
+// A patch point X = c + r u faces the camera where u.X < 0. Over the patch u is the radial
+// projection y / |y| of a point y of the triangle conv(u_k) (|y| <= 1), so for any w with
+// u_k.w >= 0 at every corner, u.w = y.w / |y| >= min_k u_k.w: a linear function's least
+// value on the patch is at a corner. With w = m, the direction to the triangle's centroid,
+// and X's direction within V of m: u.X / |X| >= min_k u_k.m - V. The fit's residual rule
+// keeps u_k within 1/256 radian of n_k (0.008 in u_k.m, with normalization's slack); V is
+// at most 2.5 L / the nearest corner's distance (L the longest edge; the patch's hull lies
+// within 2 L of the centroid) while L < near / 10.
 bool surely_hidden(const float* const p[3], const float n[3][3]) {
-  float mean[3], g = 2.0f, near = 3.4e38f, edge = 0.0f, spread = 0.0f;
-  for (int r = 0; r < 3; ++r) mean[r] = (n[0][r] + n[1][r] + n[2][r]) * (1.0f / 3.0f);
+  float m[3], near = 3.4e38f, edge = 0.0f;
+  for (int r = 0; r < 3; ++r) m[r] = p[0][r] + p[1][r] + p[2][r];
+  const float inv_m = 1.0f / std::sqrt(m[0] * m[0] + m[1] * m[1] + m[2] * m[2]);
+  float g = 2.0f;
   for (int k = 0; k < 3; ++k) {
-    const float len = std::sqrt(p[k][0] * p[k][0] + p[k][1] * p[k][1] + p[k][2] * p[k][2]);
-    g = std::min(g, (n[k][0] * p[k][0] + n[k][1] * p[k][1] + n[k][2] * p[k][2]) / len);
-    near = std::min(near, len);
-    float e2 = 0.0f, s2 = 0.0f;
+    near = std::min(near, std::sqrt(p[k][0] * p[k][0] + p[k][1] * p[k][1] + p[k][2] * p[k][2]));
+    g = std::min(g, (n[k][0] * m[0] + n[k][1] * m[1] + n[k][2] * m[2]) * inv_m);
+    float e2 = 0.0f;
     for (int r = 0; r < 3; ++r) {
-      const float e = p[(k + 1) % 3][r] - p[k][r], s = n[k][r] - mean[r];
-      e2 += e * e, s2 += s * s;
+      const float e = p[(k + 1) % 3][r] - p[k][r];
+      e2 += e * e;
     }
-    edge = std::max(edge, e2), spread = std::max(spread, s2);
+    edge = std::max(edge, e2);
   }
-  const float turn = 3.1416f * std::sqrt(spread) + 2.0f / 256 + 2.0f * std::sqrt(edge) / near;
-  return g > turn + 0.01f;  // 0.01: float rounding, with room
+  edge = std::sqrt(edge);
+  if (!(edge < 0.1f * near)) return false;
+  return g > 0.008f + 2.5f * edge / near + 0.01f;  // 0.01: float rounding, with room
 }
 
 }  // namespace facet::pipeline

@@ -59,8 +59,9 @@ PatchSetup make_patch(const double sphere[4], const float* const p[3], bool fron
                       Patch& out);
 
 // A cheap test, before any fit, that a back face's patch cannot face the camera (it draws
-// nothing): every corner's normal n_k points away from its view ray, n_k.p_k / |p_k|, by
-// more than the normals' spread and the view angle the triangle subtends can turn it.
+// nothing): every corner's normal points away from the direction to the triangle's
+// centroid by more than the view angle the patch subtends and the fit's residual can turn
+// it (curved_fit.cpp gives the bound).
 bool surely_hidden(const float* const p[3], const float n[3][3]);
 
 }  // namespace facet::pipeline

@@ -622,6 +622,11 @@ void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[
     snapped.X[k] = v[k]->X;
     snapped.Y[k] = v[k]->Y;
   }
+  // The mesh's own box (scissored to the view; empty when no center lies in it), moved
+  // into the band with the rest below.
+  set_pixel_box(snapped, c.view.width, c.view.height);
+  std::int16_t mesh_box[4] = {std::int16_t(snapped.x0 - c.view.band.x), std::int16_t(snapped.y0 - c.view.band.y),
+                              std::int16_t(snapped.x1 - c.view.band.x), std::int16_t(snapped.y1 - c.view.band.y)};
   snapped.x0 = patch.x0, snapped.y0 = patch.y0, snapped.x1 = patch.x1, snapped.y1 = patch.y1;
   if (!to_band(snapped, c.view.band)) {
     count_cull(c.counts, CullCause::kOffScreen);
@@ -638,7 +643,9 @@ void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[
   const std::uint32_t t = c.sink.first + c.sink.count - 1;
   if (!front)
     for (auto& e : c.sink.raster[t].edge) e = {-1, 0, 0};
-  std::copy_n(patch.block, ShadeStore::kPatchFloats, c.sink.store.patch_block(t));
+  float* block = c.sink.store.patch_block(t);
+  std::copy_n(patch.block, ShadeStore::kPatchMeshBox, block);
+  std::memcpy(block + ShadeStore::kPatchMeshBox, mesh_box, sizeof mesh_box);
   ++c.counts.curved_patches;
 }
 

@@ -78,11 +78,13 @@ struct ShadeStore {
   // kPatchFloats per record side by side (pass 1 reads them together): q = |c|^2 - r^2
   // (0: the record is no patch, and the rest is 0), centre c, 1/q, the patch's largest
   // 1/z (a bound for hierarchical depth), then per side k the inward unit normal m_k of the
-  // cone plane through c and the triangle's corners k, k + 1, and d_k = m_k.c - 1e-4 r. A
-  // patch whose triangle faces away has edges that reject every pixel (a = b = 0, c = -1):
-  // only its patch is drawn.
-  static constexpr int kPatchFloats = 18;
-  static constexpr int kPatchQ = 0, kPatchC = 1, kPatchInvQ = 4, kPatchMaxInvZ = 5;
+  // cone plane through c and the triangle's corners k, k + 1, and d_k = m_k.c - 1e-4 r;
+  // last the triangle's own pixel box (four int16 in two floats' bytes, band coordinates),
+  // where its mesh is drawn, inside the record's box, which holds the patch. A patch whose
+  // triangle faces away has edges that reject every pixel (a = b = 0, c = -1): only its
+  // patch is drawn.
+  static constexpr int kPatchFloats = 20;
+  static constexpr int kPatchQ = 0, kPatchC = 1, kPatchInvQ = 4, kPatchMaxInvZ = 5, kPatchMeshBox = 18;
   static constexpr int patch_side(int k) { return 6 + 4 * k; }
   float* patch = nullptr;
 
@@ -109,8 +111,8 @@ constexpr int attribute_planes(Shading shading) {
          : shading == Shading::gouraud                           ? 1
                                                                  : 0;
 }
-// The most any mode costs (curved: 236 bytes).
+// The most any mode costs (curved: 244 bytes).
 constexpr std::size_t kTriangleRecordBytes = record_bytes(ShadeStore::kPlanes, true);
-static_assert(record_bytes(ShadeStore::kPlanes) == 140 && kTriangleRecordBytes == 236);
+static_assert(record_bytes(ShadeStore::kPlanes) == 140 && kTriangleRecordBytes == 244);
 
 }  // namespace facet::pipeline

@@ -227,6 +227,16 @@ struct TileKernelImpl {
                 cx1 = std::max(cx1, box.x1);
                 tc.depth_rejected += rasterize_patch(f, s, t, pb, tt, box);
               }
+              // The mesh only over the triangle's own box.
+              std::int16_t mb[4];
+              std::memcpy(mb, pb + ShadeStore::kPatchMeshBox, sizeof mb);
+              box.x0 = std::max(box.x0, mb[0] - at.ox), box.x1 = std::min(box.x1, mb[2] - at.ox);
+              box.y0 = std::max(box.y0, mb[1] - at.oy), box.y1 = std::min(box.y1, mb[3] - at.oy);
+              box.xs = box.x0 & ~(W - 1);
+              if (box.empty()) {
+                ++tc.pairs_out;
+                continue;
+              }
             }
           }
         }
@@ -548,6 +558,7 @@ struct TileKernelImpl {
       const I d = Ops::load(dp);
       const auto pass = inside & (zb > d);
       rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
+      if (!Ops::any(pass)) continue;  // hidden (a sphere patch's mesh behind its patch): no stores
       Ops::store(dp, Ops::select(pass, zb, d));
       Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
       if constexpr (kPlanes > 0) {
@@ -647,6 +658,7 @@ struct TileKernelImpl {
         const I d = Ops::load(dp);
         const auto pass = inside & (zb > d);
         rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
+        if (!Ops::any(pass)) continue;  // hidden (a sphere patch's mesh behind its patch): no stores
         Ops::store(dp, Ops::select(pass, zb, d));
         std::uint32_t* wp = wrow + i;
         Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
