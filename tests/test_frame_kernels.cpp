@@ -27,7 +27,7 @@ using namespace facet;
 
 namespace {
 
-constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
 constexpr ShadingQuality kQualities[] = {kQualityStandard, kQualityFastest};
 
@@ -144,10 +144,11 @@ TEST_CASE("light keys: chosen from the light counts and the materials") {
   // Every key of the table has its own index; a key without a variant takes the general one.
   for (int k = 0; k < simd::kLightKeys; ++k) CHECK(simd::light_key_index(simd::kLightKeyTable[k]) == k);
   CHECK(simd::light_key_index(simd::LightKey{0, 0, true}) == 0);
-  // Pass 2's variants are for Phong only; batch lighting's for any mode.
+  // Pass 2's variants are for Phong and curved; batch lighting's for any mode.
   CHECK(pipeline::ShadeKernels::tile_index(Shading::gouraud, simd::LightKey{1, 0, true}, true) == 0);
   CHECK(pipeline::ShadeKernels::tile_index(Shading::phong, simd::LightKey{1, 0, true}, false) == 0);
   CHECK(pipeline::ShadeKernels::tile_index(Shading::phong, simd::LightKey{1, 0, true}, true) != 0);
+  CHECK(pipeline::ShadeKernels::tile_index(Shading::curved, simd::LightKey{1, 0, true}, true) != 0);
   CHECK(pipeline::ShadeKernels::light_batch_index(simd::LightKey{1, 0, true}, true) != 0);
 }
 

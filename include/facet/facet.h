@@ -145,7 +145,8 @@ facet_status_code facet_memory_required(const facet_renderer_settings* settings,
 /* ---- frames ---------------------------------------------------------------------- */
 
 /* facet::Shading (facet/shading.hpp); FACET_CURVED is Shading::curved, Phong lit on the sphere
- * fitted to each triangle's corners and normals (docs/design.md section 2). */
+ * fitted to each triangle's corners and normals, a convex fit drawn as that sphere's patch
+ * (docs/design.md section 2). */
 typedef enum facet_shading {
   FACET_FLAT = 0,
   FACET_GOURAUD,

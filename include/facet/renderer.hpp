@@ -70,7 +70,7 @@ struct RendererSettings {
   int max_height = 1080;
   int threads = 0;        // 0 = all cores; 1 = no worker threads at all; at most kMaxThreads
   // Memory for triangle setup data (per triangle: 88 B flat, 108 B Gouraud, 140 B Phong,
-  // 164 B curved) and
+  // 244 B curved) and
   // bins (an eighth of it) together.
   // A frame needing more is flushed: same pixels, more tile-stage passes.
   std::size_t bin_budget_bytes = std::size_t(64) << 20;

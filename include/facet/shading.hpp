@@ -12,7 +12,8 @@ enum class Shading {
   gouraud,  // at the three corners; illumination interpolated perspective-correctly
   phong,    // normals interpolated and normalized per pixel, P recovered from (x', y', 1/z)
   curved,   // Phong on the sphere fitted to each triangle's corners and normals, where the
-            // view ray meets it; plain Phong where the fit does not hold (section 2)
+            // view ray meets it, and a convex fit drawn with that sphere's coverage and
+            // depth (a sphere patch); plain Phong where the fit does not hold (section 2)
 };
 
 const char* to_string(Shading s);
