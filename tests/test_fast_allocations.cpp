@@ -159,7 +159,7 @@ void operator delete[](void* p, std::align_val_t, const std::nothrow_t&) noexcep
 
 namespace {
 
-constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 
 struct Counts {
   std::uint64_t allocations = 0, deallocations = 0;

@@ -44,7 +44,7 @@ const tbb::global_control kAllowEightThreads{tbb::global_control::max_allowed_pa
                                              std::size_t(std::max(8, tbb::info::default_concurrency()))};
 #endif
 
-constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 
 RendererSettings settings_for(int max_width, int max_height, int threads) {
   RendererSettings s;

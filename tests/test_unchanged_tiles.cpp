@@ -33,7 +33,7 @@ using facet::test::name;
 
 namespace {
 
-constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong};
+constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 constexpr int kTile = 64;
 const int kFrames = facet::test::kSanitized ? 8 : 20;
 

@@ -72,6 +72,12 @@ std::uint64_t tile_input_hash(const TileFrame& f, int tile, std::uint64_t seed) 
       const std::uint32_t t = block.entry[k];
       h.bytes(&f.raster[t], sizeof(RasterRecord));
       if (plane_bytes) h.bytes(s.plane_block(t), plane_bytes);
+      if (s.curved) {  // the sphere and its patch (a patch's raster record does not hold them)
+        float sphere[ShadeStore::kCurvedFields];
+        for (int k = 0; k < ShadeStore::kCurvedFields; ++k) sphere[k] = s.curved_field(k)[t];
+        h.bytes(sphere, sizeof sphere);
+        h.bytes(s.patch_block(t), sizeof(float) * ShadeStore::kPatchFloats);
+      }
       const float spec = s.specular ? s.specular[t] : 0.0f, cut = s.specular_cut ? s.specular_cut[t] : 0.0f;
       std::uint32_t rest[4] = {s.rgba[t], s.id[t], 0, 0};
       std::memcpy(&rest[2], &spec, 4);
