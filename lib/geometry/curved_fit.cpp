@@ -59,31 +59,32 @@ CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[Sha
 }
 
 namespace {
-using V3 = std::array<double, 3>;
+// In float: the patch is stored in float, and its box and bounds carry slack for it.
+using V3 = std::array<float, 3>;
 V3 sub(const V3& a, const V3& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-double dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
+float dot(const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; }
 V3 cross(const V3& a, const V3& b) {
   return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
 }
-V3 scaled(const V3& a, double s) { return {a[0] * s, a[1] * s, a[2] * s}; }
+V3 scaled(const V3& a, float s) { return {a[0] * s, a[1] * s, a[2] * s}; }
 // Whether no point of the patch with corner directions `unit` faces the camera (see
 // make_patch).
-bool hidden(const V3& c, double r, const V3 unit[3]) {
+bool hidden(const V3& c, float r, const V3 unit[3]) {
   using L = PatchLimits;
   V3 mean{unit[0][0] + unit[1][0] + unit[2][0], unit[0][1] + unit[1][1] + unit[2][1],
           unit[0][2] + unit[1][2] + unit[2][2]};
-  const double mlen = std::sqrt(dot(mean, mean));
+  const float mlen = std::sqrt(dot(mean, mean));
   if (!(mlen > 0)) return false;
-  mean = scaled(mean, 1.0 / mlen);
-  double cos_s = 1;
+  mean = scaled(mean, 1.0f / mlen);
+  float cos_s = 1;
   for (int k = 0; k < 3; ++k) cos_s = std::min(cos_s, dot(mean, unit[k]));
-  cos_s = std::max(cos_s, -1.0);
-  const double sin_s = std::sqrt(std::max(0.0, 1 - cos_s * cos_s));
-  const double clen = std::sqrt(dot(c, c));
-  const double cos_h = r / clen, sin_h = std::sqrt(std::max(0.0, 1 - cos_h * cos_h));
-  const double cos_sh = cos_s * cos_h - sin_s * sin_h, sin_sh = sin_s * cos_h + cos_s * sin_h;
-  const double cos_e = 1 - 0.5 * L::kHorizonSlack * L::kHorizonSlack, sin_e = L::kHorizonSlack;  // to 1e-12
-  const double cos_t = cos_sh * cos_e - sin_sh * sin_e, sin_t = sin_sh * cos_e + cos_sh * sin_e;
+  cos_s = std::max(cos_s, -1.0f);
+  const float sin_s = std::sqrt(std::max(0.0f, 1 - cos_s * cos_s));
+  const float clen = std::sqrt(dot(c, c));
+  const float cos_h = r / clen, sin_h = std::sqrt(std::max(0.0f, 1 - cos_h * cos_h));
+  const float cos_sh = cos_s * cos_h - sin_s * sin_h, sin_sh = sin_s * cos_h + cos_s * sin_h;
+  const float cos_e = float(1 - 0.5 * L::kHorizonSlack * L::kHorizonSlack), sin_e = float(L::kHorizonSlack);
+  const float cos_t = cos_sh * cos_e - sin_sh * sin_e, sin_t = sin_sh * cos_e + cos_sh * sin_e;
   return sin_t > 0 && !(-dot(mean, c) / clen > cos_t);
 }
 }  // namespace
@@ -98,68 +99,69 @@ bool hidden(const V3& c, double r, const V3 unit[3]) {
 PatchSetup make_patch(const double sphere[4], const float* const p[3], bool front, int width, int height,
                       Patch& out) {
   using L = PatchLimits;
-  const V3 c{sphere[0], sphere[1], sphere[2]};
-  const double r = sphere[3];
-  const double q = dot(c, c) - r * r;
+  // q in double: |c|^2 - r^2 cancels when the camera is near the sphere.
+  const double q = sphere[0] * sphere[0] + sphere[1] * sphere[1] + sphere[2] * sphere[2] - sphere[3] * sphere[3];
+  const V3 c{float(sphere[0]), float(sphere[1]), float(sphere[2])};
+  const float r = float(sphere[3]);
   if (!(r > 0) || !(q > 0)) return PatchSetup::none;
   V3 u[3];
-  double far2 = 0, len[3];
+  float far2 = 0, len[3];
   for (int k = 0; k < 3; ++k) {
     u[k] = sub(V3{p[k][0], p[k][1], p[k][2]}, c);
     len[k] = std::sqrt(dot(u[k], u[k]));
     if (!(len[k] > 0)) return PatchSetup::none;
     far2 = std::max(far2, len[k]);
   }
-  const double far_corner = far2;
+  const float far_corner = far2;
   // Visibility (back faces: a front face's patch has points that face the camera, and one
   // that had none would draw nothing), without an arccosine: with S the cap's radius, H
   // the horizon's angle and E the slack, visible when angle(mean, -c) < S + H + E, i.e.
   // when S + H + E >= pi or mean.(-c/|c|) > cos(S + H + E), by the angle-sum formulas.
   if (!front) {
-    const V3 unit[3] = {scaled(u[0], 1.0 / len[0]), scaled(u[1], 1.0 / len[1]), scaled(u[2], 1.0 / len[2])};
+    const V3 unit[3] = {scaled(u[0], 1.0f / len[0]), scaled(u[1], 1.0f / len[1]), scaled(u[2], 1.0f / len[2])};
     if (hidden(c, r, unit)) return PatchSetup::hidden;
   }
   V3 normal = cross(sub(u[1], u[0]), sub(u[2], u[0]));
-  const double nlen = std::sqrt(dot(normal, normal));
+  const float nlen = std::sqrt(dot(normal, normal));
   if (!(nlen > 0)) return PatchSetup::none;
-  const double d = std::fabs(dot(scaled(normal, 1.0 / nlen), u[0]));
-  if (!(d >= L::kMinPlaneDistance * r)) return PatchSetup::none;
+  const float d = std::fabs(dot(normal, u[0])) / nlen;
+  if (!(d >= float(L::kMinPlaneDistance) * r)) return PatchSetup::none;
   // The box of the hull, and the nearest z on it.
-  const double scale[2] = {std::min(1.0, r / far_corner), r / d};
-  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, near_z = 1e300;
+  const float scale[2] = {std::min(1.0f, r / far_corner), r / d};
+  float lo_x = 3e38f, hi_x = -3e38f, lo_y = 3e38f, hi_y = -3e38f, near_z = 3e38f;
   for (int k = 0; k < 3; ++k)
-    for (double l : scale) {
+    for (float l : scale) {
       const V3 h{c[0] + l * u[k][0], c[1] + l * u[k][1], c[2] + l * u[k][2]};
-      if (!(h[2] >= 1.0)) return PatchSetup::none;  // behind the near plane
-      const double to_screen = height / h[2];
-      const double sx = 0.5 * width + h[0] * to_screen, sy = 0.5 * height - h[1] * to_screen;
+      if (!(h[2] >= 1.0f)) return PatchSetup::none;  // behind the near plane
+      const float to_screen = float(height) / h[2];
+      const float sx = 0.5f * float(width) + h[0] * to_screen, sy = 0.5f * float(height) - h[1] * to_screen;
       lo_x = std::min(lo_x, sx), hi_x = std::max(hi_x, sx);
       lo_y = std::min(lo_y, sy), hi_y = std::max(hi_y, sy);
       near_z = std::min(near_z, h[2]);
     }
-  constexpr double kGuard = 16000;
+  constexpr float kGuard = 16000;
   if (!(lo_x >= -kGuard && hi_x <= kGuard && lo_y >= -kGuard && hi_y <= kGuard)) return PatchSetup::none;
-  // Pixel centers px + 0.5 in [lo, hi], widened by a thousandth of a pixel for rounding.
-  out.x0 = std::max(0, int(std::ceil(lo_x - 0.501)));
-  out.x1 = std::min(width - 1, int(std::floor(hi_x - 0.499)));
-  out.y0 = std::max(0, int(std::ceil(lo_y - 0.501)));
-  out.y1 = std::min(height - 1, int(std::floor(hi_y - 0.499)));
+  // Pixel centers px + 0.5 in [lo, hi], widened by a hundredth of a pixel for rounding
+  // (float's at the guard band's 16000 pixels is 0.001).
+  out.x0 = std::max(0, int(std::ceil(lo_x - 0.51f)));
+  out.x1 = std::min(width - 1, int(std::floor(hi_x - 0.49f)));
+  out.y0 = std::max(0, int(std::ceil(lo_y - 0.51f)));
+  out.y1 = std::min(height - 1, int(std::floor(hi_y - 0.49f)));
   if (out.x0 > out.x1 || out.y0 > out.y1) return PatchSetup::off_screen;
   float* b = out.block;
-  b[ShadeStore::kPatchMaxInvZ] = float((1.0 / near_z) * (1.0 + 0x1p-16));
-  for (int k = 0; k < 3; ++k) b[ShadeStore::kPatchC + k] = float(c[k]);
+  b[ShadeStore::kPatchMaxInvZ] = (1.0f / near_z) * (1.0f + 0x1p-16f);
+  for (int k = 0; k < 3; ++k) b[ShadeStore::kPatchC + k] = c[k];
   b[ShadeStore::kPatchQ] = float(q);
   b[ShadeStore::kPatchInvQ] = float(1.0 / q);
   for (int k = 0; k < 3; ++k) {
     // Side k: the plane through c and corners k and k + 1, its normal toward corner k + 2.
     V3 m = cross(u[k], u[(k + 1) % 3]);
-    const double len = std::sqrt(dot(m, m));
+    const float len = std::sqrt(dot(m, m));
     if (!(len > 0)) return PatchSetup::none;
-    m = scaled(m, 1.0 / len);
-    if (dot(m, u[(k + 2) % 3]) < 0) m = scaled(m, -1.0);
+    m = scaled(m, (dot(m, u[(k + 2) % 3]) < 0 ? -1.0f : 1.0f) / len);
     float* side = b + ShadeStore::patch_side(k);
-    side[0] = float(m[0]), side[1] = float(m[1]), side[2] = float(m[2]);
-    side[3] = float(dot(m, c) - L::kSideTolerance * r);
+    side[0] = m[0], side[1] = m[1], side[2] = m[2];
+    side[3] = dot(m, c) - float(L::kSideTolerance) * r;
   }
   return PatchSetup::patch;
 }
