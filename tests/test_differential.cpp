@@ -24,8 +24,9 @@
 //     instance wins no pixel, in either renderer.
 // Across ISAs (each against the scalar build): coverage and ids identical, colors within
 // kMaxIsaColorDifference, 1/z within kMaxIsaDepthRelative; in curved frames the pixels at
-// an id edge over that color bar (a sphere patch's grazing rays, isa_difference) at most
-// as many as the coverage bar allows, kMaxEdgeFlipShare of those edge pixels.
+// an id edge over that color bar or with another coverage or id (a sphere patch's grazing
+// rays, isa_difference) at most as many as the coverage bar allows, kMaxEdgeFlipShare of
+// those edge pixels (kSmallImageAllowance at least).
 //
 // FACET_DIFF_SEEDS=N runs seeds 0..N-1 (default kDefaultSeeds, fewer in sanitizer builds);
 // FACET_DIFF_SEED=S runs seed S alone and prints its scene. A failing seed prints its
@@ -167,10 +168,12 @@ bool id_edge(const FrameBuffers& img, int x, int y) {
 }
 
 // The cross-ISA difference of `b` against `a` (the scalar build). Curved frames
-// (`silhouettes_apart`): a sphere patch's pixel where the view ray grazes the sphere has a
-// hit that moves by sqrt(rounding) (the root of b^2 - a q near 0), so its color differs
-// between ISAs by more than elsewhere; those pixels, at an id edge, are counted apart
-// (silhouette_over), and `color` is the largest difference over the others.
+// (`silhouettes_apart`): where a view ray grazes a sphere patch, its hit moves by the
+// square root of the rounding (the root of b^2 - a q near 0), and the ISAs' float
+// arithmetic (fused or not, the root's estimate or IEEE) rounds differently, so there a
+// pixel's color can differ by more than elsewhere, and rarely its coverage or id. Those
+// pixels, at an id edge of `a`, are counted apart (silhouette_over: color over the bar,
+// coverage or id different); `coverage`, `ids` and `color` are over the others.
 struct IsaDifference {
   long coverage = 0, ids = 0, edges = 0, silhouette_over = 0;
   int color = 0;
@@ -181,17 +184,18 @@ IsaDifference isa_difference(const FrameBuffers& a, const FrameBuffers& b, bool 
   IsaDifference d;
   for (int y = 0; y < a.height; ++y)
     for (int x = 0; x < a.width; ++x) {
+      const bool apart = silhouettes_apart && id_edge(a, x, y);
+      d.edges += apart;
       if (a.covered(x, y) != b.covered(x, y)) {
-        ++d.coverage;
+        ++(apart ? d.silhouette_over : d.coverage);
         continue;
       }
       if (!a.covered(x, y)) continue;
-      d.ids += a.id_at(x, y) != b.id_at(x, y);
       const int e = channel_error(a, x, y, b, x, y);
-      if (silhouettes_apart && id_edge(a, x, y)) {
-        ++d.edges;
-        d.silhouette_over += e > kMaxIsaColorDifference;
+      if (apart) {
+        d.silhouette_over += a.id_at(x, y) != b.id_at(x, y) || e > kMaxIsaColorDifference;
       } else {
+        d.ids += a.id_at(x, y) != b.id_at(x, y);
         d.color = std::max(d.color, e);
       }
       const double za = a.depth_at(x, y), zb = b.depth_at(x, y);
@@ -330,7 +334,7 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
         char buf[200];
         std::snprintf(buf, sizeof buf,
                       "%s vs %s: coverage differs at %ld px, ids at %ld, color by %d, curved silhouette pixels over "
-                      "%d levels %ld, 1/z by %.3g\n",
+                      "%d levels or of another coverage or id %ld, 1/z by %.3g\n",
                       to_string(isas[k]), to_string(isas[0]), d.coverage, d.ids, d.color, kMaxIsaColorDifference,
                       d.silhouette_over, d.depth_relative);
         report += buf;
@@ -352,7 +356,7 @@ TEST_CASE("fast path matches the reference on random scenes, at every ISA") {
                 "of the edge pixels "
                 "(seed %llu); pixels over 1 level (3x3) %ld; worst error %d strict, %d against the 3x3 neighbourhood, "
                 "%d leaving out flips (seed %llu);\nacross ISAs vs scalar: coverage %ld px, ids %ld px, color %d "
-                "levels (curved silhouette pixels over it: %ld in all), 1/z %.3g "
+                "levels (curved silhouette pixels over it or of another coverage or id: %ld in all), 1/z %.3g "
                 "relative (largest over all scenes); %ld failing seeds",
                 t.scenes, static_cast<unsigned long long>(first), static_cast<unsigned long long>(first + count - 1),
                 kinds.c_str(), t.pixels, isas.size(), t.compared, seconds, t.mismatch, t.flips,
