@@ -216,7 +216,8 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
   auto small_r = make_renderer(small);
   auto big_r = make_renderer(big);
 
-  for (Shading mode : {Shading::flat, Shading::phong}) {
+  // Curved: sphere patches test their depth against earlier flushes' like any record.
+  for (Shading mode : {Shading::flat, Shading::phong, Shading::curved}) {
     INFO("spheres divs ", divs, " ", name(mode));
     FrameStats small_stats, big_stats;
     const FrameBuffers a = render_frame(*small_r, scene, mode, 600, 600, &small_stats);
