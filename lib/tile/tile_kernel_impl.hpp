@@ -453,6 +453,9 @@ struct TileKernelImpl {
     tc.depth_rejected += rejected;
   }
 
+  // Plane 0's value at a pixel a sphere patch won: -FLT_MAX, which no n/z reaches.
+  static constexpr std::int32_t kOnSphereBits = std::int32_t(0xff7fffffu);
+
   // A sphere patch over a rectangle (docs/design.md section 2, "Sphere patches"). Per
   // pixel, the view ray t D, D = (x', y', 1) (the pixel's viewport point, as pass 2 finds
   // it), enters the sphere |X - c|^2 = r^2 at 1/t = (b + sqrt(b^2 - a q)) / q, with
@@ -464,10 +467,6 @@ struct TileKernelImpl {
   // 2 are not written: pass 2 reads no arithmetic from them there): pass 2 lights the
   // pixel at P = D / iz itself, on the sphere. Returns the covered pixels that failed the
   // depth test.
-  // Plane 0's value at a pixel a sphere patch won: -FLT_MAX, which no n/z reaches.
-  static constexpr std::int32_t kOnSphereBits = std::int32_t(0xff7fffffu);
-
-  template <class = void>
   static std::uint32_t rasterize_patch(const TileFrame& f, TileScratch& s, std::uint32_t t, const float* pb,
                                        const TileTargets& tt, const Rect& box) {
     const int ox = tt.at.ox, oy = tt.at.oy;
@@ -854,9 +853,10 @@ struct TileKernelImpl {
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
   // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
   // frame's light key: the general key is the general kernel; any other is a variant for
-  // Phong frames (the kernel table gives it to those only; flat and Gouraud pixels come out
-  // as the general kernel's) that leaves out what its frame cannot need: with no point
-  // light and no specular term, P (and 1/iz) is never recovered; with no directed light at
+  // Phong and curved frames (the kernel table gives it to those only; flat and Gouraud
+  // pixels come out as the general kernel's) that leaves out what its frame cannot need:
+  // with no point light and no specular term, P (and 1/iz) is never recovered (curved
+  // frames always recover it); with no directed light at
   // all, neither is the normal (the pixel is ambient); without a specular material, the
   // exponent and cut are never gathered. The same bits as the general kernel
   // (tests/test_frame_kernels.cpp).
@@ -960,29 +960,28 @@ struct TileKernelImpl {
             }
             F n[3] = {plane(0), plane(1), plane(2)};
             bool phong_normal = true;
-            // A vector whose lanes all lie on triangles that fell back (reach^2 = -1) skips
-            // the sphere and its five other fetches: curve() would keep every lane's Phong
-            // point and normal, normalized by the same operations as below.
-            {
-              if (mode == Shading::curved) {
-                // Pixels sphere patches won (pass 1's mark): the sphere's normal at P.
-                const F mark = Ops::as_float(I(kOnSphereBits));
-                const auto on_sphere = n[0] == mark;
-                if (!Ops::any(Ops::int_mask(n[0] != mark) & valid)) {
-                  const F c[3] = {fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                                  fetch(s.curved_field(ShadeStore::kCz))};
-                  const F inv_r = fetch(s.curved_field(ShadeStore::kInvR));
-                  for (int k = 0; k < 3; ++k) n[k] = (p[k] - c[k]) * inv_r;
+            if (mode == Shading::curved) {
+              // Every valid lane a pixel a sphere patch won (pass 1's mark): the sphere's
+              // normal at P, no intersection. Otherwise curve(), unless every lane lies on
+              // a triangle that fell back (reach^2 = -1): then the sphere and its five other
+              // fetches are skipped, as curve() would keep every lane's Phong point and
+              // normal, normalized by the same operations as below.
+              const F mark = Ops::as_float(I(kOnSphereBits));
+              const auto on_sphere = n[0] == mark;
+              if (!Ops::any(Ops::int_mask(n[0] != mark) & valid)) {
+                const F c[3] = {fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                                fetch(s.curved_field(ShadeStore::kCz))};
+                const F inv_r = fetch(s.curved_field(ShadeStore::kInvR));
+                for (int k = 0; k < 3; ++k) n[k] = (p[k] - c[k]) * inv_r;
+                phong_normal = false;
+              } else {
+                const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
+                if (Ops::any(reach2 >= F(0.0f))) {
+                  const F d[3] = {view_x, F(view_y), F(1.0f)};
+                  curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                           fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                           fetch(s.curved_field(ShadeStore::kInvR)), reach2, on_sphere, p, n);
                   phong_normal = false;
-                } else {
-                  const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
-                  if (Ops::any(reach2 >= F(0.0f))) {
-                    const F d[3] = {view_x, F(view_y), F(1.0f)};
-                    curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                             fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
-                             fetch(s.curved_field(ShadeStore::kInvR)), reach2, on_sphere, p, n);
-                    phong_normal = false;
-                  }
                 }
               }
             }
