@@ -105,14 +105,13 @@ PatchSetup make_patch(const double sphere[4], const float* const p[3], bool fron
   const float r = float(sphere[3]);
   if (!(r > 0) || !(q > 0)) return PatchSetup::none;
   V3 u[3];
-  float far2 = 0, len[3];
+  float far_corner = 0, len[3];
   for (int k = 0; k < 3; ++k) {
     u[k] = sub(V3{p[k][0], p[k][1], p[k][2]}, c);
     len[k] = std::sqrt(dot(u[k], u[k]));
     if (!(len[k] > 0)) return PatchSetup::none;
-    far2 = std::max(far2, len[k]);
+    far_corner = std::max(far_corner, len[k]);
   }
-  const float far_corner = far2;
   // Visibility (back faces: a front face's patch has points that face the camera, and one
   // that had none would draw nothing), without an arccosine: with S the cap's radius, H
   // the horizon's angle and E the slack, visible when angle(mean, -c) < S + H + E, i.e.

@@ -77,6 +77,22 @@ struct Target {
   const ColorView& color;
   const IdView& ids;
   std::vector<double> inv_z;
+
+  // The depth test: whether a fragment at 1/z = iz is strictly closer than what pixel
+  // (px, py) holds (the first of equals wins); if so it takes the pixel's 1/z.
+  bool closer(int px, int py, double iz) {
+    double& stored = inv_z[std::size_t(py) * std::size_t(color.width) + std::size_t(px)];
+    if (!(iz > stored)) return false;
+    stored = iz;
+    return true;
+  }
+  // The pixel's color (alpha 255) and id.
+  void write(int px, int py, Color8 material, double illumination, std::uint32_t id) {
+    const auto rgb = modulate(material, illumination);
+    std::uint8_t* pixel = color.row(py) + 4 * px;
+    pixel[0] = rgb[0], pixel[1] = rgb[1], pixel[2] = rgb[2], pixel[3] = 255;
+    if (ids.ids) ids.row(py)[px] = id;
+  }
 };
 
 Status render_reference_unguarded(const Scene& scene, Shading shading, const ColorView& color,
@@ -119,17 +135,10 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
           for (int px = patch.x0; px <= patch.x1; ++px) {
             glm::dvec3 point;
             if (!patch_hit(patch, px, py, width, height, point)) continue;
-            const double inv_z = 1.0 / point.z;
-            double& stored = target.inv_z[std::size_t(py) * width + px];
-            if (!(inv_z > stored)) continue;
-            stored = inv_z;
+            if (!target.closer(px, py, 1.0 / point.z)) continue;
             ++stats.fragments_shaded;
-            const double illumination =
-                phong_illumination(lights, point, (point - patch.center) / patch.radius, specular);
-            const auto rgb = modulate(triangle.color, illumination);
-            std::uint8_t* pixel = target.color.row(py) + 4 * px;
-            pixel[0] = rgb[0], pixel[1] = rgb[1], pixel[2] = rgb[2], pixel[3] = 255;
-            if (target.ids.ids) target.ids.row(py)[px] = id;
+            target.write(px, py, triangle.color,
+                         phong_illumination(lights, point, (point - patch.center) / patch.radius, specular), id);
           }
       }
       if (faces_away_or_degenerate(corners)) {
@@ -156,9 +165,7 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
           // 1/z is linear in screen space; attributes a interpolate as (sum l_i a_i / z_i) / (1/z).
           const double w[3] = {b.l[0] * inv_z_corner[0], b.l[1] * inv_z_corner[1], b.l[2] * inv_z_corner[2]};
           const double inv_z = w[0] + w[1] + w[2];
-          double& stored = target.inv_z[std::size_t(py) * width + px];
-          if (!(inv_z > stored)) return;  // strictly closer: the first of equals wins
-          stored = inv_z;
+          if (!target.closer(px, py, inv_z)) return;
           ++stats.fragments_shaded;
 
           double illumination = flat;
@@ -175,10 +182,7 @@ Status render_reference_unguarded(const Scene& scene, Shading shading, const Col
             }
             illumination = phong_illumination(lights, point, normal, specular);
           }
-          const auto rgb = modulate(triangle.color, illumination);
-          std::uint8_t* pixel = target.color.row(py) + 4 * px;
-          pixel[0] = rgb[0], pixel[1] = rgb[1], pixel[2] = rgb[2], pixel[3] = 255;
-          if (target.ids.ids) target.ids.row(py)[px] = id;
+          target.write(px, py, triangle.color, illumination, id);
         });
       }
     }
