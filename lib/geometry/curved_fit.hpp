@@ -22,15 +22,14 @@ struct CurvedLimits {
 // c = p_mean - r n_mean), in double, into the ShadeStore::curved fields of one record:
 // c, r^2, 1/r, the squared reach. A triangle that falls back to plain Phong gets
 // 1/r = 0 and reach^2 = -1 (no pixel takes the sphere). The result says which rule
-// decided, for FrameStats::curved_planar and curved_misfit.
+// decided, for FrameStats::curved_planar and curved_misfit. (fit_curved is one lane of
+// geometry/curved_lanes.hpp's fit, for triangles set up one at a time.)
 enum class CurvedFit : unsigned char {
   sphere,  // fitted: pixels take the sphere
   planar,  // the normals agree, or the sphere is the plane to L/8192: Phong
   misfit,  // |r| < L/4 or a corner off the sphere (a crease, inconsistent normals), or no triangle: Phong
 };
-// `sphere`, when given, receives the fit in double (c, r) for make_patch.
-CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields],
-                     double sphere[4] = nullptr);
+CurvedFit fit_curved(const float* const p[3], const float n[3][3], float out[ShadeStore::kCurvedFields]);
 
 // Sphere patches (docs/design.md section 2, "Sphere patches"): a convex fit (r > 0) of a
 // triangle with every corner in front of the near plane is drawn as the part of its
@@ -41,22 +40,14 @@ struct PatchLimits {
   static constexpr double kMinPlaneDistance = 0.05;  // c at least 0.05 r from the triangle's plane
   static constexpr double kHorizonSlack = 1e-3;      // radians added to the visibility cap test
 };
+// What geometry/curved_lanes.hpp decides for a fitted triangle.
 enum class PatchSetup : unsigned char {
-  patch,       // `box` and `block` hold the patch
+  patch,       // drawn as its patch
   hidden,      // no point of the patch faces the camera: culled as a back face
   off_screen,  // its box misses the view
   none,        // not a patch (camera inside the sphere, a corner or the patch behind the near
                // plane or beyond the guard band, c too near the plane): the triangle as before
 };
-struct Patch {
-  int x0, y0, x1, y1;  // pixel box in the frame, scissored to the view
-  float block[ShadeStore::kPatchFloats];  // ShadeStore::patch's block
-};
-// `sphere`: fit_curved's; `p`: the camera-space corners; `front`: the snapped triangle
-// faces the camera (only a back face's patch is tested for visibility); width x height:
-// the frame.
-PatchSetup make_patch(const double sphere[4], const float* const p[3], bool front, int width, int height,
-                      Patch& out);
 
 // A cheap test, before any fit, that a back face's patch cannot face the camera (it draws
 // nothing): every corner's normal points away from the direction to the triangle's

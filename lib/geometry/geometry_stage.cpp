@@ -475,8 +475,15 @@ inline void count_fit(ChunkCounts& counts, CurvedFit fit, std::uint64_t records)
 // -dot(cross(v1 - v0, v2 - v0), v0), up to the 1/256 px snap) and rejects zero-area (pole)
 // triangles; the bounding box rejects triangles between pixel centers. Both in integers,
 // before any plane set-up or lighting; `Culled`: the SIMD cull has decided that already.
+// `fitted`: in curved frames (Mode phong), the triangle's fit (its CurvedFit and
+// ShadeStore::curved fields, from the curved set-up's group), else nullptr.
+struct FittedSphere {
+  CurvedFit fit;
+  float fields[ShadeStore::kCurvedFields];
+};
 template <Shading Mode, bool Culled>
-[[gnu::always_inline]] inline void set_up_projected(ChunkState c, const Triangle& tri, const CameraVertex* const v[3]) {
+[[gnu::always_inline]] inline void set_up_projected(ChunkState c, const Triangle& tri, const CameraVertex* const v[3],
+                                                    const FittedSphere* fitted = nullptr) {
   SnappedTriangle snapped;
   for (int k = 0; k < 3; ++k) {
     snapped.X[k] = v[k]->X;
@@ -502,12 +509,9 @@ template <Shading Mode, bool Culled>
     return;
   }
   // Curved frames run Phong's set-up (one instance of these loops fewer) and add the sphere.
-  if (Mode == Shading::phong && c.view.shading == Shading::curved) {
-    const float n[3][3] = {{sv[0].attr[0], sv[0].attr[1], sv[0].attr[2]},
-                           {sv[1].attr[0], sv[1].attr[1], sv[1].attr[2]},
-                           {sv[2].attr[0], sv[2].attr[1], sv[2].attr[2]}};
-    const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
-    count_fit(c.counts, fit_curved(p, n, planes.curved), 1);
+  if (Mode == Shading::phong && fitted) {
+    std::copy_n(fitted->fields, ShadeStore::kCurvedFields, planes.curved);
+    count_fit(c.counts, fitted->fit, 1);
   }
   store_triangle(snapped, planes, material(c.g, tri), c.sink, c.view.band);
   if constexpr (Mode == Shading::flat) queue_flat_light(c);
@@ -611,12 +615,15 @@ template <Shading Mode>
   else set_up_clipped<Mode>(c, tri, v);
 }
 
-// A sphere patch's record (geometry/curved_fit.hpp): the triangle's edges when its snapped
-// area is positive (its mesh coverage is drawn too), else edges that reject every pixel;
-// the patch's box, moved into the band; Phong's planes re-based at it (pass 2 reads them
-// only where the sphere cannot be taken), zero when the triangle is edge-on; the patch.
-void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[3], bool front, const float n[3][3],
-                 PlaneSet& planes, const Patch& patch) {
+// Room for the most records one more triangle can write.
+inline bool sink_has_room(const TriangleSink& sink) { return sink.capacity - sink.count >= 2 * kMaxPiecesPerTriangle; }
+
+// A sphere patch's record (geometry/curved_setup.hpp, lane i of `group`): the triangle's
+// edges when its snapped area is positive (its mesh coverage is drawn too), else edges that
+// reject every pixel; the patch's box, moved into the band; Phong's planes re-based at it
+// (pass 2 reads them only where the sphere cannot be taken), zero when the triangle is
+// edge-on; the patch.
+void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[3], const CurvedGroup& group, int i) {
   SnappedTriangle snapped;
   for (int k = 0; k < 3; ++k) {
     snapped.X[k] = v[k]->X;
@@ -627,60 +634,114 @@ void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[
   set_pixel_box(snapped, c.view.width, c.view.height);
   std::int16_t mesh_box[4] = {std::int16_t(snapped.x0 - c.view.band.x), std::int16_t(snapped.y0 - c.view.band.y),
                               std::int16_t(snapped.x1 - c.view.band.x), std::int16_t(snapped.y1 - c.view.band.y)};
-  snapped.x0 = patch.x0, snapped.y0 = patch.y0, snapped.x1 = patch.x1, snapped.y1 = patch.y1;
+  // A patch's box lies in the guard band (curved_lanes.hpp): the conversions are exact.
+  snapped.x0 = int(group.box[0][i]), snapped.y0 = int(group.box[1][i]);
+  snapped.x1 = int(group.box[2][i]), snapped.y1 = int(group.box[3][i]);
   if (!to_band(snapped, c.view.band)) {
     count_cull(c.counts, CullCause::kOffScreen);
     return;
   }
   ScreenVertex sv[3];
-  for (int k = 0; k < 3; ++k) sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {n[k][0], n[k][1], n[k][2]}};
+  for (int k = 0; k < 3; ++k)
+    sv[k] = {v[k]->sx, v[k]->sy, v[k]->iz, {float(group.n[k][0][i]), float(group.n[k][1][i]), float(group.n[k][2][i])}};
+  PlaneSet planes;
   if (!make_planes(sv, ShadeStore::kPlanes, planes)) {
     planes.x0 = planes.y0 = 0;
     planes.attrs = ShadeStore::kPlanes;
     std::fill_n(planes.v, 4, 0.0), std::fill_n(planes.dx, 4, 0.0), std::fill_n(planes.dy, 4, 0.0);
   }
+  for (int f = 0; f < ShadeStore::kCurvedFields; ++f) planes.curved[f] = float(group.curved[f][i]);
   store_triangle(snapped, planes, material(c.g, tri), c.sink, c.view.band);
   const std::uint32_t t = c.sink.first + c.sink.count - 1;
-  if (!front)
+  if (group.front[i] == 0.0)
     for (auto& e : c.sink.raster[t].edge) e = {-1, 0, 0};
   float* block = c.sink.store.patch_block(t);
-  std::copy_n(patch.block, ShadeStore::kPatchMeshBox, block);
+  for (int f = 0; f < ShadeStore::kPatchMeshBox; ++f) block[f] = float(group.block[f][i]);
   std::memcpy(block + ShadeStore::kPatchMeshBox, mesh_box, sizeof mesh_box);
   ++c.counts.curved_patches;
 }
 
-// Curved frames, one triangle at a time: a convex fit with every corner projected becomes
-// a sphere patch whichever way the triangle faces (a back face's patch can show at the
-// silhouette, so the SIMD cull, which drops back faces, is not run); any other triangle
-// takes Phong's set-up with its sphere, as before patches.
-void set_up_curved(ChunkState c, std::uint32_t t) {
-  const Triangle& tri = c.triangles[t];
-  CameraVertex copies[3];
-  const CameraVertex* v[3];
-  corners_of(c, tri, copies, v);
-  if (!all_projected(v)) return set_up_clipped<Shading::phong>(c, tri, v);
-  float n[3][3];
-  for (int k = 0; k < 3; ++k) corner_normal(c, tri, k, n[k]);
-  const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
-  const std::int64_t X[3] = {v[0]->X, v[1]->X, v[2]->X}, Y[3] = {v[0]->Y, v[1]->Y, v[2]->Y};
-  const bool front = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]) > 0;
-  if (!front && surely_hidden(p, n)) return count_cull(c.counts, CullCause::kBackFace);
-  PlaneSet planes;
-  double sphere[4];
-  if (fit_curved(p, n, planes.curved, sphere) == CurvedFit::sphere) {
-    Patch patch;
-    switch (make_patch(sphere, p, front, c.view.width, c.view.height, patch)) {
-      case PatchSetup::hidden: return count_cull(c.counts, CullCause::kBackFace);
-      case PatchSetup::off_screen: return count_cull(c.counts, CullCause::kOffScreen);
-      case PatchSetup::patch: return store_patch(c, tri, v, front, n, planes, patch);
-      case PatchSetup::none: break;
+// Curved frames' triangles [begin, end) a group at a time; returns the first not set up
+// (the sink is full). A convex fit with every corner projected becomes a sphere patch
+// whichever way the triangle faces (a back face's patch can show at the silhouette, so the
+// SIMD cull, which drops back faces, is not run); any other triangle takes Phong's set-up
+// with its sphere, as before patches. Staging reads the corners (projected on first use),
+// decides the clipped and the surely hidden, and gives the rest a lane; the records are
+// then written in submission order, each triangle's corners read again (the cache holds
+// the same bits whichever triangle filled a slot).
+std::uint32_t set_up_curved(ChunkState c, std::uint32_t begin, std::uint32_t end) {
+  enum class Path : unsigned char { clipped, hidden, lane };
+  constexpr std::uint32_t kBlock = 2 * CurvedGroup::kSize;
+  CurvedGroup group;
+  Path path[kBlock];
+  for (std::uint32_t first = begin; first < end;) {
+    std::uint32_t last = first;
+    int lanes = 0;
+    for (; last < end && last - first < kBlock && lanes < CurvedGroup::kSize; ++last) {
+      const Triangle& tri = c.triangles[last];
+      CameraVertex copies[3];
+      const CameraVertex* v[3];
+      corners_of(c, tri, copies, v);
+      Path& to = path[last - first];
+      if (!all_projected(v)) {
+        to = Path::clipped;
+        continue;
+      }
+      float n[3][3];
+      for (int k = 0; k < 3; ++k) corner_normal(c, tri, k, n[k]);
+      const float* p[3] = {v[0]->p, v[1]->p, v[2]->p};
+      const std::int64_t X[3] = {v[0]->X, v[1]->X, v[2]->X}, Y[3] = {v[0]->Y, v[1]->Y, v[2]->Y};
+      const bool front = (X[1] - X[0]) * (Y[2] - Y[0]) - (X[2] - X[0]) * (Y[1] - Y[0]) > 0;
+      if (!front && surely_hidden(p, n)) {
+        to = Path::hidden;
+        continue;
+      }
+      to = Path::lane;
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) group.p[k][a][lanes] = double(p[k][a]), group.n[k][a][lanes] = double(n[k][a]);
+      group.front[lanes] = front ? 1.0 : 0.0;
+      ++lanes;
     }
+    // Lanes past the group's up to a multiple of 8 (the widest row's doubles): finite, unread.
+    for (int i = lanes; i % 8 != 0 && i < CurvedGroup::kSize; ++i) {
+      for (int k = 0; k < 3; ++k)
+        for (int a = 0; a < 3; ++a) group.p[k][a][i] = group.n[k][a][i] = a == 2 ? 1.0 : 0.0;
+      group.front[i] = 0.0;
+    }
+    if (lanes > 0) c.view.curved_setup(group, lanes, c.view.width, c.view.height);
+    int lane = 0;
+    for (std::uint32_t t = first; t < last; ++t) {
+      if (!sink_has_room(c.sink)) return t;
+      const Triangle& tri = c.triangles[t];
+      if (path[t - first] == Path::hidden) {
+        count_cull(c.counts, CullCause::kBackFace);
+        continue;
+      }
+      CameraVertex copies[3];
+      const CameraVertex* v[3];
+      corners_of(c, tri, copies, v);
+      if (path[t - first] == Path::clipped) {
+        set_up_clipped<Shading::phong>(c, tri, v);
+        continue;
+      }
+      const int i = lane++;
+      const CurvedFit fit = CurvedFit(int(group.fit[i]));
+      if (fit == CurvedFit::sphere) {
+        switch (PatchSetup(int(group.setup[i]))) {
+          case PatchSetup::hidden: count_cull(c.counts, CullCause::kBackFace); continue;
+          case PatchSetup::off_screen: count_cull(c.counts, CullCause::kOffScreen); continue;
+          case PatchSetup::patch: store_patch(c, tri, v, group, i); continue;
+          case PatchSetup::none: break;
+        }
+      }
+      FittedSphere fitted{fit, {}};
+      for (int f = 0; f < ShadeStore::kCurvedFields; ++f) fitted.fields[f] = float(group.curved[f][i]);
+      set_up_projected<Shading::phong, false>(c, tri, v, &fitted);
+    }
+    first = last;
   }
-  set_up_projected<Shading::phong, false>(c, tri, v);
+  return end;
 }
-
-// Room for the most records one more triangle can write.
-inline bool sink_has_room(const TriangleSink& sink) { return sink.capacity - sink.count >= 2 * kMaxPiecesPerTriangle; }
 
 // Triangles [begin, end) through set_up_any while the sink has room; returns the first not
 // set up.
@@ -775,10 +836,7 @@ std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, cons
   switch (view.shading) {
     case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, 0, n); break;
     case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, 0, n); break;
-    case Shading::curved:
-      next = 0;
-      for (; next < n && sink_has_room(c.sink); ++next) set_up_curved(c, next);
-      break;
+    case Shading::curved: next = set_up_curved(c, 0, n); break;
     default: next = set_up_in_mode<Shading::phong>(c, corners.cached, 0, n); break;
   }
   flush_flat_lights(view, g, flat, sink);

@@ -13,6 +13,7 @@
 #include "facet/shading.hpp"
 #include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
+#include "geometry/curved_setup.hpp"
 #include "geometry/survivor_setup.hpp"
 #include "geometry/triangle_cull.hpp"
 #include "geometry/triangle_setup.hpp"
@@ -34,6 +35,8 @@ struct ViewSetup {
   // Sets up the cull's survivors a vector at a time (nullptr: one at a time, the scalar
   // build); used for Gouraud and Phong frames drawn whole.
   SurvivorSetupFn survivor_setup = nullptr;
+  // Curved frames' fits and patches a group at a time (the scalar build: a lane at a time).
+  CurvedSetupFn curved_setup = &curved_setup_scalar;
 };
 
 // A model position in camera space, and when in front of the near plane and inside the

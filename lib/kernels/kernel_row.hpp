@@ -74,7 +74,8 @@ constexpr std::array<ShadeKernels, kInvSqrtMethods> shade_kernels_for_pow() {
 // the cull, survivor set-up and batch lighting the row names (the scalar row culls and
 // sets up without SIMD; AVX-512 lights with AVX2).
 template <class Ops, class LightBatchOf = OwnLightBatch<Ops>>
-constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull, SurvivorSetupFn survivor_setup = nullptr) {
+constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull, SurvivorSetupFn survivor_setup = nullptr,
+                                 CurvedSetupFn curved_setup = &curved_setup_scalar) {
   return {isa,
           &TileKernelImpl<Ops>::rasterize,
           {shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::exact>(),
@@ -82,7 +83,8 @@ constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull, SurvivorSetupFn su
            shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::fast>()},
           shade_kernels<Ops, LightBatchOf, kQualityFastest>(),
           cull,
-          survivor_setup};
+          survivor_setup,
+          curved_setup};
 }
 
 }  // namespace FACET_ISA

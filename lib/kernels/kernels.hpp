@@ -12,6 +12,7 @@
 
 #include "facet/isa.hpp"
 #include "facet/quality.hpp"
+#include "geometry/curved_setup.hpp"
 #include "geometry/survivor_setup.hpp"
 #include "geometry/triangle_cull.hpp"
 #include "shading/batch_lighting.hpp"
@@ -62,6 +63,7 @@ struct IsaKernels {
   ShadeKernels fastest;           // kQualityFastest (the one setting with Recip::estimate)
   TriangleCullFn triangle_cull;   // a cached chunk's triangles, many at a time
   SurvivorSetupFn survivor_setup;  // the cull's survivors, many at a time (scalar row: nullptr)
+  CurvedSetupFn curved_setup;      // curved frames' fits and patches (scalar row: a lane at a time)
 
   // q must be quality_built (facet/quality.hpp; the renderer checks it).
   const ShadeKernels& at(const ShadingQuality& q) const {

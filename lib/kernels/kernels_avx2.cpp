@@ -5,6 +5,7 @@
 #error "kernels_avx2.cpp needs the avx2 row's flags (lib/base/isa_features.def)"
 #endif
 
+#include "geometry/curved_setup_impl.hpp"
 #include "geometry/survivor_setup_impl.hpp"
 #include "geometry/triangle_cull_impl.hpp"
 #include "kernels/kernel_row.hpp"
@@ -39,6 +40,7 @@ struct Avx2LightBatch {
 }  // namespace
 
 extern const IsaKernels kAvx2Kernels = kernel_row<simd::XsimdOps<xsimd::fma3<xsimd::avx2>>, Avx2LightBatch>(
-    Isa::avx2, &TriangleCullImpl<xsimd::fma3<xsimd::avx2>>::run, &SurvivorSetupImpl<xsimd::fma3<xsimd::avx2>>::run);
+    Isa::avx2, &TriangleCullImpl<xsimd::fma3<xsimd::avx2>>::run, &SurvivorSetupImpl<xsimd::fma3<xsimd::avx2>>::run,
+    &CurvedSetupImpl<xsimd::fma3<xsimd::avx2>>::run);
 
 }  // namespace facet::pipeline

@@ -11,6 +11,7 @@
 #error "kernels_avx512.cpp needs the avx512 row's flags (lib/base/isa_features.def)"
 #endif
 
+#include "geometry/curved_setup_impl.hpp"
 #include "geometry/survivor_setup_impl.hpp"
 #include "geometry/triangle_cull_impl.hpp"
 #include "kernels/kernel_row.hpp"
@@ -30,6 +31,7 @@ struct Avx2LightBatch {
 }  // namespace
 
 extern const IsaKernels kAvx512Kernels = kernel_row<simd::XsimdOps<xsimd::avx512bw>, Avx2LightBatch>(
-    Isa::avx512, &TriangleCullImpl<xsimd::avx512bw>::run, &SurvivorSetupImpl<xsimd::avx512bw>::run);
+    Isa::avx512, &TriangleCullImpl<xsimd::avx512bw>::run, &SurvivorSetupImpl<xsimd::avx512bw>::run,
+    &CurvedSetupImpl<xsimd::avx512bw>::run);
 
 }  // namespace facet::pipeline

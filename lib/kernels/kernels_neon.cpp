@@ -5,12 +5,14 @@
 #error "kernels_neon.cpp is AArch64's row: FACET_ISAS has neon only on aarch64"
 #endif
 
+#include "geometry/curved_setup_impl.hpp"
 #include "geometry/triangle_cull_impl.hpp"
 #include "kernels/kernel_row.hpp"
 
 namespace facet::pipeline {
 
 extern const IsaKernels kNeonKernels =
-    kernel_row<simd::XsimdOps<xsimd::neon64>>(Isa::neon, &TriangleCullImpl<xsimd::neon64>::run);
+    kernel_row<simd::XsimdOps<xsimd::neon64>>(Isa::neon, &TriangleCullImpl<xsimd::neon64>::run, nullptr,
+                                              &CurvedSetupImpl<xsimd::neon64>::run);
 
 }  // namespace facet::pipeline
