@@ -194,6 +194,7 @@ Frame* prepare(const Config& c, std::string& error) {
                      kernels_for(f.isa).at(kQualityStandard).light_batch[0],
                      kernels_for(f.isa).triangle_cull};
   f.view.survivor_setup = kernels_for(f.isa).survivor_setup;
+  f.view.curved_setup = kernels_for(f.isa).curved_setup;
 
   // The visible instances, culled as Renderer::render does.
   std::uint64_t chunks = 0;

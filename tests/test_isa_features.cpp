@@ -113,6 +113,13 @@ TEST_CASE("kernel table: one row per ISA, automatic is the best supported") {
     CHECK((kernels_for(Isa::sse4_2).survivor_setup != kernels_for(Isa::avx2).survivor_setup));
     CHECK((kernels_for(Isa::avx2).survivor_setup != kernels_for(Isa::avx512).survivor_setup));
   }
+  // Curved frames' group set-up: the scalar row computes a lane at a time, every SIMD row
+  // (NEON's too) has its own build.
+  CHECK((kernels_for(Isa::scalar).curved_setup == &curved_setup_scalar));
+  for (Isa isa : {Isa::sse4_2, Isa::avx2, Isa::avx512, Isa::neon})
+    if (isa_built(isa)) CHECK((kernels_for(isa).curved_setup != &curved_setup_scalar));
+  if (isa_built(Isa::avx2) && isa_built(Isa::avx512))
+    CHECK((kernels_for(Isa::avx2).curved_setup != kernels_for(Isa::avx512).curved_setup));
   // Distinct builds: a row reusing another's functions would test that build twice.
   if (isa_built(Isa::avx2) && isa_built(Isa::avx512)) {
     CHECK((kernels_for(Isa::avx2).at(kQualityStandard).tile[0] != kernels_for(Isa::avx512).at(kQualityStandard).tile[0]));
