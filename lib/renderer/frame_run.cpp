@@ -126,8 +126,9 @@ std::uint32_t FrameRun::plan_wave(SceneCursor& at) {
     ch.geometry = at.geometry;
     ch.instance = at.instance;
     ch.begin = at.triangle;
-    // Curved frames fit a sphere to every triangle (about 100 ns each, 5 times Phong's
-    // set-up): chunks of a sixteenth, so that a small scene's spheres spread over threads.
+    // Curved frames fit a sphere and bound a patch for every triangle (about 45 ns each in
+    // lanes, 3 times Phong's set-up): chunks of a sixteenth, so that a small scene's spheres
+    // spread over threads.
     const std::uint32_t size = view_.shading == Shading::curved ? std::max(16u, m_.chunk_triangles / 16) : m_.chunk_triangles;
     ch.end = std::min(ntri, ch.begin + size);
     at.triangle = ch.end;
