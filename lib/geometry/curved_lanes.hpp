@@ -44,6 +44,9 @@ struct PatchLanes {
   typename L::D setup, box[4], block[ShadeStore::kPatchMeshBox];
 };
 
+// The fit and the patch over lane policy L (ScalarLanes, or curved_setup_impl.hpp's
+// XsimdDoubleLanes). min and max are selects, not the policy's own, so that every policy
+// breaks ties (-0 against +0) and treats NaN alike.
 template <class L>
 struct CurvedLanes {
   using D = typename L::D;
