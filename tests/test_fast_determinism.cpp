@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iterator>
@@ -220,7 +221,9 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
   for (Shading mode : {Shading::flat, Shading::phong, Shading::curved}) {
     INFO("spheres divs ", divs, " ", name(mode));
     FrameStats small_stats, big_stats;
+    const auto t0 = std::chrono::steady_clock::now();
     const FrameBuffers a = render_frame(*small_r, scene, mode, 600, 600, &small_stats);
+    const double wall_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
     const FrameBuffers b = render_frame(*big_r, scene, mode, 600, 600, &big_stats);
     MESSAGE("spheres divs ", divs, " ", name(mode), ": budget ", small_budget, " B -> ", small_stats.flushes,
             " flushes, budget ", big_budget, " B -> ", big_stats.flushes, " flushes; triangles binned ",
@@ -228,6 +231,9 @@ TEST_CASE("a bin budget that forces many flushes gives exactly the pixels of a b
             small_stats.fragments_shaded, " / ", big_stats.fragments_shaded);
     CHECK(small_stats.flushes > 10);
     CHECK(small_stats.flushes > big_stats.flushes);
+    // The stage split counts each flush's tile pass once, in tile_ms: the stages, timed
+    // inside render(), add up to no more than the call around it.
+    CHECK(small_stats.geometry_ms + small_stats.binning_ms + small_stats.tile_ms + small_stats.resolve_ms <= wall_ms);
     CHECK(small_stats.triangles_binned == big_stats.triangles_binned);
     // A pixel shaded in one flush may be covered by a closer triangle in a later one, so
     // flushing may shade more fragments, never fewer; the pixels must still be identical.

@@ -189,6 +189,7 @@ struct FrameStats {
   // Wall-clock stage split. Binning runs inside the geometry tasks (each chunk bins its own
   // triangles), so geometry_ms includes it; binning_ms is the serial part: splicing the
   // chunks' bins in order, and binning after a flush when the bin pool ran dry mid-wave.
+  // A flush's tile pass counts in tile_ms only; the four add up to at most the frame's time.
   double geometry_ms = 0, binning_ms = 0, tile_ms = 0, resolve_ms = 0;
 };
 
