@@ -195,7 +195,7 @@ void WorkerPool::run_on_caller_pool(int count, ErasedBody fn, const void* body) 
   drain(0);
 }
 
-// Contiguous ranges, as oneTBB's recursive split gives: threads working on distant
+// Contiguous ranges (every threaded backend drains them): threads working on distant
 // iterations (tiles far apart on screen) do not write the same cache lines. Handing out
 // single iterations from one counter made the two threads of a 600x600 frame work on
 // neighbouring tiles, whose rows share cache lines in the caller's framebuffer: each tile

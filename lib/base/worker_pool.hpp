@@ -42,7 +42,6 @@
 #include "facet/tasking.hpp"
 
 #if FACET_USE_ONETBB
-#include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 #endif
@@ -101,14 +100,18 @@ class WorkerPool {
     const ErasedBody fn = [](const void* b, int i, int worker) { (*static_cast<const Body*>(b))(i, worker); };
 #if FACET_USE_ONETBB
     if (tasking_ == Tasking::onetbb) {
+      // oneTBB supplies the threads, the loop is drained as on the std::thread pool: one
+      // task per thread, each taking its own range, then the others'. A parallel_for down
+      // to single iterations spawned a task per tile, which cost a 600x600 frame about
+      // 20 us of its 190 (docs/design.md section 7, "Tasking").
+      fn_ = fn;
+      body_ = &body;
+      split(count);
       arena_->execute([&] {
-        tbb::parallel_for(tbb::blocked_range<int>(0, count, 1),
-                          [&](const tbb::blocked_range<int>& r) {
-                            // Inside the arena the slot index is in [0, threads_).
-                            const int worker = tbb::this_task_arena::current_thread_index();
-                            for (int i = r.begin(); i != r.end(); ++i) body(i, worker);
-                          },
-                          tbb::simple_partitioner());
+        tbb::parallel_for(
+            0, std::min(threads_, count),
+            // Inside the arena the slot index is in [0, threads_).
+            [&](int) { drain(tbb::this_task_arena::current_thread_index()); }, tbb::simple_partitioner());
       });
       return;
     }
