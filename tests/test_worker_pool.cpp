@@ -142,8 +142,9 @@ TEST_CASE("every tasking runs every iteration exactly once, naming a worker that
       CHECK(pool.tasking() == facet::pipeline::resolve_tasking(b.tasking));
       std::vector<std::atomic<int>> busy(std::size_t(pool.threads()));
       std::atomic<int> out_of_range{0}, overlaps{0};
+      // Fewer iterations than threads too: a loop then runs on at most that many.
       for (int round = 0; round < 20; ++round) {
-        std::vector<int> hits(67, 0);
+        std::vector<int> hits(std::size_t(round % 4 == 0 ? 1 : round % 4 == 1 ? 2 : round % 4 == 2 ? 5 : 67), 0);
         pool.for_each_worker(int(hits.size()), [&](int i, int worker) {
           if (worker < 0 || worker >= pool.threads()) {
             ++out_of_range;
