@@ -12,7 +12,8 @@
 namespace facet::pipeline {
 
 struct CurvedGroup {
-  static constexpr int kSize = 32;  // a multiple of every row's double lanes
+  static constexpr int kWidestLanes = 8;  // the most double lanes a row has (AVX-512)
+  static constexpr int kSize = 32;        // a multiple of every row's double lanes
   // Inputs: p[k][a], n[k][a]: corner k's camera-space position and unit normal,
   // coordinate a; front: 1 where the snapped triangle faces the camera, else 0.
   alignas(64) double p[3][3][kSize], n[3][3][kSize];

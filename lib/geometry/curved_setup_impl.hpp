@@ -27,7 +27,7 @@ struct XsimdDoubleLanes {
 template <class Arch>
 struct CurvedSetupImpl {
   static constexpr int kLanes = int(xsimd::batch<double, Arch>::size);
-  static_assert(CurvedGroup::kSize % kLanes == 0);
+  static_assert(CurvedGroup::kWidestLanes % kLanes == 0 && CurvedGroup::kSize % CurvedGroup::kWidestLanes == 0);
 
   static void run(CurvedGroup& group, int count, int width, int height) {
     for (int i = 0; i < count; i += kLanes) CurvedLanes<XsimdDoubleLanes<Arch>>::compute(group, i, width, height);

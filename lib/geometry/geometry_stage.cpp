@@ -618,6 +618,11 @@ template <Shading Mode>
 // Room for the most records one more triangle can write.
 inline bool sink_has_room(const TriangleSink& sink) { return sink.capacity - sink.count >= 2 * kMaxPiecesPerTriangle; }
 
+// ShadeStore::curved's fields of lane i of `group`, as stored.
+inline void curved_fields_of(const CurvedGroup& group, int i, float out[ShadeStore::kCurvedFields]) {
+  for (int f = 0; f < ShadeStore::kCurvedFields; ++f) out[f] = float(group.curved[f][i]);
+}
+
 // A sphere patch's record (geometry/curved_setup.hpp, lane i of `group`): the triangle's
 // edges when its snapped area is positive (its mesh coverage is drawn too), else edges that
 // reject every pixel; the patch's box, moved into the band; Phong's planes re-based at it
@@ -650,7 +655,7 @@ void store_patch(ChunkState c, const Triangle& tri, const CameraVertex* const v[
     planes.attrs = ShadeStore::kPlanes;
     std::fill_n(planes.v, 4, 0.0), std::fill_n(planes.dx, 4, 0.0), std::fill_n(planes.dy, 4, 0.0);
   }
-  for (int f = 0; f < ShadeStore::kCurvedFields; ++f) planes.curved[f] = float(group.curved[f][i]);
+  curved_fields_of(group, i, planes.curved);
   store_triangle(snapped, planes, material(c.g, tri), c.sink, c.view.band);
   const std::uint32_t t = c.sink.first + c.sink.count - 1;
   if (group.front[i] == 0.0)
@@ -702,8 +707,8 @@ std::uint32_t set_up_curved(ChunkState c, std::uint32_t begin, std::uint32_t end
       group.front[lanes] = front ? 1.0 : 0.0;
       ++lanes;
     }
-    // Lanes past the group's up to a multiple of 8 (the widest row's doubles): finite, unread.
-    for (int i = lanes; i % 8 != 0 && i < CurvedGroup::kSize; ++i) {
+    // Lanes past the group's up to the widest row's next vector: finite, unread.
+    for (int i = lanes; i % CurvedGroup::kWidestLanes != 0; ++i) {
       for (int k = 0; k < 3; ++k)
         for (int a = 0; a < 3; ++a) group.p[k][a][i] = group.n[k][a][i] = a == 2 ? 1.0 : 0.0;
       group.front[i] = 0.0;
@@ -735,7 +740,7 @@ std::uint32_t set_up_curved(ChunkState c, std::uint32_t begin, std::uint32_t end
         }
       }
       FittedSphere fitted{fit, {}};
-      for (int f = 0; f < ShadeStore::kCurvedFields; ++f) fitted.fields[f] = float(group.curved[f][i]);
+      curved_fields_of(group, i, fitted.fields);
       set_up_projected<Shading::phong, false>(c, tri, v, &fitted);
     }
     first = last;

@@ -73,12 +73,10 @@ void FrameRun::draw_instances() {
     const auto t0 = Clock::now();
     const double tile_ms_before = stats.tile_ms;  // plan_wave may flush: that is tile time
     const std::uint32_t nchunks = plan_wave(at);
-    if (nchunks == 0) {
-      stats.geometry_ms += ms_since(t0) - (stats.tile_ms - tile_ms_before);
-      break;
-    }
-    m_.pool->for_each_worker(int(nchunks), [&](int c, int worker) { run_chunk(std::uint32_t(c), worker); });
+    if (nchunks > 0)
+      m_.pool->for_each_worker(int(nchunks), [&](int c, int worker) { run_chunk(std::uint32_t(c), worker); });
     stats.geometry_ms += ms_since(t0) - (stats.tile_ms - tile_ms_before);
+    if (nchunks == 0) break;
     const std::uint32_t stopped = splice_wave(nchunks);
     if (stopped < nchunks) {
       // The chunks after the one that stopped were dropped: resume where it stopped.
