@@ -10,7 +10,10 @@
 //             every non-empty tile (bins prepared outside the timed loop), no shading;
 //   shade     tile pass 2 (TilePasses::shade) over every tile from per-tile scratches that
 //             pass 1 filled once outside the timed loop (pass 2 only reads them and the
-//             depth, so every iteration does the same work).
+//             depth, so every iteration does the same work); the scratches (80 KiB a tile)
+//             come from memory, not from the cache;
+//   tile      both passes per non-empty tile (ShadeKernels::tile), as the renderer runs
+//             them: pass 2 reads what pass 1 just wrote. tile - raster is pass 2 in place.
 // The kernels are those of the best ISA this CPU has (the label names it).
 //
 // Names:   stage/<stage>/spheres/<mode>/<W>x<H>/divs=<d>/threads=1
@@ -20,7 +23,7 @@
 //          takes seconds to build, and the store holds every input triangle at once,
 //          ~140 bytes each: 0.4 GB at divs 700):
 //          bench_stages --benchmark_filter=all
-// Phong shade at other qualities: <name>/quality=<q>. The keyed pass 2 variants (divs 15
+// Phong shade and tile at other qualities: <name>/quality=<q>. The keyed pass 2 variants (divs 15
 //          and 150): <name>/lights=<book|directional|matte|ambient>/quality=<standard|
 //          fastest>/kernel=<keyed|general>, the scene with the point light removed, every
 //          material matte, or ambient light alone; "general" runs the general kernel on the
@@ -69,12 +72,13 @@ constexpr std::uint32_t kChunkTriangles = 4096;  // as the renderer's chunks
 
 Isa g_isa = Isa::automatic;  // --isa; automatic: best_isa()
 
-enum class Stage { geometry, binning, raster, shade };
+enum class Stage { geometry, binning, raster, shade, tile };
 const char* to_string(Stage s) {
   switch (s) {
     case Stage::geometry: return "geometry";
     case Stage::binning: return "binning";
     case Stage::raster: return "raster";
+    case Stage::tile: return "tile";
     default: return "shade";
   }
 }
@@ -253,6 +257,13 @@ void prepare_scratch(Frame& f) {
   f.scratch_ready = true;
 }
 
+// The pass 2 variant the renderer picks for the frame (keyed), or the general kernel.
+int frame_variant(const Frame& f, const Config& c, bool keyed) {
+  bool any_specular = false;
+  for (const Instance& in : f.scene.instances) any_specular = any_specular || in.specular != kMatte;
+  return ShadeKernels::tile_index(c.shading, simd::light_key_for(f.lights, any_specular), keyed);
+}
+
 // `quality`: the shading quality of the shade stage (facet/quality.hpp); the other stages
 // run at the standard one. `keyed`: the shade stage runs the pass 2 variant of the frame's
 // light key, as the renderer does (false: the general kernel).
@@ -305,12 +316,28 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQ
       }
       break;
     }
+    case Stage::tile: {
+      // Both passes per tile, as the renderer runs them: pass 2 reads the scratch pass 1
+      // just wrote, in cache. tile - raster is pass 2 in place.
+      const TileKernel run = kernels_for(f.isa).at(quality).tile[frame_variant(f, c, keyed)];
+      for (auto _ : state) {
+        ++f.tf.epoch;
+        TileCounts counts;
+        for (int tile = 0; tile < tiles; ++tile) {
+          if (f.bins.tile_empty(tile)) continue;
+          run(f.tf, tile, counts);
+        }
+        benchmark::DoNotOptimize(f.color.data());
+        benchmark::ClobberMemory();
+        pixels += double(counts.fragments);
+      }
+      state.counters["pixels/s"] = Counter(pixels, Counter::kIsRate);
+      state.counters["pixels"] = Counter(pixels, Counter::kAvgIterations);
+      break;
+    }
     case Stage::shade: {
       prepare_scratch(f);
-      bool any_specular = false;
-      for (const Instance& in : f.scene.instances) any_specular = any_specular || in.specular != kMatte;
-      const simd::LightKey key = simd::light_key_for(f.lights, any_specular);
-      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade[ShadeKernels::tile_index(c.shading, key, keyed)];
+      const TileShadeFn shade = kernels_for(f.isa).at(quality).shade[frame_variant(f, c, keyed)];
       for (auto _ : state) {
         TileCounts counts;
         for (int tile = 0; tile < tiles; ++tile) shade(f.tf, tile, f.scratch[std::size_t(tile)], counts);
@@ -323,7 +350,7 @@ void bench_stage(benchmark::State& state, Stage stage, const Config& c, ShadingQ
       break;
     }
   }
-  if (stage != Stage::shade) state.counters["triangles/s"] = Counter(triangles, Counter::kIsRate);
+  if (stage != Stage::shade && stage != Stage::tile) state.counters["triangles/s"] = Counter(triangles, Counter::kIsRate);
   if (stage == Stage::binning || stage == Stage::raster) {
     state.counters["records"] = Counter(double(f.records));
     state.counters["bin_entries"] = Counter(double(f.bin_entries));
@@ -335,7 +362,7 @@ void register_matrix() {
   const Shading modes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
   const std::pair<int, int> sizes[] = {{600, 600}, {1920, 1080}, {3840, 2160}};
   const int divs_list[] = {15, 150, 700};
-  const Stage stages[] = {Stage::geometry, Stage::binning, Stage::raster, Stage::shade};
+  const Stage stages[] = {Stage::geometry, Stage::binning, Stage::raster, Stage::shade, Stage::tile};
   // Registered so that benchmarks sharing a prepared frame (same divs, size, mode) run
   // one after another: each frame is prepared once.
   for (int divs : divs_list)
@@ -350,14 +377,15 @@ void register_matrix() {
               ->Unit(benchmark::kMillisecond);
           // Phong's per-pixel shading at the other named qualities (the standard one is above), and
           // fastest's pair with the divide for z (what Recip::estimate buys).
-          if (stage != Stage::shade || mode != Shading::phong) continue;
+          if ((stage != Stage::shade && stage != Stage::tile) || mode != Shading::phong) continue;
           const ShadingQuality fastest_divide{SpecularPow::fast, InvSqrt::estimate};
-          for (ShadingQuality q : {kQualityExact, kQualityFast, fastest_divide, kQualityFastest}) {
+          for (ShadingQuality q : {kQualityExact, kQualityFast, fastest_divide, kQualityFastest, kQualityCoarse}) {
             const std::string named = std::string(name) + "/quality=" + facet::to_string(q);
-            benchmark::RegisterBenchmark(named.c_str(), [c, q](benchmark::State& s) {
-              bench_stage(s, Stage::shade, c, q);
+            benchmark::RegisterBenchmark(named.c_str(), [stage, c, q](benchmark::State& s) {
+              bench_stage(s, stage, c, q);
             })->Unit(benchmark::kMillisecond);
           }
+          if (stage != Stage::shade) continue;
           // The keyed variants against the general kernel, per lighting, at the keyed levels.
           if (divs == 700) continue;
           for (Lighting l : {Lighting::book, Lighting::directional, Lighting::matte, Lighting::ambient})

@@ -702,7 +702,7 @@ TEST_CASE("the renderer's error paths make no heap allocation") {
   CHECK(refused[0].message == "threads must be in [0, 256], got -1");
   CHECK(refused[1].message == "max_width and max_height must be in [1, 8192], got 0x1080");
   CHECK(refused[2].message.starts_with("bin_budget_bytes 1024 is too small: "));
-  CHECK(refused[3].message.starts_with("quality: recip 1 has kernels only at the fastest level"));
+  CHECK(refused[3].message.starts_with("quality: recip 1 with rate 0 has kernels only at the fastest and coarse levels"));
   CHECK(refused[4].message == "tasking must be a Tasking value, got 99");
   for (const Status& st : refused) CHECK(st.code == StatusCode::invalid_argument);
   if (have_bad_isa) CHECK(refused_isa.code == StatusCode::unsupported);

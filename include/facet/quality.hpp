@@ -81,10 +81,19 @@ enum class Recip : std::uint8_t {
              // kQualityFastest has kernels with it (docs/design.md section 2)
 };
 
+// Where Phong's illumination is evaluated (pass 2 of Phong and curved pixels).
+enum class ShadingRate : std::uint8_t {
+  per_pixel,  // at every pixel (default)
+  coarse,     // at every second pixel of every second row, the mean of those samples
+              // between them where the image is smooth (docs/design.md section 2); only
+              // kQualityCoarse has kernels with it
+};
+
 struct ShadingQuality {
   SpecularPow pow = SpecularPow::polynomial;
   InvSqrt inv_sqrt = InvSqrt::newton;
   Recip recip = Recip::exact;
+  ShadingRate rate = ShadingRate::per_pixel;
   friend constexpr bool operator==(const ShadingQuality&, const ShadingQuality&) = default;
 };
 
@@ -98,21 +107,25 @@ inline constexpr ShadingQuality kQualityExact{SpecularPow::exact, InvSqrt::exact
 inline constexpr ShadingQuality kQualityStandard{SpecularPow::polynomial, InvSqrt::newton};
 inline constexpr ShadingQuality kQualityFast{SpecularPow::fast, InvSqrt::newton};
 inline constexpr ShadingQuality kQualityFastest{SpecularPow::fast, InvSqrt::estimate, Recip::estimate};
+inline constexpr ShadingQuality kQualityCoarse{SpecularPow::fast, InvSqrt::estimate, Recip::estimate,
+                                               ShadingRate::coarse};
 
 const char* to_string(SpecularPow p);  // "exact", "polynomial", "fast"
 const char* to_string(InvSqrt r);      // "exact", "newton", "estimate"
 const char* to_string(Recip r);        // "exact", "estimate"
+const char* to_string(ShadingRate r);  // "per_pixel", "coarse"
 
 // Whether the kernels are built for `q`: every (pow, inv_sqrt) pair with Recip::exact, and
 // kQualityFastest. The renderer refuses any other setting (invalid_argument).
 constexpr bool quality_built(const ShadingQuality& q) {
   return int(q.pow) < kSpecularPowMethods && int(q.inv_sqrt) < kInvSqrtMethods &&
-         (q.recip == Recip::exact || q == kQualityFastest);
+         ((q.recip == Recip::exact && q.rate == ShadingRate::per_pixel) || q == kQualityFastest ||
+          q == kQualityCoarse);
 }
 
-// A level's name ("exact", "standard", "fast", "fastest"), or "POW/INVSQRT" for any other
+// A level's name ("exact", "standard", "fast", "fastest", "coarse"), or "POW/INVSQRT" for any other
 // pair (e.g. "polynomial/estimate"; "fast/estimate" is the fastest level with the divide),
-// with "/RECIP" appended when recip is not exact.
+// with "/RECIP" appended when recip is not exact and "/RATE" when the rate is not per_pixel.
 std::string to_string(const ShadingQuality& q);
 
 // Inverse of to_string(ShadingQuality): a level name or "POW/INVSQRT" (recip exact);

@@ -47,12 +47,18 @@ void recip_probe(const float* x, float* out, int n) {
 template <ShadingQuality Q, std::size_t k>
 inline constexpr simd::LightKey kVariantKey = has_keyed_variants(Q) ? simd::kLightKeyTable[k] : simd::kGeneralLightKey;
 
+constexpr ShadingQuality per_pixel(ShadingQuality q) {
+  q.rate = ShadingRate::per_pixel;
+  return q;
+}
+
 template <class Ops, class LightBatchOf, ShadingQuality Q, std::size_t... k>
 constexpr ShadeKernels shade_kernels(std::index_sequence<k...>) {
   using Tile = TileKernelImpl<Ops>;
   return {{&Tile::template run<Q, kVariantKey<Q, k>>...},
           {&Tile::template shade_tile<Q, kVariantKey<Q, k>>...},
-          {LightBatchOf::template fn<Q, kVariantKey<Q, k>>()...},
+          // Batch lighting (flat, Gouraud) has no rate: the coarse level's is fastest's.
+          {LightBatchOf::template fn<per_pixel(Q), kVariantKey<Q, k>>()...},
           &pow_probe<Ops, Q>,
           &inv_sqrt_probe<Ops, Q>,
           &recip_probe<Ops, Q>};
@@ -82,6 +88,7 @@ constexpr IsaKernels kernel_row(Isa isa, TriangleCullFn cull, SurvivorSetupFn su
            shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::polynomial>(),
            shade_kernels_for_pow<Ops, LightBatchOf, SpecularPow::fast>()},
           shade_kernels<Ops, LightBatchOf, kQualityFastest>(),
+          shade_kernels<Ops, LightBatchOf, kQualityCoarse>(),
           cull,
           survivor_setup,
           curved_setup};

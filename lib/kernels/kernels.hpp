@@ -53,21 +53,24 @@ struct ShadeKernels {
 };
 
 // The levels whose kernels have the keyed variants (the two a user picks for speed).
-inline constexpr bool has_keyed_variants(const ShadingQuality& q) { return q == kQualityStandard || q == kQualityFastest; }
+inline constexpr bool has_keyed_variants(const ShadingQuality& q) {
+  return q == kQualityStandard || q == kQualityFastest || q == kQualityCoarse;
+}
 
 struct IsaKernels {
   Isa isa;
   TileRasterFn rasterize;  // tile pass 1 alone (no quality setting)
   // [SpecularPow][InvSqrt], Recip::exact
   std::array<std::array<ShadeKernels, kInvSqrtMethods>, kSpecularPowMethods> shading;
-  ShadeKernels fastest;           // kQualityFastest (the one setting with Recip::estimate)
+  ShadeKernels fastest;           // kQualityFastest (Recip::estimate, per pixel)
+  ShadeKernels coarse;            // kQualityCoarse (the one setting with ShadingRate::coarse)
   TriangleCullFn triangle_cull;   // a cached chunk's triangles, many at a time
   SurvivorSetupFn survivor_setup;  // the cull's survivors, many at a time (scalar row: nullptr)
   CurvedSetupFn curved_setup;      // curved frames' fits and patches (scalar row: a lane at a time)
 
   // q must be quality_built (facet/quality.hpp; the renderer checks it).
   const ShadeKernels& at(const ShadingQuality& q) const {
-    return q.recip == Recip::exact ? shading[int(q.pow)][int(q.inv_sqrt)] : fastest;
+    return q.rate == ShadingRate::coarse ? coarse : q.recip == Recip::exact ? shading[int(q.pow)][int(q.inv_sqrt)] : fastest;
   }
   // The two tile passes one by one (benchmarks, tests); `variant` indexes the keyed pass 2
   // (ShadeKernels; 0: the general kernel).

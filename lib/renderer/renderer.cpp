@@ -138,8 +138,9 @@ Status check_settings(const RendererSettings& s) {
                           int(s.quality.inv_sqrt));
   if (!quality_built(s.quality)) {
     Status st = Status::errorf(StatusCode::invalid_argument,
-                               "quality: recip %d has kernels only at the fastest level (exact elsewhere), got ",
-                               int(s.quality.recip));
+                               "quality: recip %d with rate %d has kernels only at the fastest and coarse levels "
+                               "(recip exact and rate per_pixel elsewhere), got ",
+                               int(s.quality.recip), int(s.quality.rate));
     append_quality_name(st.message, s.quality);
     return st;
   }

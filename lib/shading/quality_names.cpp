@@ -12,7 +12,8 @@ struct NamedLevel {
 };
 
 constexpr NamedLevel kLevels[] = {
-    {"exact", kQualityExact}, {"standard", kQualityStandard}, {"fast", kQualityFast}, {"fastest", kQualityFastest}};
+    {"exact", kQualityExact}, {"standard", kQualityStandard}, {"fast", kQualityFast}, {"fastest", kQualityFastest},
+    {"coarse", kQualityCoarse}};
 
 }  // namespace
 
@@ -42,11 +43,20 @@ const char* to_string(Recip r) {
   return "?";
 }
 
+const char* to_string(ShadingRate r) {
+  switch (r) {
+    case ShadingRate::per_pixel: return "per_pixel";
+    case ShadingRate::coarse: return "coarse";
+  }
+  return "?";
+}
+
 StatusMessage& append_quality_name(StatusMessage& m, const ShadingQuality& q) {
   for (const NamedLevel& l : kLevels)
     if (l.quality == q) return m.append(l.name);
   m.append(to_string(q.pow)).append('/').append(to_string(q.inv_sqrt));
   if (q.recip != Recip::exact) m.append('/').append(to_string(q.recip));
+  if (q.rate != ShadingRate::per_pixel) m.append('/').append(to_string(q.rate));
   return m;
 }
 

@@ -20,6 +20,7 @@ struct Lane1Bool {
 inline Lane1Bool operator&(Lane1Bool a, Lane1Bool b) { return {a.v && b.v}; }
 inline Lane1Bool operator|(Lane1Bool a, Lane1Bool b) { return {a.v || b.v}; }
 inline Lane1Bool operator^(Lane1Bool a, Lane1Bool b) { return {a.v != b.v}; }
+inline Lane1Bool operator~(Lane1Bool a) { return {!a.v}; }
 
 struct Lane1Float {
   static constexpr std::size_t size = 1;

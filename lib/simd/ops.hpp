@@ -235,6 +235,44 @@ struct XsimdOps {
   static F to_float(I a) { return xsimd::to_float(a); }
   static I to_int(F a) { return xsimd::to_int(a); }  // truncates
 #endif
+  // The even lanes of the concatenation a b: a0 a2 ... b0 b2 ... (pass 2's coarse samples;
+  // xsimd 8.1's zip_lo works within 128-bit halves, so these name the instructions).
+  static F even_lanes(F a, F b) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16)
+      return _mm512_permutex2var_ps(a, _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30), b);
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) {
+      const __m256 t = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // a0 a2 b0 b2 | a4 a6 b4 b6
+      return _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(t), _MM_SHUFFLE(3, 1, 2, 0)));
+    } else
+#endif
+#if defined(FACET_SIMD_NEON)
+    return vuzp1q_f32(a, b);
+#else
+    return _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+#endif
+  }
+  // The low halves of a and b interleaved: a0 b0 a1 b1 ...
+  static F interleave_lo(F a, F b) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16)
+      return _mm512_permutex2var_ps(a, _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23), b);
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8)
+      return _mm256_permute2f128_ps(_mm256_unpacklo_ps(a, b), _mm256_unpackhi_ps(a, b), 0x20);
+    else
+#endif
+#if defined(FACET_SIMD_NEON)
+    return vzip1q_f32(a, b);
+#else
+    return _mm_unpacklo_ps(a, b);
+#endif
+  }
   static I as_int(F a) { return xsimd::bitwise_cast<I>(a); }
   static F as_float(I a) { return xsimd::bitwise_cast<F>(a); }
   template <class M>
@@ -301,6 +339,9 @@ struct Lane1Ops {
   static F rsqrt_estimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a.v))); }
   static F rcp_estimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a.v))); }
 #endif
+  // One lane: a's (the kernels read b's lanes through their own loads).
+  static F even_lanes(F a, F) { return a; }
+  static F interleave_lo(F a, F) { return a; }
   static F min(F a, F b) { return a.v < b.v ? a : b; }
   static F max(F a, F b) { return a.v > b.v ? a : b; }
   static F floor(F a) { return std::floor(a.v); }

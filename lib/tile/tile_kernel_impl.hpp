@@ -850,43 +850,195 @@ struct TileKernelImpl {
     }
   }
 
+  using IMask = decltype(I() == I());
+  static constexpr int kTileShift = 6;  // T = 2^6
+  static_assert(1 << kTileShift == T);
+
+  // What pass 2 holds fixed over a tile: the frame's store and lights, where the tile is,
+  // and the viewport mapping of its pixels.
+  struct ShadeContext {
+    ShadeStore s;  // by value: the pointers stay in registers
+    const simd::LightSet* lights;
+    Shading mode;
+    bool any_directed;
+    int frame_x_ox;  // the tile's first column in the frame
+    // Viewport x', y' (docs/design.md section 1) from the pixel's frame coordinates and the
+    // frame's size: a band's pixels get the whole frame's P.
+    float inv_h, x_bias;
+  };
+
+  // Which triangles a vector's lanes fetch their fields from. With 16 lanes, at most two
+  // under the valid lanes, those of the first and the last lane (a triangle's interior, a
+  // silhouette against the background, one edge between two triangles), take two
+  // broadcasts and a blend instead of a gather; with fewer lanes, one triangle under all
+  // lanes takes a broadcast. Zen 4's 16-lane gathers are slow (a quarter of pass 2 on
+  // `spheres`); with 8 lanes the two-triangle test measured no gain (docs/performance.md,
+  // "Quality levels"). Lanes without a winner are not shaded, whatever they fetch, and a
+  // valid lane's value is its winner's on every path: the same pixels as the gather.
+  // `last`: the last lane's winner (a scalar load is cheaper than an extract).
+  struct Fetch {
+    I idx;
+    IMask in_a;
+    std::uint32_t ta, tb;
+    bool broadcast;
+
+    [[gnu::always_inline]] Fetch(I wv, IMask valid, int valid_lanes, std::uint32_t last)
+        : idx(Ops::select(valid, wv, I(0))), in_a(wv == I(std::int32_t(Ops::first(wv)))) {
+      ta = std::uint32_t(Ops::first(wv));
+      tb = ta;
+      if constexpr (W == 16) {
+        tb = last;
+        if (ta == kNone) ta = tb;
+        if (tb == kNone) tb = ta;
+        // ta != tb: the two masks are disjoint, so their counts add up.
+        const int in_ab = Ops::count(valid & (wv == I(std::int32_t(ta)))) +
+                          (ta == tb ? 0 : Ops::count(valid & (wv == I(std::int32_t(tb)))));
+        broadcast = in_ab == valid_lanes;
+        in_a = wv == I(std::int32_t(ta));
+      } else {
+        broadcast = Ops::all(wv == I(std::int32_t(ta)));
+      }
+    }
+    template <class P>
+    [[gnu::always_inline]] auto operator()(const P* p) const {
+      using V = std::conditional_t<std::is_same_v<std::remove_cv_t<P>, float>, F, I>;
+      if (broadcast) {
+        if constexpr (W != 16) return V(p[ta]);
+        else if constexpr (std::is_same_v<V, F>)
+          return Ops::as_float(Ops::select(in_a, Ops::as_int(F(p[ta])), Ops::as_int(F(p[tb]))));
+        else return Ops::select(in_a, I(p[ta]), I(p[tb]));
+      }
+      return V(Ops::gather(p, idx));
+    }
+  };
+
+  // The illumination of Phong (and curved) lanes: P from 1/z (`iz`) at viewport
+  // (view_x, view_y), the unit normal from the interpolated one (`n`, zero in lanes without
+  // a winner), the lights (illuminate()). Q and K as in shade_tile.
+  template <ShadingQuality Q, simd::LightKey K>
+  [[gnu::always_inline]] static F phong_intensity(const ShadeContext& c, const Fetch& fetch,
+                                                   IMask valid, F view_x, F view_y, F iz,
+                                                   F n[3]) {
+    constexpr bool kNeedP = K.points != 0 || K.specular;
+    const ShadeStore& s = c.s;
+    F p[3] = {F(0.0f), F(0.0f), F(0.0f)};
+    if (kNeedP || c.mode == Shading::curved) {
+      // Recip::estimate (the fastest levels): P scales uniformly with the estimate's
+      // relative error r, so V's direction is exact and only the point lights' L
+      // moves, by r |P| (include/facet/quality.hpp gives the image error).
+      const F z = simd::recip<Ops, Q.recip>(iz);
+      p[0] = view_x * z;
+      p[1] = view_y * z;
+      p[2] = z;
+    }
+    bool phong_normal = true;
+    if (c.mode == Shading::curved) {
+      // Every valid lane a pixel a sphere patch won (pass 1's mark): the sphere's
+      // normal at P, no intersection. Otherwise curve(), unless every lane lies on
+      // a triangle that fell back (reach^2 = -1): then the sphere and its five other
+      // fetches are skipped, as curve() would keep every lane's Phong point and
+      // normal, normalized by the same operations as below.
+      const F mark = Ops::as_float(I(kOnSphereBits));
+      const auto on_sphere = n[0] == mark;
+      if (!Ops::any(Ops::int_mask(n[0] != mark) & valid)) {
+        const F cc[3] = {fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                         fetch(s.curved_field(ShadeStore::kCz))};
+        const F inv_r = fetch(s.curved_field(ShadeStore::kInvR));
+        for (int k = 0; k < 3; ++k) n[k] = (p[k] - cc[k]) * inv_r;
+        phong_normal = false;
+      } else {
+        const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
+        if (Ops::any(reach2 >= F(0.0f))) {
+          const F d[3] = {view_x, view_y, F(1.0f)};
+          curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
+                   fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
+                   fetch(s.curved_field(ShadeStore::kInvR)), reach2, on_sphere, p, n);
+          phong_normal = false;
+        }
+      }
+    }
+    if (phong_normal) {
+      const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
+      for (int k = 0; k < 3; ++k) n[k] = n[k] * inv_len;
+    }
+    F spec(-1.0f), cut(2.0f);
+    bool specular = false;
+    if constexpr (K.specular) {
+      spec = fetch(s.specular);
+      cut = fetch(s.specular_cut);
+      specular = c.any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
+    }
+    return simd::illuminate<Ops, Q, K>(*c.lights, p, n, spec, cut, specular);
+  }
+
+  // Writes a vector of shaded pixels into the caller's views (valid lanes only).
+  [[gnu::always_inline]] static void store_pixels(const TileFrame& f, std::uint32_t* color_row,
+                                                  std::uint32_t* id_row, int i, int w,
+                                                  IMask valid, I rgba, const Fetch& fetch) {
+    if (i + W <= w) {
+      Ops::store(color_row + i, Ops::select(valid, rgba, Ops::load(color_row + i)));
+      if (id_row) Ops::store(id_row + i, Ops::select(valid, fetch(f.store.id), Ops::load(id_row + i)));
+    } else {
+      alignas(64) std::uint32_t c[W], v[W], id[W];
+      Ops::store(c, rgba);
+      Ops::store(v, Ops::select(valid, I(1), I(0)));
+      Ops::store(id, fetch(f.store.id));
+      for (int l = 0; l < w - i; ++l) {
+        if (!v[l]) continue;
+        color_row[i + l] = c[l];
+        if (id_row) id_row[i + l] = id[l];
+      }
+    }
+  }
+
+  static ShadeContext shade_context(const TileFrame& f, int ox) {
+    const simd::LightSet& lights = *f.lights;
+    return {f.store,
+            &lights,
+            f.shading,
+            lights.points + lights.directionals > 0,
+            f.frame_x + ox,
+            1.0f / float(f.frame_height),
+            0.5f - 0.5f * float(f.frame_width)};
+  }
+  // The row's viewport y', once per row.
+  static float view_y_of(const TileFrame& f, int py) {
+    return (0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + py)) * (1.0f / float(f.frame_height));
+  }
+
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
-  // Phong's approximations (the normal's 1/sqrt, and those of illuminate()). K is the
-  // frame's light key: the general key is the general kernel; any other is a variant for
-  // Phong and curved frames (the kernel table gives it to those only; flat and Gouraud
-  // pixels come out as the general kernel's) that leaves out what its frame cannot need:
-  // with no point light and no specular term, P (and 1/iz) is never recovered (curved
-  // frames always recover it); with no directed light at
-  // all, neither is the normal (the pixel is ambient); without a specular material, the
+  // Phong's approximations (the normal's 1/sqrt, and those of illuminate()) and its rate
+  // (ShadingRate::coarse: shade_coarse). K is the frame's light key: the general key is the
+  // general kernel; any other is a variant for Phong and curved frames (the kernel table
+  // gives it to those only; flat and Gouraud pixels come out as the general kernel's) that
+  // leaves out what its frame cannot need: with no point light and no specular term, P
+  // (and 1/iz) is never recovered (curved frames always recover it); with no directed light
+  // at all, neither is the normal (the pixel is ambient); without a specular material, the
   // exponent and cut are never gathered. The same bits as the general kernel
   // (tests/test_frame_kernels.cpp).
   template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
   static void shade_tile(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
     constexpr bool kDirected = K.points != 0 || K.directionals != 0;
-    constexpr bool kNeedP = K.points != 0 || K.specular;
     // The mode stays a run-time value in the variants too, although they draw Phong only:
     // with it folded to Phong, GCC 12 allocated the pixel loop's registers worse and the
     // `spheres` variant ran 0.78x the general kernel (bench_stages, lights=book).
     const Shading mode = f.shading;
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     if (cx1 < 0) return;
+    if constexpr (Q.rate == ShadingRate::coarse && kDirected) {
+      if ((mode == Shading::phong || mode == Shading::curved) && f.lights->points + f.lights->directionals > 0)
+        return shade_coarse<Q, K>(f, tile, scratch, counts);
+    }
     const std::uint32_t* winner = scratch.winner;
     const TilePlace at = tile_origin_and_size(f, tile);
     const int ox = at.ox, oy = at.oy, w = at.w;
     const float* depth = f.depth + std::size_t(tile) * T * T;
     const I lane = Ops::lane_index();
-    const ShadeStore s = f.store;  // by value: the pointers stay in registers
-    const simd::LightSet& lights = *f.lights;
-    const bool any_directed = lights.points + lights.directionals > 0;
-    // Viewport x', y' (docs/design.md section 1) from the pixel's frame coordinates and the
-    // frame's size: a band's pixels get the whole frame's P.
-    const float inv_h = 1.0f / float(f.frame_height);
-    const float x_bias = 0.5f - 0.5f * float(f.frame_width);
+    const ShadeContext c = shade_context(f, ox);
     std::uint64_t shaded = 0;
     for (int j = cy0; j <= cy1; ++j) {
       const int py = oy + j;
-      // The row's viewport y', once per row.
-      const float view_y = (0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + py)) * inv_h;
+      const float view_y = view_y_of(f, py);
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
       for (int i = cx0 & ~(W - 1); i <= cx1; i += W) {
@@ -895,48 +1047,14 @@ struct TileKernelImpl {
         if (!Ops::any(valid)) continue;
         const int valid_lanes = Ops::count(valid);
         shaded += std::uint64_t(valid_lanes);
-        const I idx = Ops::select(valid, wv, I(0));
-        // Which triangles the lanes fetch their material from (fetch below): with 16 lanes,
-        // at most two under the valid lanes, those of the first and the last lane (a
-        // triangle's interior, a silhouette against the background, one edge between two
-        // triangles), take two broadcasts and a blend instead of a gather; with fewer lanes,
-        // one triangle under all lanes takes a broadcast. Zen 4's 16-lane gathers are slow
-        // (a quarter of pass 2 on `spheres`); with 8 lanes the two-triangle test measured no
-        // gain (docs/performance.md, "Quality levels"). Lanes without a winner are
-        // not shaded, whatever they fetch, and a valid lane's value is its winner's on every
-        // path: the same pixels as the gather.
-        std::uint32_t ta = std::uint32_t(Ops::first(wv)), tb = ta;
-        bool broadcast;
-        if constexpr (W == 16) {
-          tb = winner[j * T + i + W - 1];
-          if (ta == kNone) ta = tb;
-          if (tb == kNone) tb = ta;
-          // ta != tb: the two masks are disjoint, so their counts add up.
-          const int in_ab = Ops::count(valid & (wv == I(std::int32_t(ta)))) +
-                            (ta == tb ? 0 : Ops::count(valid & (wv == I(std::int32_t(tb)))));
-          broadcast = in_ab == valid_lanes;
-        } else {
-          broadcast = Ops::all(wv == I(std::int32_t(ta)));
-        }
-        const auto in_a = wv == I(std::int32_t(ta));
-        auto fetch = [&](const auto* p) {
-          using V = std::conditional_t<std::is_same_v<std::remove_cv_t<std::remove_pointer_t<decltype(p)>>, float>, F, I>;
-          if (broadcast) {
-            if constexpr (W != 16) return V(p[ta]);
-            else if constexpr (std::is_same_v<V, F>)
-              return Ops::as_float(Ops::select(in_a, Ops::as_int(F(p[ta])), Ops::as_int(F(p[tb]))));
-            else return Ops::select(in_a, I(p[ta]), I(p[tb]));
-          }
-          return V(Ops::gather(p, idx));
-        };
-        const I material = fetch(s.rgba);
+        const Fetch fetch(wv, valid, valid_lanes, W == 16 ? winner[j * T + i + W - 1] : 0u);
+        const I material = fetch(c.s.rgba);
         I rgba;
         if (mode == Shading::flat) {
           rgba = material;
         } else if (!kDirected && mode == Shading::phong) {
-          rgba = shade(material, F(lights.ambient));
+          rgba = shade(material, F(c.lights->ambient));
         } else {
-          const F px = Ops::to_float(I(f.frame_x + ox + i) + lane);
           const F iz = Ops::load(depth + j * T + i);
           // The winner's planes at the pixel, evaluated by pass 1. Lanes without a winner
           // hold whatever an earlier tile left there: zero them, so that no arithmetic
@@ -947,72 +1065,237 @@ struct TileKernelImpl {
           if (mode == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
           } else {
-            F p[3] = {F(0.0f), F(0.0f), F(0.0f)};
-            const F view_x = (px + F(x_bias)) * F(inv_h);
-            if (kNeedP || mode == Shading::curved) {
-              // Recip::estimate (the fastest level): P scales uniformly with the estimate's
-              // relative error r, so V's direction is exact and only the point lights' L
-              // moves, by r |P| (include/facet/quality.hpp gives the image error).
-              const F z = simd::recip<Ops, Q.recip>(iz);
-              p[0] = view_x * z;
-              p[1] = F(view_y) * z;
-              p[2] = z;
-            }
+            const F px = Ops::to_float(I(c.frame_x_ox + i) + lane);
+            const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
             F n[3] = {plane(0), plane(1), plane(2)};
-            bool phong_normal = true;
-            if (mode == Shading::curved) {
-              // Every valid lane a pixel a sphere patch won (pass 1's mark): the sphere's
-              // normal at P, no intersection. Otherwise curve(), unless every lane lies on
-              // a triangle that fell back (reach^2 = -1): then the sphere and its five other
-              // fetches are skipped, as curve() would keep every lane's Phong point and
-              // normal, normalized by the same operations as below.
-              const F mark = Ops::as_float(I(kOnSphereBits));
-              const auto on_sphere = n[0] == mark;
-              if (!Ops::any(Ops::int_mask(n[0] != mark) & valid)) {
-                const F c[3] = {fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                                fetch(s.curved_field(ShadeStore::kCz))};
-                const F inv_r = fetch(s.curved_field(ShadeStore::kInvR));
-                for (int k = 0; k < 3; ++k) n[k] = (p[k] - c[k]) * inv_r;
-                phong_normal = false;
-              } else {
-                const F reach2 = fetch(s.curved_field(ShadeStore::kReach2));
-                if (Ops::any(reach2 >= F(0.0f))) {
-                  const F d[3] = {view_x, F(view_y), F(1.0f)};
-                  curve<Q>(d, fetch(s.curved_field(ShadeStore::kCx)), fetch(s.curved_field(ShadeStore::kCy)),
-                           fetch(s.curved_field(ShadeStore::kCz)), fetch(s.curved_field(ShadeStore::kR2)),
-                           fetch(s.curved_field(ShadeStore::kInvR)), reach2, on_sphere, p, n);
-                  phong_normal = false;
-                }
-              }
-            }
-            if (phong_normal) {
-              const F inv_len = simd::inv_sqrt<Ops, Q.inv_sqrt>(simd::dot3<Ops>(n, n));
-              for (auto& c : n) c = c * inv_len;
-            }
-            F spec(-1.0f), cut(2.0f);
-            bool specular = false;
-            if constexpr (K.specular) {
-              spec = fetch(s.specular);
-              cut = fetch(s.specular_cut);
-              specular = any_directed && Ops::any(valid & (Ops::as_int(spec) != Ops::as_int(F(-1.0f))));
-            }
-            rgba = shade(material, simd::illuminate<Ops, Q, K>(lights, p, n, spec, cut, specular));
+            rgba = shade(material, phong_intensity<Q, K>(c, fetch, valid, view_x, F(view_y), iz, n));
           }
         }
-        if (i + W <= w) {
-          Ops::store(color_row + i, Ops::select(valid, rgba, Ops::load(color_row + i)));
-          if (id_row) Ops::store(id_row + i, Ops::select(valid, fetch(s.id), Ops::load(id_row + i)));
-        } else {
-          alignas(64) std::uint32_t c[W], v[W], id[W];
-          Ops::store(c, rgba);
-          Ops::store(v, Ops::select(valid, I(1), I(0)));
-          Ops::store(id, fetch(s.id));
-          for (int l = 0; l < w - i; ++l) {
-            if (!v[l]) continue;
-            color_row[i + l] = c[l];
-            if (id_row) id_row[i + l] = id[l];
-          }
+        store_pixels(f, color_row, id_row, i, w, valid, rgba, fetch);
+      }
+    }
+    counts.fragments += shaded;
+  }
+
+  // ShadingRate::coarse, Phong and curved frames with a directed light: the illumination
+  // is computed at the tile's even pixels (2u, 2v) only, the samples, and the other pixels
+  // take the mean of the two or four samples around them (bilinear: a pixel lies halfway
+  // between its samples), times their own material color. The tile's last column and row
+  // (63) take the samples at 64 extrapolated linearly from 60 and 62 (the next tile's are
+  // not at hand). A pixel takes the mean only where its samples lie on its own instance
+  // (its winner's id) and their illumination spans at most kCoarseSpread; the others
+  // (silhouettes, seams between instances, steep highlights, a sample without a winner of
+  // this pass) are lit on their own, as at ShadingRate::per_pixel, gathered W at a time
+  // after the tile's rows. A sample is lit exactly as its pixel would be, so the samples'
+  // pixels hold the per-pixel level's bits. Coverage, depth and ids are every level's.
+  static constexpr float kCoarseSpread = 8.0f / 255.0f;
+
+  // Pixels i .. i + W - 1 from the samples a (at i, i + 2, ...) and the values b between
+  // them: a0 b0 a1 b1 ...; one lane: a at an even pixel, b at an odd one.
+  [[gnu::always_inline]] static F expand(F a, F b, int i) {
+    if constexpr (W == 1) return (i & 1) ? b : a;
+    else return Ops::interleave_lo(a, b);
+  }
+  [[gnu::always_inline]] static I even_lanes(I a, I b) {
+    return Ops::as_int(Ops::even_lanes(Ops::as_float(a), Ops::as_float(b)));
+  }
+  [[gnu::always_inline]] static F even_lanes(F a, F b) { return Ops::even_lanes(a, b); }
+
+  // Whether two illuminations lie within kCoarseSpread of each other.
+  [[gnu::always_inline]] static auto close(F a, F b) {
+    const F d = a - b;
+    return Ops::int_mask(F(kCoarseSpread) >= Ops::max(d, F(0.0f) - d));
+  }
+
+  // A sample row over the W pixels from i (even): each pixel's illumination (its sample,
+  // or the mean of the two beside it) and the instance its samples share, kNone where
+  // they differ or lie more than kCoarseSpread apart.
+  struct RowSpan {
+    F light;
+    I id;
+  };
+  [[gnu::always_inline]] static RowSpan row_span(const float* light, const std::uint32_t* id, int i) {
+    const F a = Ops::load(light + i / 2), b = Ops::load(light + i / 2 + 1);
+    const I ia = Ops::load(id + i / 2), ib = Ops::load(id + i / 2 + 1);
+    const I pair = Ops::select((ia == ib) & close(a, b), ia, I(std::int32_t(kNone)));
+    return {expand(a, (a + b) * F(0.5f), i), Ops::as_int(expand(Ops::as_float(ia), Ops::as_float(pair), i))};
+  }
+
+  // One row of samples (tile row y, even): illumination and instance id (kNone: no sample)
+  // at sample columns [0, 32) and the extrapolated 32, padded with kNone to 32 + W.
+  struct SampleRow {
+    alignas(64) float light[T / 2 + W];
+    alignas(64) std::uint32_t id[T / 2 + W];
+    // The row spread over the tile's pixels (row_span), once for the three rows that read it.
+    alignas(64) float span_light[T];
+    alignas(64) std::uint32_t span_id[T];
+    void spread(int i0, int i1) {
+      for (int i = i0; i <= i1; i += W) {
+        const RowSpan r = row_span(light, id, i);
+        Ops::store(span_light + i, r.light);
+        Ops::store(span_id + i, r.id);
+      }
+    }
+    void clear() {
+      for (int k = 0; k < T / 2 + W; k += W) {
+        Ops::store(light + k, F(0.0f));
+        Ops::store(id + k, I(std::int32_t(kNone)));
+      }
+    }
+  };
+
+  // 2 a - b where a and b lie on one instance: the sample beyond a, on the line from b.
+  [[gnu::always_inline]] static void extrapolate(F a, F b, I ia, I ib, float* light, std::uint32_t* id) {
+    const auto same = (ia == ib) & (ia != I(std::int32_t(kNone)));
+    Ops::store(light, Ops::as_float(Ops::select(same, Ops::as_int(a + a - b), I(0))));
+    Ops::store(id, Ops::select(same, ia, I(std::int32_t(kNone))));
+  }
+
+  template <ShadingQuality Q, simd::LightKey K>
+  [[gnu::always_inline]] static void light_samples(const TileFrame& f, const TileScratch& scratch,
+                                                   const ShadeContext& c, const float* depth, int oy, int w, int y,
+                                                   SampleRow& out) {
+    out.clear();
+    if (y < scratch.cy0 || y > scratch.cy1 || y >= T) return;
+    const I lane = Ops::lane_index();
+    const std::uint32_t* wrow = scratch.winner + y * T;
+    const F view_y(view_y_of(f, oy + y));
+    const int k0 = (scratch.cx0 / 2) & ~(W - 1), k1 = (scratch.cx1 + 1) / 2;
+    for (int k = k0; k <= k1 && k < T / 2; k += W) {
+      // Samples k .. k + W - 1 are the even pixels of [2k, 2k + 2W).
+      const I wv = even_lanes(Ops::load(wrow + 2 * k), Ops::load(wrow + 2 * k + W));
+      const auto valid = wv != I(std::int32_t(kNone));
+      if (!Ops::any(valid)) continue;
+      const Fetch fetch(wv, valid, Ops::count(valid), W == 16 ? wrow[2 * (k + W - 1)] : 0u);
+      const F iz = even_lanes(Ops::load(depth + y * T + 2 * k), Ops::load(depth + y * T + 2 * k + W));
+      auto plane = [&](int p) {
+        const float* row = scratch.plane[p] + y * T + 2 * k;
+        return Ops::as_float(Ops::select(valid, Ops::as_int(even_lanes(Ops::load(row), Ops::load(row + W))), I(0)));
+      };
+      F n[3] = {plane(0), plane(1), plane(2)};
+      const F px = Ops::to_float(I(c.frame_x_ox + 2 * k) + lane + lane);
+      const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
+      const F light = phong_intensity<Q, K>(c, fetch, valid, view_x, view_y, iz, n);
+      Ops::store(out.light + k, Ops::as_float(Ops::select(valid, Ops::as_int(light), I(0))));
+      Ops::store(out.id + k, Ops::select(valid, fetch(c.s.id), I(std::int32_t(kNone))));
+    }
+    if (w == T) {
+      // Sample 32 (pixel 64) from 31 and 30, lane by lane as a one-lane vector would.
+      const std::uint32_t a = out.id[T / 2 - 1], b = out.id[T / 2 - 2];
+      const bool same = a == b && a != kNone;
+      out.light[T / 2] = same ? out.light[T / 2 - 1] + out.light[T / 2 - 1] - out.light[T / 2 - 2] : 0.0f;
+      out.id[T / 2] = same ? a : kNone;
+    }
+  }
+
+  // The sample row beyond the tile (64) from rows 62 (`a`) and 60 (`b`).
+  static void extrapolate_row(const SampleRow& a, const SampleRow& b, SampleRow& out) {
+    for (int k = 0; k < T / 2 + W; k += W)
+      extrapolate(Ops::load(a.light + k), Ops::load(b.light + k), Ops::load(a.id + k), Ops::load(b.id + k),
+                  out.light + k, out.id + k);
+  }
+
+  // Appends the lanes of v where m is set to out (which has W entries of room past them);
+  // returns how many.
+  [[gnu::always_inline]] static int append_lanes(std::int32_t* out, I v, IMask m) {
+#if defined(__AVX512F__)
+    if constexpr (W == 16) {
+      const __mmask16 k = m;
+      _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(k, v));
+      return __builtin_popcount(unsigned(k));
+    }
+#endif
+    alignas(64) std::int32_t lanes[W], keep[W];
+    Ops::store(lanes, v);
+    Ops::store(keep, Ops::select(m, I(1), I(0)));
+    int n = 0;
+    for (int l = 0; l < W; ++l) {
+      out[n] = lanes[l];
+      n += keep[l];
+    }
+    return n;
+  }
+
+  template <ShadingQuality Q, simd::LightKey K>
+  static void shade_coarse(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
+    const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
+    const std::uint32_t* winner = scratch.winner;
+    const TilePlace at = tile_origin_and_size(f, tile);
+    const int ox = at.ox, oy = at.oy, w = at.w;
+    const float* depth = f.depth + std::size_t(tile) * T * T;
+    const I lane = Ops::lane_index();
+    const ShadeContext c = shade_context(f, ox);
+    // Sample rows y - 2, y, y + 2 for the row pair (y, y + 1) being shaded.
+    SampleRow rows[3];
+    SampleRow *prev = &rows[0], *top = &rows[1], *below = &rows[2];
+    int y_top = cy0 & ~1;
+    prev->clear();
+    light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top, *top);
+    light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top + 2, *below);
+    const int i0 = cx0 & ~(W - 1);
+    top->spread(i0, cx1);
+    below->spread(i0, cx1);
+    // Pixels lit on their own (tile index y T + x), gathered after the rows.
+    alignas(64) std::int32_t own[T * T + W];
+    int owns = 0;
+    std::uint64_t shaded = 0;
+    for (int j = cy0; j <= cy1; ++j) {
+      if ((j & ~1) != y_top) {
+        y_top += 2;
+        SampleRow* free_row = prev;
+        prev = top, top = below, below = free_row;
+        if (y_top + 2 == T && at.h == T) extrapolate_row(*top, *prev, *below);
+        else light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top + 2, *below);
+        below->spread(i0, cx1);
+      }
+      const bool odd_row = j & 1;
+      const int py = oy + j;
+      auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
+      std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
+      for (int i = cx0 & ~(W - 1); i <= cx1; i += W) {
+        const I wv = Ops::load(winner + j * T + i);
+        const auto valid = wv != I(std::int32_t(kNone));
+        if (!Ops::any(valid)) continue;
+        const int valid_lanes = Ops::count(valid);
+        shaded += std::uint64_t(valid_lanes);
+        const Fetch fetch(wv, valid, valid_lanes, W == 16 ? winner[j * T + i + W - 1] : 0u);
+        F light = Ops::load(top->span_light + i);
+        I id = Ops::load(top->span_id + i);
+        if (odd_row) {
+          const F light_below = Ops::load(below->span_light + i);
+          id = Ops::select((id == Ops::load(below->span_id + i)) & close(light, light_below), id,
+                           I(std::int32_t(kNone)));
+          light = (light + light_below) * F(0.5f);
         }
+        const auto mean = valid & (id == fetch(c.s.id));
+        const int means = Ops::count(mean);
+        if (means != valid_lanes) owns += append_lanes(own + owns, I(j * T + i) + lane, valid & ~mean);
+        if (means > 0) store_pixels(f, color_row, id_row, i, w, mean, shade(fetch(c.s.rgba), light), fetch);
+      }
+    }
+    // The pixels lit on their own, W at a time: their winners, 1/z and planes gathered.
+    const F view_y0(0.5f * float(f.frame_height) - 0.5f), inv_h(1.0f / float(f.frame_height));
+    for (int g = 0; g < owns; g += W) {
+      const auto in_list = I(owns) > lane + I(g);
+      const I at_pixel = Ops::select(in_list, Ops::load(own + g), I(own[g]));
+      const I wv = Ops::gather(winner, at_pixel);
+      const Fetch fetch(wv, in_list, std::min(W, owns - g), winner[own[std::min(g + W, owns) - 1]]);
+      const F iz = Ops::gather(depth, at_pixel);
+      F n[3];
+      for (int k = 0; k < 3; ++k) n[k] = Ops::gather(scratch.plane[k], at_pixel);
+      const I x = at_pixel & I(T - 1), y = at_pixel >> kTileShift;
+      const F px = Ops::to_float(I(c.frame_x_ox) + x);
+      const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
+      const F view_y = (view_y0 - Ops::to_float(I(f.frame_y + oy) + y)) * inv_h;
+      const I rgba = shade(fetch(c.s.rgba), phong_intensity<Q, K>(c, fetch, in_list, view_x, view_y, iz, n));
+      alignas(64) std::int32_t pix[W], color[W], id[W];
+      Ops::store(pix, at_pixel);
+      Ops::store(color, rgba);
+      if (f.ids) Ops::store(id, fetch(c.s.id));
+      for (int l = 0; l < std::min(W, owns - g); ++l) {
+        const int py = oy + (pix[l] >> kTileShift), px_tile = ox + (pix[l] & (T - 1));
+        reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch)[px_tile] = std::uint32_t(color[l]);
+        if (f.ids) f.ids[py * f.ids_pitch + px_tile] = std::uint32_t(id[l]);
       }
     }
     counts.fragments += shaded;

@@ -60,7 +60,7 @@ class ReferenceBackend final : public RenderBackend {
 
 const char* const kQualityHelp =
     "the fast path's shading approximations (include/facet/quality.hpp): standard (the default), exact, fast, "
-    "fastest, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
+    "fastest, coarse, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
 
 const char* const kSkipNames[9] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
                                    "tile_depth",    "covered_clear",       "block_depth",        "covered_drop",
@@ -157,7 +157,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (!q)
     return Status::error(StatusCode::invalid_argument,
                          "unknown quality '" + quality +
-                             "' (expected standard, exact, fast, fastest or POW/INVSQRT, POW one of exact, "
+                             "' (expected standard, exact, fast, fastest, coarse or POW/INVSQRT, POW one of exact, "
                              "polynomial, fast and INVSQRT one of exact, newton, estimate)");
   settings.quality = *q;
   if (Status s = parse_tasking(tasking, settings.tasking); !s.ok()) return s;
