@@ -519,6 +519,7 @@ TEST_CASE("render --quality picks the fast renderer's shading quality; a bad one
   CHECK(quality_of("") == "standard");
   CHECK(quality_of("--quality exact") == "exact");
   CHECK(quality_of("--quality fastest") == "fastest");
+  CHECK(quality_of("--quality coarse") == "coarse");
   CHECK(quality_of("--quality fast/estimate") == "fast/estimate");  // fastest's pair, with the divide for z
   CHECK(quality_of("--quality polynomial/estimate") == "polynomial/estimate");
   CHECK(quality_of("--renderer reference").is_null());

@@ -3,7 +3,7 @@
 // scene is drawn under lightings that reach every key of simd::kLightKeyTable (its own
 // lights; without point lights; without directional lights; one point light alone; two
 // point lights; ambient alone; each with its materials or all matte), in every mode, at
-// both keyed levels and every ISA this CPU has, once with RendererSettings::keyed_kernels
+// the three keyed levels and every ISA this CPU has, once with RendererSettings::keyed_kernels
 // and once without; color, 1/z and ids must be identical. The test also checks that the
 // lightings reach every key, so that no variant goes untested. Sanitizer builds draw
 // `spheres` only (every key is still reached: the lightings, not the scene, pick it).
@@ -29,7 +29,7 @@ namespace {
 
 constexpr Shading kModes[] = {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved};
 constexpr Isa kIsas[] = {Isa::scalar, Isa::sse4_2, Isa::avx2, Isa::avx512};
-constexpr ShadingQuality kQualities[] = {kQualityStandard, kQualityFastest};
+constexpr ShadingQuality kQualities[] = {kQualityStandard, kQualityFastest, kQualityCoarse};
 
 enum class Lights { own, no_points, no_directionals, one_point, two_points, two_points_only, ambient };
 constexpr Lights kLightings[] = {Lights::own,        Lights::no_points,  Lights::no_directionals, Lights::one_point,
@@ -157,6 +157,7 @@ TEST_CASE("only the keyed levels have variants of their own") {
   for (int k = 1; k < simd::kLightKeys; ++k) {
     CHECK((row.at(kQualityStandard).shade[std::size_t(k)] != row.at(kQualityStandard).shade[0]));
     CHECK((row.at(kQualityFastest).tile[std::size_t(k)] != row.at(kQualityFastest).tile[0]));
+    CHECK((row.at(kQualityCoarse).tile[std::size_t(k)] != row.at(kQualityCoarse).tile[0]));
     CHECK((row.at(kQualityExact).shade[std::size_t(k)] == row.at(kQualityExact).shade[0]));
     CHECK((row.at(kQualityFast).light_batch[std::size_t(k)] == row.at(kQualityFast).light_batch[0]));
   }

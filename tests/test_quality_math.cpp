@@ -238,6 +238,25 @@ TEST_CASE("only the fastest level has the reciprocal estimate; any other setting
   }
 }
 
+TEST_CASE("only the coarse level has the coarse rate; any other setting with it is refused") {
+  CHECK(kQualityCoarse.rate == ShadingRate::coarse);
+  // Fastest's arithmetic, at the coarse rate.
+  CHECK(ShadingQuality{kQualityCoarse.pow, kQualityCoarse.inv_sqrt, kQualityCoarse.recip} == kQualityFastest);
+  CHECK(quality_built(kQualityCoarse));
+  for (const ShadingQuality bad : {ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::exact, ShadingRate::coarse},
+                                   ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip::estimate, ShadingRate(5)}}) {
+    CHECK(!quality_built(bad));
+    RendererSettings settings;
+    settings.max_width = settings.max_height = 64;
+    settings.quality = bad;
+    std::size_t bytes = 0;
+    const Status st = Renderer::memory_required(settings, bytes);
+    INFO(st.message);
+    CHECK(st.code == StatusCode::invalid_argument);
+    CHECK(st.message.find("rate") != std::string::npos);
+  }
+}
+
 TEST_CASE("quality names round-trip and bad names are refused") {
   for (SpecularPow p : kPows) {
     for (InvSqrt r : kInvSqrts) {
@@ -254,6 +273,10 @@ TEST_CASE("quality names round-trip and bad names are refused") {
   // The fastest level is the fast/estimate pair with the reciprocal estimate for z; the
   // pair's own name keeps the divide.
   CHECK(*parse_quality("fastest") == kQualityFastest);
+  CHECK(*parse_quality("coarse") == kQualityCoarse);
+  CHECK(to_string(kQualityCoarse) == "coarse");
+  CHECK(to_string(ShadingQuality{SpecularPow::fast, InvSqrt::newton, Recip::exact, ShadingRate::coarse}) ==
+        "fast/newton/coarse");
   CHECK(to_string(ShadingQuality{SpecularPow::fast, InvSqrt::estimate}) == "fast/estimate");
   CHECK(*parse_quality("fast/estimate") == ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip::exact});
   CHECK(to_string(ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate}) ==
