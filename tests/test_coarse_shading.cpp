@@ -202,3 +202,21 @@ TEST_CASE("coarse shading is deterministic across thread counts and runs and cha
     CHECK(a.identical(fastest) == (mode == Shading::flat || mode == Shading::gouraud));
   }
 }
+
+TEST_CASE("coarse shading without ambient light: means near a terminator stay dark (no negative light)") {
+  // Directional light alone: the diffuse term falls to 0 at each sphere's terminator, where a
+  // sample extrapolated past a tile's edge can fall below 0; the mean is clamped at 0, so a
+  // pixel there stays as dark as the fastest level's. Many sphere positions across the tiles.
+  Scene scene = facet::test::builtin_scene("spheres", 30);
+  scene.lights = {{LightType::directional, 1.0f, {1, 0.3f, -0.2f}}};
+  for (int size : {600, 448}) {
+    INFO("size ", size);
+    const FrameBuffers fastest = draw(scene, Shading::phong, size, size, kQualityFastest, Isa::automatic);
+    const FrameBuffers coarse = draw(scene, Shading::phong, size, size, kQualityCoarse, Isa::automatic);
+    int worst = 0;
+    for (int y = 0; y < size; ++y)
+      for (int x = 0; x < size; ++x)
+        for (int c = 0; c < 3; ++c) worst = std::max(worst, std::abs(fastest.pixel(x, y)[c] - coarse.pixel(x, y)[c]));
+    CHECK(worst <= 16);
+  }
+}

@@ -1267,6 +1267,9 @@ struct TileKernelImpl {
                            I(std::int32_t(kNone)));
           light = (light + light_below) * F(0.5f);
         }
+        // An extrapolated sample (tile edge) may fall below 0 where the light is dark: the
+        // mean is clamped there, as no lit pixel is below 0.
+        light = Ops::max(light, F(0.0f));
         const auto mean = valid & (id == fetch(c.s.id));
         const int means = Ops::count(mean);
         if (means != valid_lanes) owns += append_lanes(own + owns, I(j * T + i) + lane, valid & ~mean);
