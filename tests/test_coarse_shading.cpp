@@ -1,8 +1,8 @@
 // The coarse shading level (ShadingRate::coarse, kQualityCoarse; docs/design.md section 2,
 // "Coarse shading"), against the fastest level, whose arithmetic it shares, on every ISA
 // this CPU has: coverage, depth and ids are the same; a sample pixel (even x and y) is
-// fastest's bit for bit; a pixel whose samples are not all on its own instance is lit on
-// its own, so it is fastest's too; a pixel whose samples' illuminations lie more than
+// fastest's bit for bit; a pixel whose samples are not all on its own instance, or lie in
+// the next tile, is lit on its own, so it is fastest's too; a pixel whose samples' illuminations lie more than
 // kCoarseSpread apart likewise; and the rest, the means, stay within a bound. Tiles are
 // 64 pixels, so a frame's even pixels are every tile's.
 #include <doctest/doctest.h>
@@ -50,14 +50,11 @@ FrameBuffers draw(const Scene& scene, Shading mode, int width, int height, Shadi
 
 bool same_color(const FrameBuffers& a, const FrameBuffers& b, int x, int y) { return a.pixel(x, y) == b.pixel(x, y); }
 
-// The sample columns (or rows) a pixel at v reads inside its tile, or false at a tile's
-// last pixel (63), whose sample beyond the tile is extrapolated (checked by the bound only).
-bool samples_of(int v, int out[2], int& n) {
-  if (v % kTile == kTile - 1) return false;
+// The sample columns (or rows) a pixel at v reads: its own, or the two beside it.
+void samples_of(int v, int out[2], int& n) {
   n = 0;
   if (v % 2 == 0) out[n++] = v;
   else out[n++] = v - 1, out[n++] = v + 1;
-  return true;
 }
 
 struct Findings {
@@ -92,13 +89,16 @@ Findings check_frame(const FrameBuffers& fastest, const FrameBuffers& coarse) {
         continue;
       }
       int xs[2], ys[2], nx = 0, ny = 0;
-      if (!samples_of(x, xs, nx) || !samples_of(y, ys, ny)) continue;
+      samples_of(x, xs, nx);
+      samples_of(y, ys, ny);
       const std::uint32_t id = fastest.id_at(x, y);
+      // A sample in the next tile (the pixel is its tile's last column or row) is not at
+      // hand: the pixel is lit on its own, as where a sample lies off its instance.
       bool foreign = false;
       for (int a = 0; a < nx; ++a)
         for (int b = 0; b < ny; ++b) {
-          const bool inside = xs[a] < w && ys[b] < h;
-          foreign = foreign || !inside || !fastest.covered(xs[a], ys[b]) || fastest.id_at(xs[a], ys[b]) != id;
+          const bool in_tile = xs[a] / kTile == x / kTile && ys[b] / kTile == y / kTile && xs[a] < w && ys[b] < h;
+          foreign = foreign || !in_tile || !fastest.covered(xs[a], ys[b]) || fastest.id_at(xs[a], ys[b]) != id;
         }
       if (foreign) {
         ++k.foreign;
@@ -147,7 +147,8 @@ TEST_CASE("coarse shading: fastest's samples, fastest's pixels off an instance o
   std::vector<Case> cases = {{"spheres", 15, 600, 600, Shading::phong},
                              {"spheres", 60, 200, 150, Shading::phong},  // partial tiles at the right and bottom
                              {"spheres", 15, 300, 300, Shading::curved},
-                             {"close-light", 15, 256, 256, Shading::phong}};
+                             {"close-light", 15, 256, 256, Shading::phong},
+                             {"shading", 15, 600, 600, Shading::phong}};  // creases inside an instance
   if (facet::test::kSanitized) cases.resize(2);
   for (Isa isa : isas_here()) {
     if (facet::test::kSanitized && isa != Isa::automatic && isa != isas_here().back()) continue;
@@ -203,10 +204,11 @@ TEST_CASE("coarse shading is deterministic across thread counts and runs and cha
   }
 }
 
-TEST_CASE("coarse shading without ambient light: means near a terminator stay dark (no negative light)") {
-  // Directional light alone: the diffuse term falls to 0 at each sphere's terminator, where a
-  // sample extrapolated past a tile's edge can fall below 0; the mean is clamped at 0, so a
-  // pixel there stays as dark as the fastest level's. Many sphere positions across the tiles.
+TEST_CASE("coarse shading without ambient light: means near a terminator stay dark") {
+  // Directional light alone: the diffuse term falls to 0 at each sphere's terminator, the
+  // steepest the illumination gets on a smooth surface; every pixel stays within 16 levels
+  // of the fastest level's (a sample extrapolated past a tile's edge, as an earlier version
+  // did, fell below 0 there and came out white). Many sphere positions across the tiles.
   Scene scene = facet::test::builtin_scene("spheres", 30);
   scene.lights = {{LightType::directional, 1.0f, {1, 0.3f, -0.2f}}};
   for (int size : {600, 448}) {

@@ -1081,8 +1081,8 @@ struct TileKernelImpl {
   // is computed at the tile's even pixels (2u, 2v) only, the samples, and the other pixels
   // take the mean of the two or four samples around them (bilinear: a pixel lies halfway
   // between its samples), times their own material color. The tile's last column and row
-  // (63) take the samples at 64 extrapolated linearly from 60 and 62 (the next tile's are
-  // not at hand). A pixel takes the mean only where its samples lie on its own instance
+  // (63) have no samples beyond them (the next tile's are not at hand), so they are lit
+  // on their own. A pixel takes the mean only where its samples lie on its own instance
   // (its winner's id) and their illumination spans at most kCoarseSpread; the others
   // (silhouettes, seams between instances, steep highlights, a sample without a winner of
   // this pass) are lit on their own, as at ShadingRate::per_pixel, gathered W at a time
@@ -1122,7 +1122,8 @@ struct TileKernelImpl {
   }
 
   // One row of samples (tile row y, even): illumination and instance id (kNone: no sample)
-  // at sample columns [0, 32) and the extrapolated 32, padded with kNone to 32 + W.
+  // at sample columns [0, 32), padded with kNone to 32 + W (the tile's last column has no
+  // sample to its right).
   struct SampleRow {
     alignas(64) float light[T / 2 + W];
     alignas(64) std::uint32_t id[T / 2 + W];
@@ -1144,16 +1145,9 @@ struct TileKernelImpl {
     }
   };
 
-  // 2 a - b where a and b lie on one instance: the sample beyond a, on the line from b.
-  [[gnu::always_inline]] static void extrapolate(F a, F b, I ia, I ib, float* light, std::uint32_t* id) {
-    const auto same = (ia == ib) & (ia != I(std::int32_t(kNone)));
-    Ops::store(light, Ops::as_float(Ops::select(same, Ops::as_int(a + a - b), I(0))));
-    Ops::store(id, Ops::select(same, ia, I(std::int32_t(kNone))));
-  }
-
   template <ShadingQuality Q, simd::LightKey K>
   [[gnu::always_inline]] static void light_samples(const TileFrame& f, const TileScratch& scratch,
-                                                   const ShadeContext& c, const float* depth, int oy, int w, int y,
+                                                   const ShadeContext& c, const float* depth, int oy, int y,
                                                    SampleRow& out) {
     out.clear();
     if (y < scratch.cy0 || y > scratch.cy1 || y >= T) return;
@@ -1179,20 +1173,6 @@ struct TileKernelImpl {
       Ops::store(out.light + k, Ops::as_float(Ops::select(valid, Ops::as_int(light), I(0))));
       Ops::store(out.id + k, Ops::select(valid, fetch(c.s.id), I(std::int32_t(kNone))));
     }
-    if (w == T) {
-      // Sample 32 (pixel 64) from 31 and 30, lane by lane as a one-lane vector would.
-      const std::uint32_t a = out.id[T / 2 - 1], b = out.id[T / 2 - 2];
-      const bool same = a == b && a != kNone;
-      out.light[T / 2] = same ? out.light[T / 2 - 1] + out.light[T / 2 - 1] - out.light[T / 2 - 2] : 0.0f;
-      out.id[T / 2] = same ? a : kNone;
-    }
-  }
-
-  // The sample row beyond the tile (64) from rows 62 (`a`) and 60 (`b`).
-  static void extrapolate_row(const SampleRow& a, const SampleRow& b, SampleRow& out) {
-    for (int k = 0; k < T / 2 + W; k += W)
-      extrapolate(Ops::load(a.light + k), Ops::load(b.light + k), Ops::load(a.id + k), Ops::load(b.id + k),
-                  out.light + k, out.id + k);
   }
 
   // Appends the lanes of v where m is set to out (which has W entries of room past them);
@@ -1225,13 +1205,12 @@ struct TileKernelImpl {
     const float* depth = f.depth + std::size_t(tile) * T * T;
     const I lane = Ops::lane_index();
     const ShadeContext c = shade_context(f, ox);
-    // Sample rows y - 2, y, y + 2 for the row pair (y, y + 1) being shaded.
-    SampleRow rows[3];
-    SampleRow *prev = &rows[0], *top = &rows[1], *below = &rows[2];
+    // Sample rows y and y + 2 for the row pair (y, y + 1) being shaded.
+    SampleRow rows[2];
+    SampleRow *top = &rows[0], *below = &rows[1];
     int y_top = cy0 & ~1;
-    prev->clear();
-    light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top, *top);
-    light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top + 2, *below);
+    light_samples<Q, K>(f, scratch, c, depth, oy, y_top, *top);
+    light_samples<Q, K>(f, scratch, c, depth, oy, y_top + 2, *below);
     const int i0 = cx0 & ~(W - 1);
     top->spread(i0, cx1);
     below->spread(i0, cx1);
@@ -1242,10 +1221,8 @@ struct TileKernelImpl {
     for (int j = cy0; j <= cy1; ++j) {
       if ((j & ~1) != y_top) {
         y_top += 2;
-        SampleRow* free_row = prev;
-        prev = top, top = below, below = free_row;
-        if (y_top + 2 == T && at.h == T) extrapolate_row(*top, *prev, *below);
-        else light_samples<Q, K>(f, scratch, c, depth, oy, w, y_top + 2, *below);
+        std::swap(top, below);
+        light_samples<Q, K>(f, scratch, c, depth, oy, y_top + 2, *below);
         below->spread(i0, cx1);
       }
       const bool odd_row = j & 1;
@@ -1267,9 +1244,6 @@ struct TileKernelImpl {
                            I(std::int32_t(kNone)));
           light = (light + light_below) * F(0.5f);
         }
-        // An extrapolated sample (tile edge) may fall below 0 where the light is dark: the
-        // mean is clamped there, as no lit pixel is below 0.
-        light = Ops::max(light, F(0.0f));
         const auto mean = valid & (id == fetch(c.s.id));
         const int means = Ops::count(mean);
         if (means != valid_lanes) owns += append_lanes(own + owns, I(j * T + i) + lane, valid & ~mean);
