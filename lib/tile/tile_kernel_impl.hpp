@@ -1197,7 +1197,7 @@ struct TileKernelImpl {
   }
 
   template <ShadingQuality Q, simd::LightKey K>
-  static void shade_coarse(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
+  [[gnu::noinline]] static void shade_coarse(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
     const std::uint32_t* winner = scratch.winner;
     const TilePlace at = tile_origin_and_size(f, tile);
@@ -1205,26 +1205,25 @@ struct TileKernelImpl {
     const float* depth = f.depth + std::size_t(tile) * T * T;
     const I lane = Ops::lane_index();
     const ShadeContext c = shade_context(f, ox);
-    // Sample rows y and y + 2 for the row pair (y, y + 1) being shaded.
+    // Sample rows y and y + 2 for the row pair (y, y + 1) being shaded: rows[(y / 2) % 2]
+    // and the other. One call site lights them all (each is a copy of the lighting code).
     SampleRow rows[2];
-    SampleRow *top = &rows[0], *below = &rows[1];
-    int y_top = cy0 & ~1;
-    light_samples<Q, K>(f, scratch, c, depth, oy, y_top, *top);
-    light_samples<Q, K>(f, scratch, c, depth, oy, y_top + 2, *below);
     const int i0 = cx0 & ~(W - 1);
-    top->spread(i0, cx1);
-    below->spread(i0, cx1);
+    int lit = (cy0 & ~1) - 2;  // the last sample row lit
     // Pixels lit on their own (tile index y T + x), gathered after the rows.
     alignas(64) std::int32_t own[T * T + W];
     int owns = 0;
     std::uint64_t shaded = 0;
     for (int j = cy0; j <= cy1; ++j) {
-      if ((j & ~1) != y_top) {
-        y_top += 2;
-        std::swap(top, below);
-        light_samples<Q, K>(f, scratch, c, depth, oy, y_top + 2, *below);
-        below->spread(i0, cx1);
+      const int y_top = j & ~1;
+      while (lit < y_top + 2) {
+        lit += 2;
+        SampleRow& row = rows[(lit >> 1) & 1];
+        light_samples<Q, K>(f, scratch, c, depth, oy, lit, row);
+        row.spread(i0, cx1);
       }
+      const SampleRow* top = &rows[(y_top >> 1) & 1];
+      const SampleRow* below = &rows[((y_top >> 1) + 1) & 1];
       const bool odd_row = j & 1;
       const int py = oy + j;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
