@@ -17,9 +17,11 @@
 // The kernels are those of the best ISA this CPU has (the label names it).
 //
 // Names:   stage/<stage>/spheres/<mode>/<W>x<H>/divs=<d>/threads=1
-// Default: with no --benchmark_filter, a short subset runs (all four stages, Phong,
-//          600x600 and 1920x1080, divs 15 and 150: 16 benchmarks, well under a minute).
-// Full matrix (108 benchmarks: 4 stages x 3 modes x 3 sizes x divs 15/150/700; sphere(700)
+// Default: with no --benchmark_filter, a short subset runs (all five stages, Phong,
+//          600x600 and 1920x1080, divs 15 and 150, with the quality and keyed points
+//          below: 124 benchmarks, a few minutes).
+// Full matrix (5 stages x 4 modes x 3 sizes x divs 15/150/700 and the points below: 366
+//          benchmarks; sphere(700)
 //          takes seconds to build, and the store holds every input triangle at once,
 //          ~140 bytes each: 0.4 GB at divs 700):
 //          bench_stages --benchmark_filter=all

@@ -2,9 +2,11 @@
 //
 // The fast path's shading approximates functions in float lanes; each is a knob (x^s and
 // 1/sqrt with three settings, Phong's 1/iz with two), and four named levels pick common
-// settings. The renderer picks the kernels of its setting once, at create() or reserve()
-// (compile-time template parameters, one build per setting and ISA): no branch per pixel. Quality changes only lighting (Phong per
-// pixel; flat and Gouraud per triangle or corner), never coverage, depth or ids.
+// settings; a fifth, `coarse`, also lights fewer pixels (ShadingRate::coarse, below). The
+// renderer picks the kernels of its setting once, at create() or reserve() (compile-time
+// template parameters, one build per setting and ISA): no branch per pixel. Quality
+// changes only lighting (Phong per pixel; flat and Gouraud per triangle or corner), never
+// coverage, depth or ids.
 //
 // Error bounds, measured over the whole input range by tests/test_quality_math.cpp (which
 // asserts them for every ISA this CPU has): x in (cut, 1] with cut = 2^(-24/s) (below it
@@ -49,6 +51,18 @@
 // x86-64). Flat and Gouraud normals are made unit with IEEE sqrt and divide at every level
 // (once per triangle or corner), and a directional light's 1/|L| is computed once per
 // light in float.
+//
+// ShadingRate::coarse (kQualityCoarse: fastest's arithmetic) lights Phong and curved pixels
+// at the even pixels of every tile (every second column of every second row), and gives
+// a pixel between them the mean of its two or four samples where they lie on the pixel's
+// own instance and their lights are within 8/255 of each other; any other pixel (an
+// instance's outline, a sample without a winner, the tile's last column and row, a steep
+// highlight) is lit on its own. Its error is an image's, not a function's: no bound holds
+// on one pixel (a feature narrower than two pixels can lie between two samples that
+// agree), so it is stated as measured, against the standard level's image over the
+// interior (docs/performance.md, "Quality levels"): 0.05 to 0.12 levels RMSE on the
+// built-in scenes (fastest alone: 0.04 to 0.12), largest 16 levels, under 0.003% of pixels
+// off by more than 8; tests/test_coarse_shading.cpp checks the rules pixel by pixel.
 #pragma once
 
 #include <cstdint>
@@ -78,7 +92,8 @@ enum class InvSqrt : std::uint8_t {
 enum class Recip : std::uint8_t {
   exact,     // IEEE divide (default)
   estimate,  // the hardware reciprocal estimate alone (12 bits; AVX-512: 14 bits); only
-             // kQualityFastest has kernels with it (docs/design.md section 2)
+             // kQualityFastest and kQualityCoarse have kernels with it (docs/design.md
+             // section 2)
 };
 
 // Where Phong's illumination is evaluated (pass 2 of Phong and curved pixels).
@@ -102,7 +117,8 @@ inline constexpr int kInvSqrtMethods = 3;
 inline constexpr int kRecipMethods = 2;
 
 // The named levels. `standard` is the default, bit for bit the arithmetic of
-// tests/golden/fast_path.txt.
+// tests/golden/fast_path.txt. `coarse` is the fastest: fastest's arithmetic at the coarse
+// rate.
 inline constexpr ShadingQuality kQualityExact{SpecularPow::exact, InvSqrt::exact};
 inline constexpr ShadingQuality kQualityStandard{SpecularPow::polynomial, InvSqrt::newton};
 inline constexpr ShadingQuality kQualityFast{SpecularPow::fast, InvSqrt::newton};
