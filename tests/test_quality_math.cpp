@@ -219,23 +219,27 @@ TEST_CASE("1/x at every built Recip setting is within the bound the header state
   }
 }
 
-TEST_CASE("only the fastest level has the reciprocal estimate; any other setting with it is refused") {
+// The renderer refuses a setting without kernels, naming `word` in its message.
+static void check_refused(const ShadingQuality& bad, const char* word) {
+  RendererSettings settings;
+  settings.max_width = settings.max_height = 64;
+  settings.quality = bad;
+  std::size_t bytes = 0;
+  const Status st = Renderer::memory_required(settings, bytes);
+  INFO(st.message);
+  CHECK(st.code == StatusCode::invalid_argument);
+  CHECK(st.message.find(word) != std::string::npos);
+}
+
+TEST_CASE("only the fastest and coarse levels have the reciprocal estimate; any other setting with it is refused") {
   CHECK(kQualityFastest.recip == Recip::estimate);
   CHECK(kQualityStandard.recip == Recip::exact);
   CHECK(quality_built(kQualityFastest));
   CHECK(!quality_built(ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate}));
   CHECK(!quality_built(ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip(7)}));
   for (const ShadingQuality bad : {ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::estimate},
-                                   ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip(7)}}) {
-    RendererSettings settings;
-    settings.max_width = settings.max_height = 64;
-    settings.quality = bad;
-    std::size_t bytes = 0;
-    const Status st = Renderer::memory_required(settings, bytes);
-    INFO(st.message);
-    CHECK(st.code == StatusCode::invalid_argument);
-    CHECK(st.message.find("recip") != std::string::npos);
-  }
+                                   ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip(7)}})
+    check_refused(bad, "recip");
 }
 
 TEST_CASE("only the coarse level has the coarse rate; any other setting with it is refused") {
@@ -246,14 +250,7 @@ TEST_CASE("only the coarse level has the coarse rate; any other setting with it 
   for (const ShadingQuality bad : {ShadingQuality{SpecularPow::polynomial, InvSqrt::newton, Recip::exact, ShadingRate::coarse},
                                    ShadingQuality{SpecularPow::fast, InvSqrt::estimate, Recip::estimate, ShadingRate(5)}}) {
     CHECK(!quality_built(bad));
-    RendererSettings settings;
-    settings.max_width = settings.max_height = 64;
-    settings.quality = bad;
-    std::size_t bytes = 0;
-    const Status st = Renderer::memory_required(settings, bytes);
-    INFO(st.message);
-    CHECK(st.code == StatusCode::invalid_argument);
-    CHECK(st.message.find("rate") != std::string::npos);
+    check_refused(bad, "rate");
   }
 }
 
