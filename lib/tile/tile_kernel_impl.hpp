@@ -1088,6 +1088,9 @@ struct TileKernelImpl {
   // this pass) are lit on their own, as at ShadingRate::per_pixel, gathered W at a time
   // after the tile's rows. A sample is lit exactly as its pixel would be, so the samples'
   // pixels hold the per-pixel level's bits. Coverage, depth and ids are every level's.
+  // The spread, 8 levels on a white channel: on `spheres` 600x600 4/255 gave 0.064 levels
+  // RMSE from the standard image, 8/255 0.077, 16/255 0.093 and no limit 0.122 (highlights
+  // and terminators blurred), with 4/255 up to 15% slower than 8/255 (1920x1080).
   static constexpr float kCoarseSpread = 8.0f / 255.0f;
 
   // Pixels i .. i + W - 1 from the samples a (at i, i + 2, ...) and the values b between
