@@ -37,47 +37,8 @@ struct TriangleCullImpl {
   using M = typename I::batch_bool_type;
   static constexpr int L = Ops::lanes;
 
-  static unsigned lane_bits(M m) {
-#if defined(__AVX512F__)
-    if constexpr (L == 16) return unsigned(__mmask16(m));
-    else
-#endif
-#if defined(__AVX2__)
-    if constexpr (L == 8) return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
-    else
-#endif
-#if defined(__aarch64__)
-    // No movemask on NEON: a set lane is all ones, so AND with its bit and add across.
-    const std::uint32_t lane_bit[4] = {1, 2, 4, 8};
-    return unsigned(vaddvq_u32(vandq_u32(m, vld1q_u32(lane_bit))));
-#else
-    return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m)));
-#endif
-  }
-
-  // Writes the lanes of `index` where `m` is set to out[0, count) and returns count,
-  // without a branch per kept lane (which mispredicts: about half the lanes survive at
-  // random); writes up to L entries.
-  static std::uint32_t compact(std::uint32_t* out, I index, M m) {
-#if defined(__AVX512F__)
-    if constexpr (L == 16) {
-      // Compress in a register, then store the whole vector (a compressing store to
-      // memory is microcoded and slow on some CPUs).
-      const __mmask16 k = m;
-      _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(k, index));
-      return std::uint32_t(__builtin_popcount(unsigned(k)));
-    }
-#endif
-    alignas(64) std::int32_t lanes[L];
-    index.store_aligned(lanes);
-    const unsigned bits = lane_bits(m);
-    std::uint32_t n = 0;
-    for (int i = 0; i < L; ++i) {
-      out[n] = std::uint32_t(lanes[i]);
-      n += (bits >> i) & 1u;
-    }
-    return n;
-  }
+  static unsigned lane_bits(M m) { return Ops::lane_bits(m); }
+  static std::uint32_t compact(std::uint32_t* out, I index, M m) { return Ops::compact(out, index, m); }
 
   // a d - b c > 0, exactly, for |a|, |b|, |c|, |d| < 2^23; `zero`: a d - b c == 0.
   static M area_positive(I a, I d, I b, I c, M& zero) {

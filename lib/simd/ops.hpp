@@ -279,19 +279,56 @@ struct XsimdOps {
   static bool any(M m) { return xsimd::any(m); }
   template <class M>
   static int count(M m) {
-#if defined(__AVX512F__)
-    if constexpr (lanes == 16) return __builtin_popcount(unsigned(__mmask16(m)));
-    else
-#endif
-#if defined(__AVX2__)
-    if constexpr (lanes == 8) return __builtin_popcount(unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m))));
-    else
-#endif
 #if defined(FACET_SIMD_NEON)
     return -vaddvq_s32(vreinterpretq_s32_u32(m));  // a set lane is all ones: -1
 #else
-    return __builtin_popcount(unsigned(_mm_movemask_ps(_mm_castsi128_ps(m))));
+    return __builtin_popcount(lane_bits(m));
 #endif
+  }
+  // Bit l set where lane l of an int mask is.
+  static unsigned lane_bits(typename I::batch_bool_type m) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) return unsigned(__mmask16(m));
+    else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return unsigned(_mm256_movemask_ps(_mm256_castsi256_ps(m)));
+    else
+#endif
+#if defined(FACET_SIMD_NEON)
+    {
+      // No movemask on NEON: a set lane is all ones, so AND with its bit and add across.
+      const std::uint32_t lane_bit[4] = {1, 2, 4, 8};
+      return unsigned(vaddvq_u32(vandq_u32(m, vld1q_u32(lane_bit))));
+    }
+#else
+    return unsigned(_mm_movemask_ps(_mm_castsi128_ps(m)));
+#endif
+  }
+  // Writes the lanes of v where m is set to out[0, count) and returns count, without a
+  // branch per kept lane (which mispredicts where lanes are kept at random); writes up to
+  // `lanes` entries, so out needs that much room past the kept ones. T: a 32-bit integer.
+  template <class T>
+  static std::uint32_t compact(T* out, I v, typename I::batch_bool_type m) {
+    static_assert(sizeof(T) == 4);
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) {
+      // Compress in a register, then store the whole vector (a compressing store to
+      // memory is microcoded and slow on some CPUs).
+      const __mmask16 k = m;
+      _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(k, v));
+      return std::uint32_t(__builtin_popcount(unsigned(k)));
+    }
+#endif
+    alignas(64) std::int32_t kept[lanes];
+    v.store_aligned(kept);
+    const unsigned bits = lane_bits(m);
+    std::uint32_t n = 0;
+    for (int i = 0; i < lanes; ++i) {
+      out[n] = T(kept[i]);
+      n += (bits >> i) & 1u;
+    }
+    return n;
   }
   template <class M>
   static bool all(M m) { return xsimd::all(m); }
@@ -367,6 +404,11 @@ struct Lane1Ops {
   static bool all(Lane1Bool m) { return m.v; }
   static std::int32_t first(I v) { return v.v; }
   static int count(Lane1Bool m) { return m.v ? 1 : 0; }
+  template <class T>
+  static std::uint32_t compact(T* out, I v, Lane1Bool m) {
+    out[0] = T(v.v);
+    return m.v ? 1u : 0u;
+  }
   static I lane_index() { return 0; }
 };
 

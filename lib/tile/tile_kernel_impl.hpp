@@ -883,7 +883,7 @@ struct TileKernelImpl {
     bool broadcast;
 
     [[gnu::always_inline]] Fetch(I wv, IMask valid, int valid_lanes, std::uint32_t last)
-        : idx(Ops::select(valid, wv, I(0))), in_a(wv == I(std::int32_t(Ops::first(wv)))) {
+        : idx(Ops::select(valid, wv, I(0))) {
       ta = std::uint32_t(Ops::first(wv));
       tb = ta;
       if constexpr (W == 16) {
@@ -894,10 +894,10 @@ struct TileKernelImpl {
         const int in_ab = Ops::count(valid & (wv == I(std::int32_t(ta)))) +
                           (ta == tb ? 0 : Ops::count(valid & (wv == I(std::int32_t(tb)))));
         broadcast = in_ab == valid_lanes;
-        in_a = wv == I(std::int32_t(ta));
       } else {
         broadcast = Ops::all(wv == I(std::int32_t(ta)));
       }
+      in_a = wv == I(std::int32_t(ta));  // read with 16 lanes only
     }
     template <class P>
     [[gnu::always_inline]] auto operator()(const P* p) const {
@@ -1178,27 +1178,6 @@ struct TileKernelImpl {
     }
   }
 
-  // Appends the lanes of v where m is set to out (which has W entries of room past them);
-  // returns how many.
-  [[gnu::always_inline]] static int append_lanes(std::int32_t* out, I v, IMask m) {
-#if defined(__AVX512F__)
-    if constexpr (W == 16) {
-      const __mmask16 k = m;
-      _mm512_storeu_si512(out, _mm512_maskz_compress_epi32(k, v));
-      return __builtin_popcount(unsigned(k));
-    }
-#endif
-    alignas(64) std::int32_t lanes[W], keep[W];
-    Ops::store(lanes, v);
-    Ops::store(keep, Ops::select(m, I(1), I(0)));
-    int n = 0;
-    for (int l = 0; l < W; ++l) {
-      out[n] = lanes[l];
-      n += keep[l];
-    }
-    return n;
-  }
-
   template <ShadingQuality Q, simd::LightKey K>
   [[gnu::noinline]] static void shade_coarse(const TileFrame& f, int tile, const TileScratch& scratch, TileCounts& counts) {
     const int cx0 = scratch.cx0, cx1 = scratch.cx1, cy0 = scratch.cy0, cy1 = scratch.cy1;
@@ -1231,7 +1210,7 @@ struct TileKernelImpl {
       const int py = oy + j;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
-      for (int i = cx0 & ~(W - 1); i <= cx1; i += W) {
+      for (int i = i0; i <= cx1; i += W) {
         const I wv = Ops::load(winner + j * T + i);
         const auto valid = wv != I(std::int32_t(kNone));
         if (!Ops::any(valid)) continue;
@@ -1248,7 +1227,7 @@ struct TileKernelImpl {
         }
         const auto mean = valid & (id == fetch(c.s.id));
         const int means = Ops::count(mean);
-        if (means != valid_lanes) owns += append_lanes(own + owns, I(j * T + i) + lane, valid & ~mean);
+        if (means != valid_lanes) owns += int(Ops::compact(own + owns, I(j * T + i) + lane, valid & ~mean));
         if (means > 0) store_pixels(f, color_row, id_row, i, w, mean, shade(fetch(c.s.rgba), light), fetch);
       }
     }
