@@ -20,6 +20,7 @@
 
 #include "facet/builtin_scenes.hpp"
 #include "facet/isa.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
 #include "support/build_flavor.hpp"
 #include "support/describe.hpp"
@@ -143,11 +144,15 @@ RendererSettings settings_for(int threads, const SkipSettings& skips) {
 }
 
 // Color, 1/z and ids, into buffers pre-filled with a pattern that no render writes, so
-// that a pixel a skipped clear forgets shows.
+// that a pixel a skipped clear forgets shows. Of the scene prepared (PreparedScene), so
+// that the clusters' skip runs too.
 FrameBuffers render(Renderer& r, const Scene& scene, Shading mode, FrameStats* stats = nullptr) {
   FrameBuffers fb(scene.width, scene.height);
   fb.fill(0x5A, -7.0f, 0xDEADBEEF);
-  const Status st = r.render(scene, mode, fb.color_view(), fb.depth_view(), fb.id_view(), stats);
+  PreparedScene prepared;
+  const Status ready = PreparedScene::prepare(scene, prepared);
+  REQUIRE_MESSAGE(ready.ok(), "prepare(", scene.name, "): ", describe(ready));
+  const Status st = r.render(prepared, mode, fb.color_view(), fb.depth_view(), fb.id_view(), stats);
   REQUIRE_MESSAGE(st.ok(), "render(", scene.name, ", ", name(mode), "): ", describe(st));
   return fb;
 }
@@ -161,6 +166,7 @@ std::vector<SkipCase> skips_off() {
   std::vector<SkipCase> out;
   SkipSettings s;
   s.instance_cull = false, out.push_back({"instance_cull", s}), s = {};
+  s.cluster_cull = false, out.push_back({"cluster_cull", s}), s = {};
   s.small_triangle_cull = false, out.push_back({"small_triangle_cull", s}), s = {};
   s.accepted_rectangle = false, out.push_back({"accepted_rectangle", s}), s = {};
   s.block_level = false, out.push_back({"block_level", s}), s = {};
@@ -168,7 +174,7 @@ std::vector<SkipCase> skips_off() {
   s.covered_clear = false, out.push_back({"covered_clear", s}), s = {};
   s.block_depth = false, out.push_back({"block_depth", s}), s = {};
   s.covered_drop = false, out.push_back({"covered_drop", s}), s = {};
-  s = SkipSettings{false, false, false, false, false, false, false, false};
+  s = SkipSettings{false, false, false, false, false, false, false, false, false};
   out.push_back({"all", s});
   return out;
 }
@@ -197,7 +203,8 @@ bool same_counts(const FrameStats& a, const FrameStats& b) {
   return a.instances_culled == b.instances_culled && a.triangles_in == b.triangles_in &&
          a.triangles_culled == b.triangles_culled && a.culled_back_face == b.culled_back_face &&
          a.culled_zero_area == b.culled_zero_area && a.culled_off_screen == b.culled_off_screen &&
-         a.culled_between_centers == b.culled_between_centers && a.triangles_clipped == b.triangles_clipped &&
+         a.culled_between_centers == b.culled_between_centers && a.culled_back_cluster == b.culled_back_cluster &&
+         a.triangles_clipped == b.triangles_clipped &&
          a.triangles_binned == b.triangles_binned && a.tiles_rasterized == b.tiles_rasterized &&
          a.fragments_shaded == b.fragments_shaded && a.tiles_whole == b.tiles_whole &&
          a.tiles_partial == b.tiles_partial && a.tiles_empty == b.tiles_empty && a.clears_skipped == b.clears_skipped &&
@@ -238,7 +245,8 @@ TEST_CASE("counters are the same for 1 and 2 threads, and causes add up") {
       (void)render(*two, scene, mode, &b);
       INFO(scene.name, ", ", name(mode));
       CHECK(same_counts(a, b));
-      CHECK(a.culled_back_face + a.culled_zero_area + a.culled_off_screen + a.culled_between_centers ==
+      CHECK(a.culled_back_face + a.culled_zero_area + a.culled_off_screen + a.culled_between_centers +
+                a.culled_back_cluster ==
             a.triangles_culled);
       CHECK(a.tiles_whole + a.tiles_partial == a.tiles_rasterized);
     }
@@ -396,9 +404,10 @@ TEST_CASE("a closed sphere faces about half its triangles away; culled instances
   (void)render(*r, s, Shading::gouraud, &st);
   // Seen from 20 radii a sphere shows a cap of (1 - 1/20) / 2 of its surface, and its
   // triangles (rings even in y, Archimedes) have equal areas: 52.5% face away, up to the
-  // zero-area poles and the silhouette's snapping.
+  // zero-area poles and the silhouette's snapping; most of them in clusters skipped whole.
   CHECK(st.triangles_in == n);
-  CHECK(std::abs(double(st.culled_back_face) - 0.525 * double(n)) < 0.01 * double(n));
+  CHECK(std::abs(double(st.culled_back_face + st.culled_back_cluster) - 0.525 * double(n)) < 0.01 * double(n));
+  CHECK(st.culled_back_cluster > st.culled_back_face);
   CHECK(st.culled_between_centers > 0);  // a sphere of ~8 px radius with 45k triangles
   CHECK(st.triangles_binned < n / 10);
 

@@ -37,6 +37,11 @@ struct SkipSettings {
   // Instances whose bounding sphere lies outside the view frustum are not transformed at
   // all (FrameStats::instances_culled).
   bool instance_cull = true;
+  // A prepared scene's runs of 32 triangles (facet::TriangleCluster) whose bounds prove
+  // that every triangle faces away, by a margin no rounding or snapping undoes, are not
+  // transformed at all (FrameStats::culled_back_cluster). Not in curved frames, where a
+  // triangle facing away may still show its sphere patch.
+  bool cluster_cull = true;
   // Triangles whose pixel box holds at most 3x3 pixel centers and that cover none of them
   // are dropped before set-up (counted in FrameStats::culled_between_centers, with the
   // triangles whose box holds no pixel center at all, which are always dropped).
@@ -153,6 +158,7 @@ struct FrameStats {
   std::uint64_t culled_zero_area = 0;        // snapped area 0, a degenerate plane, or clipped to a line
   std::uint64_t culled_off_screen = 0;       // pixel centers in its box, none in the view; or behind the near plane
   std::uint64_t culled_between_centers = 0;  // no pixel center in its box, or small and covering none of them
+  std::uint64_t culled_back_cluster = 0;     // facing away, in a cluster skipped whole (SkipSettings::cluster_cull)
   std::uint64_t triangles_clipped = 0;   // that crossed the near plane
   std::uint64_t triangles_binned = 0;
   // Shading::curved only (docs/design.md section 2, the fallback rule): of triangles_binned,

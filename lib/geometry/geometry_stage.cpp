@@ -290,33 +290,110 @@ struct ChunkCorners {
   bool paired = true;   // normal index == position index at every corner
 };
 
-// When the chunk's corners span at most kSlots consecutive positions (meshes generated or
-// stored in strips, like the sphere), projects them all up front in blocks; triangles
-// then find every corner in the cache. Otherwise corners are projected on first use.
+// The chunk's triangles [0, n) that are not in a cluster facing away (cluster_cull.hpp),
+// as runs in order; without clusters, one run of all n.
+struct LiveRuns {
+  static constexpr int kMax = int(VertexCache::kStaged / kClusterTriangles) + 2;
+  std::uint32_t begin[kMax], end[kMax];
+  int count = 0;
+  bool whole() const { return count == 1 && begin[0] == 0; }
+};
+
+// `first`: the mesh index of the chunk's triangle 0; n <= VertexCache::kStaged.
+LiveRuns live_runs(const ClusterCull& cc, std::uint32_t first, std::uint32_t n) {
+  LiveRuns r;
+  if (!cc.skip || n > VertexCache::kStaged) {
+    r.begin[0] = 0, r.end[0] = n, r.count = n > 0;
+    return r;
+  }
+  constexpr auto K = std::uint32_t(kClusterTriangles);
+  for (std::uint32_t c = first / K; c * K < first + n; ++c) {
+    if (cluster_faces_away(cc, cc.clusters[c])) continue;
+    const std::uint32_t lo = std::max(c * K, first) - first, hi = std::min((c + 1) * K, first + n) - first;
+    if (r.count > 0 && r.end[r.count - 1] == lo) {
+      r.end[r.count - 1] = hi;
+    } else {
+      r.begin[r.count] = lo, r.end[r.count] = hi;
+      ++r.count;
+    }
+  }
+  return r;
+}
+
+// Projects positions [lo, hi] (hi - lo < kSlots) into the cache, in blocks of 64 from lo
+// (only those whose bit in `blocks` is set, and that are not cached already).
+void project_blocks(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t lo, std::uint32_t hi,
+                    std::uint64_t blocks, bool normals, VertexCache& cache) {
+  static_assert(VertexCache::kSlots / 64 <= 64);
+  for (std::uint32_t base = lo, b = 0; base <= hi; base += 64, ++b) {
+    if (!(blocks >> b & 1)) continue;
+    const int n = int(std::min<std::uint32_t>(64, hi - base + 1));
+    if (!block_cached(cache, base, n, normals)) project_block(view, g, base, n, normals, cache);
+  }
+}
+
+// When the live triangles' corners span at most kSlots consecutive positions (meshes
+// generated or stored in strips, like the sphere), projects them up front in blocks of 64
+// (with clusters skipped, only the blocks a live corner is in); triangles then find every
+// corner in the cache. Otherwise corners are projected on first use.
 ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris,
-                                    std::uint32_t begin, std::uint32_t end, VertexCache& cache) {
+                                    const LiveRuns& runs, VertexCache& cache) {
   ChunkCorners out;
-  if (begin >= end) return out;
+  if (runs.count == 0) return out;
   // One accumulator per corner, so the three min/max chains run side by side; "paired"
   // as an OR of differences rather than a chain of compares.
   std::uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0}, unpaired = 0;
-  for (std::uint32_t t = begin; t < end; ++t) {
-    const Triangle& tri = tris[t];
-    for (int k = 0; k < 3; ++k) {
-      lo[k] = std::min(lo[k], tri.position[k]);
-      hi[k] = std::max(hi[k], tri.position[k]);
-      unpaired |= tri.normal[k] ^ tri.position[k];
+  for (int r = 0; r < runs.count; ++r)
+    for (std::uint32_t t = runs.begin[r]; t < runs.end[r]; ++t) {
+      const Triangle& tri = tris[t];
+      for (int k = 0; k < 3; ++k) {
+        lo[k] = std::min(lo[k], tri.position[k]);
+        hi[k] = std::max(hi[k], tri.position[k]);
+        unpaired |= tri.normal[k] ^ tri.position[k];
+      }
     }
-  }
   out.paired = unpaired == 0;
   const std::uint32_t lo_all = std::min({lo[0], lo[1], lo[2]}), hi_all = std::max({hi[0], hi[1], hi[2]});
   if (hi_all - lo_all >= VertexCache::kSlots) return out;
-  // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
-  const bool normals = out.paired && view.shading != Shading::gouraud;
-  for (std::uint32_t base = lo_all; base <= hi_all; base += 64) {
-    const int n = int(std::min<std::uint32_t>(64, hi_all - base + 1));
-    if (!block_cached(cache, base, n, normals)) project_block(view, g, base, n, normals, cache);
+  std::uint64_t blocks = ~std::uint64_t(0);
+  if (!runs.whole()) {
+    blocks = 0;
+    for (int r = 0; r < runs.count; ++r)
+      for (std::uint32_t t = runs.begin[r]; t < runs.end[r]; ++t)
+        for (std::uint32_t p : tris[t].position) blocks |= std::uint64_t(1) << ((p - lo_all) / 64);
   }
+  // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
+  project_blocks(view, g, lo_all, hi_all, blocks, out.paired && view.shading != Shading::gouraud, cache);
+  out.cached = true;
+  return out;
+}
+
+// The same for a prepared scene's model, from the live clusters' position ranges and
+// pairing (TriangleCluster), without a pass over the triangles: on dense meshes that pass
+// was most of the set-up's time outside the cull and the survivors, waiting on memory.
+// `first`: the mesh index of the chunk's triangle 0.
+ChunkCorners project_cluster_vertices(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t first,
+                                      const LiveRuns& runs, VertexCache& cache) {
+  ChunkCorners out;
+  if (runs.count == 0) return out;
+  constexpr auto K = std::uint32_t(kClusterTriangles);
+  const TriangleCluster* clusters = g.clusters.clusters;
+  std::uint32_t lo = UINT32_MAX, hi = 0, paired = 1;
+  for (int r = 0; r < runs.count; ++r)
+    for (std::uint32_t c = (first + runs.begin[r]) / K; c <= (first + runs.end[r] - 1) / K; ++c) {
+      lo = std::min(lo, clusters[c].position_lo);
+      hi = std::max(hi, clusters[c].position_hi);
+      paired &= clusters[c].paired;
+    }
+  out.paired = paired != 0;
+  if (hi - lo >= VertexCache::kSlots) return out;
+  std::uint64_t blocks = 0;
+  for (int r = 0; r < runs.count; ++r)
+    for (std::uint32_t c = (first + runs.begin[r]) / K; c <= (first + runs.end[r] - 1) / K; ++c) {
+      const std::uint32_t b0 = (clusters[c].position_lo - lo) / 64, b1 = (clusters[c].position_hi - lo) / 64;
+      blocks |= (~std::uint64_t(0) >> (63 - b1)) & (~std::uint64_t(0) << b0);  // bits b0..b1
+    }
+  project_blocks(view, g, lo, hi, blocks, out.paired && view.shading != Shading::gouraud, cache);
   out.cached = true;
   return out;
 }
@@ -831,19 +908,36 @@ std::uint32_t set_up_in_mode(ChunkState c, bool cached, std::uint32_t begin, std
   return cached ? set_up_survivors<Mode>(c, begin, end) : set_up_each<Mode>(c, begin, end);
 }
 
-// Triangles [0, n) of `tris` (the chunk's), as setup_triangles; returns the first not set up.
-std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris, std::uint32_t n,
-                          VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
-  const ChunkCorners corners = project_chunk_vertices(view, g, tris, 0, n, cache);
+// Triangles [0, n) of `tris` (the chunk's; `first` its first's index in the mesh), as
+// setup_triangles; returns the first not set up. Triangles of clusters facing away are
+// counted as culled up to where the set-up stops (the caller redoes the rest).
+std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris, std::uint32_t first,
+                          std::uint32_t n, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
+  const LiveRuns runs = live_runs(g.clusters, first, n);
+  const ChunkCorners corners = g.clusters.clusters ? project_cluster_vertices(view, g, first, runs, cache)
+                                                   : project_chunk_vertices(view, g, tris, runs, cache);
   FlatLights flat;
   const ChunkState c{view, g, tris, cache, sink, counts, flat, corners.cached && corners.paired};
-  std::uint32_t next;
-  switch (view.shading) {
-    case Shading::flat: next = set_up_in_mode<Shading::flat>(c, corners.cached, 0, n); break;
-    case Shading::gouraud: next = set_up_in_mode<Shading::gouraud>(c, corners.cached, 0, n); break;
-    case Shading::curved: next = set_up_curved(c, 0, n); break;
-    default: next = set_up_in_mode<Shading::phong>(c, corners.cached, 0, n); break;
+  auto set_up = [&](std::uint32_t begin, std::uint32_t end) {
+    switch (view.shading) {
+      case Shading::flat: return set_up_in_mode<Shading::flat>(c, corners.cached, begin, end);
+      case Shading::gouraud: return set_up_in_mode<Shading::gouraud>(c, corners.cached, begin, end);
+      case Shading::curved: return set_up_curved(c, begin, end);
+      default: return set_up_in_mode<Shading::phong>(c, corners.cached, begin, end);
+    }
+  };
+  auto count_skipped = [&](std::uint32_t triangles) {
+    counts.culled += triangles;
+    counts.cause.back_cluster += triangles;
+  };
+  std::uint32_t next = n, done = 0;
+  for (int r = 0; r < runs.count && next == n; ++r) {
+    count_skipped(runs.begin[r] - done);
+    const std::uint32_t stop = set_up(runs.begin[r], runs.end[r]);
+    if (stop < runs.end[r]) next = stop;
+    done = runs.end[r];
   }
+  if (next == n) count_skipped(n - done);
   flush_flat_lights(view, g, flat, sink);
   return next;
 }
@@ -852,14 +946,14 @@ std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, cons
 
 std::uint32_t setup_triangles(const ViewSetup& view, const InstanceGeometry& g, std::uint32_t begin,
                               std::uint32_t end, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
-  if (g.triangles) return begin + setup_chunk(view, g, g.triangles + begin, end - begin, cache, sink, counts);
+  if (g.triangles) return begin + setup_chunk(view, g, g.triangles + begin, begin, end - begin, cache, sink, counts);
   // Borrowed triangles in another layout: read in pieces of kStaged (a chunk is at most
   // that many, so one piece), each set up as a chunk of its own; a piece's output does not
   // depend on where it starts (the caches hold the same bits whichever path filled them).
   for (std::uint32_t first = begin; first < end;) {
     const std::uint32_t n = std::min(end - first, VertexCache::kStaged);
     for (std::uint32_t t = 0; t < n; ++t) cache.staged[t] = load_triangle(g.mesh, first + t);
-    const std::uint32_t done = setup_chunk(view, g, cache.staged, n, cache, sink, counts);
+    const std::uint32_t done = setup_chunk(view, g, cache.staged, first, n, cache, sink, counts);
     if (done < n) return first + done;
     first += n;
   }

@@ -13,6 +13,7 @@
 #include "facet/shading.hpp"
 #include "shading/batch_lighting.hpp"
 #include "geometry/camera_space.hpp"
+#include "geometry/cluster_cull.hpp"
 #include "geometry/curved_setup.hpp"
 #include "geometry/survivor_setup.hpp"
 #include "geometry/triangle_cull.hpp"
@@ -66,6 +67,9 @@ struct InstanceGeometry {
   std::uint32_t id;  // instance index + 1
   float specular;
   float specular_cut;  // simd::specular_cut(specular)
+  // Its model's clusters with this frame's part of their test (clusters.clusters null:
+  // none is skipped).
+  ClusterCull clusters{};
 };
 
 // Fixed-size per-chunk caches, so each position is transformed and projected, and each

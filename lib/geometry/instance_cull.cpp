@@ -5,7 +5,8 @@
 namespace facet::pipeline {
 
 std::optional<InstanceGeometry> visible_instance(const SceneParts& scene, std::size_t index, int width, int height,
-                                                 const Vec3* unit_normals, bool frustum_cull) {
+                                                 const Vec3* unit_normals, bool frustum_cull,
+                                                 const TriangleCluster* clusters, bool cluster_cull) {
   const Instance& inst = scene.instances[index];
   const MeshView mesh = scene.mesh(inst.model);
   const InstanceTransform xf = instance_to_camera(*scene.camera, inst);
@@ -23,7 +24,8 @@ std::optional<InstanceGeometry> visible_instance(const SceneParts& scene, std::s
                           xf,
                           std::uint32_t(index + 1),
                           inst.specular,
-                          simd::specular_cut(inst.specular)};
+                          simd::specular_cut(inst.specular),
+                          cluster_cull_for(xf, clusters, cluster_cull, width, height)};
 }
 
 }  // namespace facet::pipeline

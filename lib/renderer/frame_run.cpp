@@ -108,9 +108,12 @@ std::uint32_t FrameRun::plan_wave(SceneCursor& at) {
     if (!at.open) {
       if (at.next_instance == scene_.instances.size()) break;
       const std::size_t index = at.next_instance++;
-      const Vec3* unit_normals = prepared_ ? prepared_->unit_normals(scene_.instances[index].model) : nullptr;
+      const std::size_t model = scene_.instances[index].model;
+      const Vec3* unit_normals = prepared_ ? prepared_->unit_normals(model) : nullptr;
+      const TriangleCluster* clusters = prepared_ ? prepared_->clusters(model) : nullptr;
       std::optional<InstanceGeometry> g =
-          visible_instance(scene_, index, view_.width, view_.height, unit_normals, m_.settings.skips.instance_cull);
+          visible_instance(scene_, index, view_.width, view_.height, unit_normals, m_.settings.skips.instance_cull,
+                           clusters, m_.settings.skips.cluster_cull && view_.shading != Shading::curved);
       const bool first_look = index >= at.counted;
       if (first_look) at.counted = index + 1;
       if (!g) {
@@ -186,6 +189,7 @@ std::uint32_t FrameRun::splice_wave(std::uint32_t nchunks) {
     stats.culled_zero_area += ch.counts.cause.zero_area;
     stats.culled_off_screen += ch.counts.cause.off_screen;
     stats.culled_between_centers += ch.counts.cause.between_centers;
+    stats.culled_back_cluster += ch.counts.cause.back_cluster;
     stats.triangles_clipped += ch.counts.clipped;
     stats.triangles_binned += ch.sink.count;
     stats.curved_planar += ch.counts.curved_planar;

@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "base/unit_normal.hpp"
+#include "scene/triangle_clusters.hpp"
 
 namespace facet {
 
@@ -13,12 +14,19 @@ Status PreparedScene::prepare(Scene scene, PreparedScene& out) {
 #if defined(__cpp_exceptions)
   try {
 #endif
-    std::size_t total = 0;
-    for (const Model& m : scene.models) total += m.normals.size();
+    std::size_t total = 0, clusters = 0;
+    for (const Model& m : scene.models) {
+      total += m.normals.size();
+      clusters += (m.triangles.size() + kClusterTriangles - 1) / kClusterTriangles;
+    }
     PreparedScene fresh;
     fresh.unit_normals_.reserve(total);
     fresh.first_normal_.reserve(scene.models.size());
+    fresh.clusters_.reserve(clusters);
+    fresh.first_cluster_.reserve(scene.models.size());
     for (const Model& m : scene.models) {
+      fresh.first_cluster_.push_back(fresh.clusters_.size());
+      append_triangle_clusters(m, fresh.clusters_);
       fresh.first_normal_.push_back(fresh.unit_normals_.size());
       for (Vec3 n : m.normals) {
         pipeline::make_unit(n.x, n.y, n.z);

@@ -62,9 +62,9 @@ const char* const kQualityHelp =
     "the fast path's shading approximations (include/facet/quality.hpp): standard (the default), exact, fast, "
     "fastest, coarse, or POW/INVSQRT with POW exact|polynomial|fast and INVSQRT exact|newton|estimate";
 
-const char* const kSkipNames[9] = {"instance_cull", "small_triangle_cull", "accepted_rectangle", "block_level",
-                                   "tile_depth",    "covered_clear",       "block_depth",        "covered_drop",
-                                   "all"};
+const char* const kSkipNames[kSkipCount] = {"instance_cull", "cluster_cull", "small_triangle_cull",
+                                            "accepted_rectangle", "block_level", "tile_depth", "covered_clear",
+                                            "block_depth", "covered_drop", "all"};
 
 namespace {
 
@@ -163,20 +163,24 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
   if (Status s = parse_tasking(tasking, settings.tasking); !s.ok()) return s;
   for (const std::string& skip : no_skip) {
     SkipSettings& k = settings.skips;
-    bool* const fields[] = {&k.instance_cull, &k.small_triangle_cull, &k.accepted_rectangle, &k.block_level,
-                            &k.tile_depth, &k.covered_clear, &k.block_depth, &k.covered_drop};
+    bool* const fields[kSkipCount - 1] = {&k.instance_cull, &k.cluster_cull,  &k.small_triangle_cull,
+                                          &k.accepted_rectangle, &k.block_level, &k.tile_depth,
+                                          &k.covered_clear, &k.block_depth, &k.covered_drop};
     bool known = false;
-    for (int i = 0; i < 9; ++i) {
+    for (int i = 0; i < kSkipCount; ++i) {
       if (skip != kSkipNames[i]) continue;
       known = true;
-      if (i == 8) k = SkipSettings{false, false, false, false, false, false, false, false};
-      else *fields[i] = false;
+      if (i == kSkipCount - 1) {
+        for (bool* f : fields) *f = false;
+      } else {
+        *fields[i] = false;
+      }
     }
     if (!known)
       return Status::error(StatusCode::invalid_argument,
                            "unknown skip '" + skip +
-                               "' (expected instance_cull, small_triangle_cull, accepted_rectangle, block_level, "
-                               "tile_depth, covered_clear, block_depth, covered_drop or all)");
+                               "' (expected instance_cull, cluster_cull, small_triangle_cull, accepted_rectangle, "
+                               "block_level, tile_depth, covered_clear, block_depth, covered_drop or all)");
   }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {

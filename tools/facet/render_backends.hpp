@@ -57,7 +57,8 @@ Status parse_isa(const std::string& name, Isa& out);
 Status parse_tasking(const std::string& name, Tasking& out);
 
 // The names --no-skip takes: each field of SkipSettings, and `all`.
-extern const char* const kSkipNames[9];
+inline constexpr int kSkipCount = 10;  // the SkipSettings fields, then "all"
+extern const char* const kSkipNames[kSkipCount];
 
 // What --quality says about the levels, for the help texts.
 extern const char* const kQualityHelp;

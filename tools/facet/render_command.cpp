@@ -194,10 +194,10 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::Range(1, int(kMaxBinBudgetBytes >> 20)).description(""));
   app->add_option("--no-skip", options->no_skip,
                   "turn a skip of the fast renderer off (RendererSettings::skips; same pixels, for measuring "
-                  "its saving): instance_cull, small_triangle_cull, accepted_rectangle, block_level, tile_depth, "
-                  "covered_clear, block_depth, covered_drop or all; repeatable")
+                  "its saving): instance_cull, cluster_cull, small_triangle_cull, accepted_rectangle, block_level, "
+                  "tile_depth, covered_clear, block_depth, covered_drop or all; repeatable")
       ->type_name("NAME")
-      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + 9)).description(""));
+      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + kSkipCount)).description(""));
   app->add_flag("--keep-unchanged-tiles", options->keep_unchanged_tiles,
                 "fast renderer: a tile whose input equals the previous frame's is left as it is "
                 "(RendererSettings::keep_unchanged_tiles; same pixels; with --frames, every frame after the "
