@@ -10,7 +10,8 @@
 //          to front (N = 1, 4, 16, 64); behind_1000: 1,000 spheres behind the camera (and
 //          empty: the same renderer on a scene with no instances, skip "none"); far_sphere:
 //          a divs 700 sphere far away, covering a few hundred pixels; spheres: the book's, at
-//          600x600 and 1920x1080.
+//          600x600 and 1920x1080; spheres_divs150: the same at divs 150, 600x600. Every
+//          scene is rendered prepared (PreparedScene), as `facet render` does.
 // Unchanged tiles (RendererSettings::keep_unchanged_tiles, opt-in, so "off" is the
 // default renderer): skips/moving_sphere_divsD/<mode>/<W>x<H>/unchanged_tiles_off, the
 // book's `spheres` at divs D with one small sphere crossing the view, 100 frames an
@@ -31,6 +32,7 @@
 #include <vector>
 
 #include "facet/builtin_scenes.hpp"
+#include "facet/prepared_scene.hpp"
 #include "facet/renderer.hpp"
 #include "support/bench_main.hpp"
 
@@ -96,6 +98,7 @@ struct Skip {
 // "none" turns nothing off: its ratio is what the order of the two calls alone gives.
 constexpr Skip kSkips[] = {{"none", nullptr},
                            {"instance_cull", &SkipSettings::instance_cull},
+                           {"cluster_cull", &SkipSettings::cluster_cull},
                            {"small_triangle_cull", &SkipSettings::small_triangle_cull},
                            {"accepted_rectangle", &SkipSettings::accepted_rectangle},
                            {"block_level", &SkipSettings::block_level},
@@ -121,11 +124,18 @@ void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off
     state.SkipWithError("Renderer::create failed");
     return;
   }
+  // Prepared, as an embedder drawing the same scene every frame would (and as `facet
+  // render` does): validated once, with the clusters' bounds.
+  PreparedScene on_prepared, off_prepared;
+  if (!PreparedScene::prepare(on_scene, on_prepared).ok() || !PreparedScene::prepare(off_scene, off_prepared).ok()) {
+    state.SkipWithError("PreparedScene::prepare failed");
+    return;
+  }
   std::vector<std::uint8_t> pixels(std::size_t(on_scene.width) * on_scene.height * 4);
   const ColorView color{pixels.data(), on_scene.width, on_scene.height, std::ptrdiff_t(on_scene.width) * 4};
   FrameStats stats, off_stats;
-  if (!on->render(on_scene, mode, color, {}, {}, &stats).ok() ||
-      !off->render(off_scene, mode, color, {}, {}, &off_stats).ok()) {
+  if (!on->render(on_prepared, mode, color, {}, {}, &stats).ok() ||
+      !off->render(off_prepared, mode, color, {}, {}, &off_stats).ok()) {
     state.SkipWithError("render failed");
     return;
   }
@@ -134,9 +144,9 @@ void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off
   using Clock = std::chrono::steady_clock;
   for (auto _ : state) {
     const auto t0 = Clock::now();
-    (void)on->render(on_scene, mode, color, {}, {}, &stats);
+    (void)on->render(on_prepared, mode, color, {}, {}, &stats);
     const auto t1 = Clock::now();
-    (void)off->render(off_scene, mode, color, {}, {}, &off_stats);
+    (void)off->render(off_prepared, mode, color, {}, {}, &off_stats);
     const auto t2 = Clock::now();
     benchmark::DoNotOptimize(pixels.data());
     if (on_ms.size() < on_ms.capacity()) {
@@ -149,6 +159,7 @@ void bench_skip(benchmark::State& state, const Scene& on_scene, const Scene& off
   state.counters["off_ms"] = b;
   state.counters["ratio"] = a > 0 ? b / a : 0;
   state.counters["instances_culled"] = double(stats.instances_culled);
+  state.counters["back_cluster"] = double(stats.culled_back_cluster);
   state.counters["between_centers"] = double(stats.culled_between_centers);
   state.counters["pairs_whole"] = double(stats.tile_pairs_whole);
   state.counters["blocks_rejected"] = double(stats.blocks_rejected);
@@ -248,6 +259,8 @@ void register_all() {
     spheres.width = 1920, spheres.height = 1080;
     scenes.emplace_back("spheres", spheres);
   }
+  Scene dense;
+  if (make_builtin_scene("spheres", 150, dense).ok()) scenes.emplace_back("spheres_divs150", dense);
   static Scene empty = spheres_behind(0);
   const Shading modes[] = {Shading::gouraud, Shading::phong};
   for (const auto& [scene_name, scene] : scenes) {

@@ -21,7 +21,7 @@ namespace facet {
 // be shorter), made once by PreparedScene::prepare. The fast renderer skips a run whose
 // every triangle faces away from the camera, by a margin no rounding or snapping can
 // undo, without transforming or testing its triangles (SkipSettings::cluster_cull,
-// docs/design.md section 3, "Back-facing clusters"). Model space throughout.
+// docs/design.md section 4, "Back-facing clusters"). Model space throughout.
 inline constexpr std::size_t kClusterTriangles = 32;
 struct TriangleCluster {
   float center[3], radius;  // a ball holding every corner of the run

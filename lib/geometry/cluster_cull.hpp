@@ -1,7 +1,7 @@
 // Back-facing clusters (SkipSettings::cluster_cull): a run of kClusterTriangles triangles
 // of a prepared model is skipped whole, before its corners are transformed, when its
 // bounds (facet::TriangleCluster) prove that the cull would drop every one of its
-// triangles as facing away. docs/design.md section 3, "Back-facing clusters", derives the
+// triangles as facing away. docs/design.md section 4, "Back-facing clusters", derives the
 // test; in short, for an instance with model-to-camera map p -> M p + t:
 //
 //   - every triangle's unit normal n_i (camera space, the direction of cof(M) times the
