@@ -198,7 +198,10 @@ TEST_CASE("skipping back-facing clusters changes no pixel and no decision") {
       {"icosphere", make_icosphere(icosphere_frequency(120), Color8{40, 60, 220})},
   };
   std::uint64_t skipped = 0, back = 0;
-  for (const auto& [model_name, model] : models) {
+  for (const auto& entry : models) {
+    // Not a structured binding: clang before 16 cannot capture one in INFO's lambda.
+    const std::string& model_name = entry.first;
+    const Model& model = entry.second;
     for (const ViewCase& v : view_cases()) {
       PreparedScene prepared;
       REQUIRE(PreparedScene::prepare(one_instance(model, v, w, h), prepared).ok());
