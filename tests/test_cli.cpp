@@ -76,6 +76,7 @@ const char* const kRenderKeys[] = {
     "tile_ms", "resolve_ms", "scene_triangles", "triangles_in", "triangles_culled",
     "triangles_clipped", "triangles_drawn", "curved_planar", "curved_misfit", "curved_patches", "instances_culled",
     "culled_back_face", "culled_zero_area", "culled_off_screen", "culled_between_centers", "culled_back_cluster",
+    "culled_outside_cluster",
     "tiles_rasterized",
     "flushes", "fragments_shaded",
     "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",

@@ -1,12 +1,14 @@
-// Back-facing clusters (SkipSettings::cluster_cull, facet::TriangleCluster):
+// Clusters skipped whole (SkipSettings::cluster_cull, facet::TriangleCluster), facing away
+// or outside the view:
 //   - a cluster's bounds hold what they claim: the ball every corner, the spread every
 //     unit normal, the half heights and edges every triangle with area; three distinct
 //     collinear corners rule the cluster out; the position range and pairing;
 //   - over dense meshes seen from many places (far, close enough to cross the near plane,
 //     grazing, off to a side), scaled, turned and mirrored instances and every mode, the
 //     skip gives bit-identical color, 1/z and ids, and every triangle it skips is one the
-//     cull drops as facing away or flat: drawn, off-screen, between-centers and clipped
-//     counts are unchanged, and back + zero-area + cluster counts add up to the same;
+//     cull drops: drawn and clipped counts are unchanged, and where no cluster is outside
+//     the view, off-screen and between-centers too, and back + zero-area + cluster counts
+//     add up to the same;
 //   - it skips most back faces of a dense sphere, the same for 1 and 2 threads, none of a
 //     plain Scene (no prepared clusters) or a curved frame.
 #include <doctest/doctest.h>
@@ -103,20 +105,31 @@ std::vector<ViewCase> view_cases() {
       {"scaled down", {0.1f, 0.05f, 1.8f}, 0.25f, rotation(0.2, 0.2), false},
       {"mirrored", {0.4f, 0, 3}, 1, rotation(0.6, 1.3), true},
       {"grazing the edge of the view", {2.2f, 0, 3}, 1, rotation(1.4, 0.1), false},
+      {"half out of the view, right", {2.6f, 0.3f, 4}, 1, rotation(0.2, 0.9), false},
+      {"half out of the view, below and left", {-1.4f, -1.2f, 3}, 1.2f, rotation(2.0, 0.4), true},
+      {"just past the top edge", {0, 3.3f, 5}, 1, {}, false},
   };
 }
 
-// Counts the skip must leave as they are, and the causes it may move into its own.
+// Counts the skip must leave as they are, and the causes it may move into its own: a
+// cluster facing away holds only triangles the cull drops as back faces or flat, one
+// outside the view only triangles it drops (by any cause, facing first).
 void check_same_triangles(const FrameStats& on, const FrameStats& off) {
   CHECK(on.triangles_in == off.triangles_in);
   CHECK(on.triangles_culled == off.triangles_culled);
   CHECK(on.triangles_binned == off.triangles_binned);
   CHECK(on.triangles_clipped == off.triangles_clipped);
-  CHECK(on.culled_off_screen == off.culled_off_screen);
-  CHECK(on.culled_between_centers == off.culled_between_centers);
-  CHECK(off.culled_back_cluster == 0);
-  CHECK(on.culled_back_face + on.culled_zero_area + on.culled_back_cluster ==
-        off.culled_back_face + off.culled_zero_area);
+  CHECK(off.culled_back_cluster + off.culled_outside_cluster == 0);
+  if (on.culled_outside_cluster == 0) {
+    CHECK(on.culled_off_screen == off.culled_off_screen);
+    CHECK(on.culled_between_centers == off.culled_between_centers);
+    CHECK(on.culled_back_face + on.culled_zero_area + on.culled_back_cluster ==
+          off.culled_back_face + off.culled_zero_area);
+  } else {
+    CHECK(on.culled_off_screen + on.culled_between_centers <= off.culled_off_screen + off.culled_between_centers);
+    CHECK(on.culled_back_face + on.culled_zero_area + on.culled_back_cluster <=
+          off.culled_back_face + off.culled_zero_area);
+  }
   CHECK(on.fragments_shaded == off.fragments_shaded);
 }
 
@@ -197,7 +210,7 @@ TEST_CASE("skipping back-facing clusters changes no pixel and no decision") {
       {"sphere divs 60, rings even in angle", make_sphere(60, Color8{200, 90, 30}, SphereRings::even_in_angle)},
       {"icosphere", make_icosphere(icosphere_frequency(120), Color8{40, 60, 220})},
   };
-  std::uint64_t skipped = 0, back = 0;
+  std::uint64_t skipped = 0, back = 0, outside = 0;
   for (const auto& entry : models) {
     // Not a structured binding: clang before 16 cannot capture one in INFO's lambda.
     const std::string& model_name = entry.first;
@@ -214,11 +227,13 @@ TEST_CASE("skipping back-facing clusters changes no pixel and no decision") {
         check_same_triangles(a, b);
         skipped += a.culled_back_cluster;
         back += b.culled_back_face;
+        outside += a.culled_outside_cluster;
       }
     }
   }
   // Most back faces go by cluster (measured: 66% over these views, 2.58M of 3.93M).
   CHECK(double(skipped) > 0.6 * double(back));
+  CHECK(outside > 100000);
 }
 
 TEST_CASE("the built-in scenes, dense, at 600x600: the same pixels, most back faces skipped") {
@@ -260,15 +275,16 @@ TEST_CASE("cluster counts are the same for 1 and 2 threads; none without cluster
   CHECK(a.culled_back_cluster > 0);
   CHECK(a.culled_back_cluster == b.culled_back_cluster);
   CHECK(a.culled_back_face == b.culled_back_face);
+  CHECK(a.culled_outside_cluster == b.culled_outside_cluster);
   CHECK(a.culled_back_face + a.culled_zero_area + a.culled_off_screen + a.culled_between_centers +
-            a.culled_back_cluster ==
+            a.culled_back_cluster + a.culled_outside_cluster ==
         a.triangles_culled);
   // A plain Scene has no prepared clusters: every triangle goes through the cull, to the
   // same pixels.
   const FrameBuffers fp = render(*two, s, s.width, s.height, Shading::phong, plain);
-  CHECK(plain.culled_back_cluster == 0);
+  CHECK(plain.culled_back_cluster + plain.culled_outside_cluster == 0);
   CHECK(fp.identical(fb));
   // A curved frame draws the patch of a triangle facing away at a silhouette.
   (void)render(*two, prepared, s.width, s.height, Shading::curved, curved);
-  CHECK(curved.culled_back_cluster == 0);
+  CHECK(curved.culled_back_cluster + curved.culled_outside_cluster == 0);
 }

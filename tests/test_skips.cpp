@@ -204,6 +204,7 @@ bool same_counts(const FrameStats& a, const FrameStats& b) {
          a.triangles_culled == b.triangles_culled && a.culled_back_face == b.culled_back_face &&
          a.culled_zero_area == b.culled_zero_area && a.culled_off_screen == b.culled_off_screen &&
          a.culled_between_centers == b.culled_between_centers && a.culled_back_cluster == b.culled_back_cluster &&
+         a.culled_outside_cluster == b.culled_outside_cluster &&
          a.triangles_clipped == b.triangles_clipped &&
          a.triangles_binned == b.triangles_binned && a.tiles_rasterized == b.tiles_rasterized &&
          a.fragments_shaded == b.fragments_shaded && a.tiles_whole == b.tiles_whole &&
@@ -246,7 +247,7 @@ TEST_CASE("counters are the same for 1 and 2 threads, and causes add up") {
       INFO(scene.name, ", ", name(mode));
       CHECK(same_counts(a, b));
       CHECK(a.culled_back_face + a.culled_zero_area + a.culled_off_screen + a.culled_between_centers +
-                a.culled_back_cluster ==
+                a.culled_back_cluster + a.culled_outside_cluster ==
             a.triangles_culled);
       CHECK(a.tiles_whole + a.tiles_partial == a.tiles_rasterized);
     }

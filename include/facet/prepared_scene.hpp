@@ -19,9 +19,10 @@ namespace facet {
 
 // Bounds of a run of kClusterTriangles consecutive triangles of a model (the last run may
 // be shorter), made once by PreparedScene::prepare. The fast renderer skips a run whose
-// every triangle faces away from the camera, by a margin no rounding or snapping can
-// undo, without transforming or testing its triangles (SkipSettings::cluster_cull,
-// docs/design.md section 4, "Back-facing clusters"). Model space throughout.
+// every triangle faces away from the camera, or lies outside the view, by a margin no
+// rounding or snapping can undo, without transforming or testing its triangles
+// (SkipSettings::cluster_cull, docs/design.md section 4, "Clusters skipped whole"). Model
+// space throughout.
 inline constexpr std::size_t kClusterTriangles = 32;
 struct TriangleCluster {
   float center[3], radius;  // a ball holding every corner of the run

@@ -38,9 +38,10 @@ struct SkipSettings {
   // all (FrameStats::instances_culled).
   bool instance_cull = true;
   // A prepared scene's runs of 32 triangles (facet::TriangleCluster) whose bounds prove
-  // that every triangle faces away, by a margin no rounding or snapping undoes, are not
-  // transformed at all (FrameStats::culled_back_cluster). Not in curved frames, where a
-  // triangle facing away may still show its sphere patch.
+  // that every triangle faces away, or that none holds a pixel center of the view, by a
+  // margin no rounding or snapping undoes, are not transformed at all
+  // (FrameStats::culled_back_cluster, culled_outside_cluster). Not in curved frames, where
+  // a triangle facing away may still show its sphere patch.
   bool cluster_cull = true;
   // Triangles whose pixel box holds at most 3x3 pixel centers and that cover none of them
   // are dropped before set-up (counted in FrameStats::culled_between_centers, with the
@@ -159,6 +160,7 @@ struct FrameStats {
   std::uint64_t culled_off_screen = 0;       // pixel centers in its box, none in the view; or behind the near plane
   std::uint64_t culled_between_centers = 0;  // no pixel center in its box, or small and covering none of them
   std::uint64_t culled_back_cluster = 0;     // facing away, in a cluster skipped whole (SkipSettings::cluster_cull)
+  std::uint64_t culled_outside_cluster = 0;  // outside the view, in a cluster skipped whole (the same)
   std::uint64_t triangles_clipped = 0;   // that crossed the near plane
   std::uint64_t triangles_binned = 0;
   // Shading::curved only (docs/design.md section 2, the fallback rule): of triangles_binned,

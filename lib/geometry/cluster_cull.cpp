@@ -61,8 +61,7 @@ ClusterCull cluster_cull_for(const InstanceTransform& xf, const TriangleCluster*
   return cc;
 }
 
-bool cluster_faces_away(const ClusterCull& cc, const TriangleCluster& k) {
-  if (!(k.spread < INFINITY)) return false;
+ClusterFate cluster_fate(const ClusterCull& cc, const TriangleCluster& k) {
   const double kc[3] = {k.center[0], k.center[1], k.center[2]};
   const double radius = k.radius;
   double c[3];
@@ -72,28 +71,45 @@ bool cluster_faces_away(const ClusterCull& cc, const TriangleCluster& k) {
   const double eta = cc.eta_scale * (std::sqrt(kc[0] * kc[0] + kc[1] * kc[1] + kc[2] * kc[2]) + radius) + cc.eta_offset;
   // Every corner projected: in front of z = 1 and inside the guard band.
   const double z_lo = c[2] - ri - eta, z_hi = c[2] + ri + eta;
-  if (!(z_lo >= 1.0 + 1e-6)) return false;
+  if (!(z_lo >= 1.0 + 1e-6)) return ClusterFate::kept;
   const double tau = (std::sqrt(c[0] * c[0] + c[1] * c[1]) + ri + eta) / z_lo;  // |(x, y)| / z over the ball
   const double reach = std::max(cc.half_w, cc.half_h) + cc.h * tau;
-  if (!(reach + 1.0 <= cc.band_limit)) return false;
-  // The plane of every triangle passes at least m behind the eye.
-  double a[3];
-  for (int r = 0; r < 3; ++r) a[r] = cc.cof[r][0] * k.axis[0] + cc.cof[r][1] * k.axis[1] + cc.cof[r][2] * k.axis[2];
-  const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  if (!(na > 0)) return false;
-  const double spread = cc.kappa * double(k.spread) * (1 + 1e-6);
-  const double cn = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
-  const double m = (a[0] * c[0] + a[1] * c[1] + a[2] * c[2]) / na - ri - spread * (cn + ri) - 1e-12 * (cn + ri);
-  if (!(m > 0)) return false;
-  // The margin that no rounding undoes (header comment).
+  if (!(reach + 1.0 <= cc.band_limit)) return ClusterFate::kept;
+  // A snapped coordinate is within delta of the exact projection (header comment).
   const double slope = std::sqrt(1 + tau * tau);
   const double delta = 0x1p-9 + 0x1p-21 * reach + 2 * cc.h * eta * slope / z_lo;
-  const double rho = cc.sigma_min * cc.sigma_min / cc.sigma_max * double(k.min_half_height);
-  const double edge = cc.sigma_min * double(k.min_longest_edge);
-  if (!(rho > 0 && edge > 0)) return false;
-  const double need = z_hi * z_hi * z_hi / (2 * cc.h * cc.h * rho) *
-                      (4 * std::sqrt(2.0) * delta * cc.h * slope / z_lo + 8 * delta * delta / edge);
-  return m > need * (1 + 1e-9);
+  const double cn = std::sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+  if (k.spread < INFINITY) {
+    // The plane of every triangle passes at least m behind the eye.
+    double a[3];
+    for (int r = 0; r < 3; ++r) a[r] = cc.cof[r][0] * k.axis[0] + cc.cof[r][1] * k.axis[1] + cc.cof[r][2] * k.axis[2];
+    const double na = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    const double spread = cc.kappa * double(k.spread) * (1 + 1e-6);
+    const double m = (a[0] * c[0] + a[1] * c[1] + a[2] * c[2]) / na - ri - spread * (cn + ri) - 1e-12 * (cn + ri);
+    // The margin that no rounding undoes.
+    const double rho = cc.sigma_min * cc.sigma_min / cc.sigma_max * double(k.min_half_height);
+    const double edge = cc.sigma_min * double(k.min_longest_edge);
+    if (na > 0 && m > 0 && rho > 0 && edge > 0) {
+      const double need = z_hi * z_hi * z_hi / (2 * cc.h * cc.h * rho) *
+                          (4 * std::sqrt(2.0) * delta * cc.h * slope / z_lo + 8 * delta * delta / edge);
+      if (m > need * (1 + 1e-9)) return ClusterFate::back;
+    }
+  }
+  // Outside the view: every corner's snapped x below 128 (pixel centers from 0.5), or every
+  // one above 256 W - 128, and the same for y, so that no triangle's box holds a center of
+  // the view. Each holds when the exact projection is delta inside that line for the whole
+  // ball: the ball lies on the far side of the plane through the eye and the line,
+  // x - k z < 0 with k = (line - W / 2) / h, when (c_x - k c_z) + ri sqrt(1 + k^2) < 0.
+  const double w = 2 * cc.half_w, hh = 2 * cc.half_h, r_out = ri * (1 + 1e-9) + 1e-12 * cn;
+  auto beyond = [&](double kx, double sign, double cu) {  // sign (c_u - k c_z) + r sqrt(1 + k^2) < 0
+    return sign * (cu - kx * c[2]) + r_out * std::sqrt(1 + kx * kx) < 0;
+  };
+  const double k_left = (0.5 - delta - cc.half_w) / cc.h, k_right = (w - 0.5 + delta - cc.half_w) / cc.h;
+  // sy = H / 2 - h y / z: above the top line is y / z > (H / 2 - line) / h.
+  const double k_top = (cc.half_h - (0.5 - delta)) / cc.h, k_bottom = (cc.half_h - (hh - 0.5 + delta)) / cc.h;
+  if (beyond(k_left, 1, c[0]) || beyond(k_right, -1, c[0]) || beyond(k_top, -1, c[1]) || beyond(k_bottom, 1, c[1]))
+    return ClusterFate::outside;
+  return ClusterFate::kept;
 }
 
 }  // namespace facet::pipeline

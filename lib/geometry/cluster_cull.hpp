@@ -1,8 +1,9 @@
-// Back-facing clusters (SkipSettings::cluster_cull): a run of kClusterTriangles triangles
+// Clusters skipped whole (SkipSettings::cluster_cull): a run of kClusterTriangles triangles
 // of a prepared model is skipped whole, before its corners are transformed, when its
 // bounds (facet::TriangleCluster) prove that the cull would drop every one of its
-// triangles as facing away. docs/design.md section 4, "Back-facing clusters", derives the
-// test; in short, for an instance with model-to-camera map p -> M p + t:
+// triangles as facing away, or as outside the view. docs/design.md section 4, "Clusters
+// skipped whole", derives the test; in short, for an instance with model-to-camera map
+// p -> M p + t:
 //
 //   - every triangle's unit normal n_i (camera space, the direction of cof(M) times the
 //     model normal) lies within s = kappa(M) spread of the axis a = cof(M) axis / |...|,
@@ -14,6 +15,9 @@
 //     z_hi^3, and the error is below 4 sqrt(2) delta L + 8 delta^2 for a triangle whose
 //     projected edges are at most L; a margin m above the resulting bound (m_need) leaves
 //     every snapped area negative: a back face for the exact cull, at any snap.
+//
+// A cluster whose ball projects, delta inside, beyond one edge of the view (the line
+// through the last pixel centers) is skipped too: no triangle's box holds a pixel center.
 //
 // Only runs entirely in front of the near plane and inside the guard band qualify, so
 // that every corner is projected and the cull's snapped test is the one that would run.
@@ -40,7 +44,9 @@ struct ClusterCull {
 ClusterCull cluster_cull_for(const InstanceTransform& xf, const TriangleCluster* clusters, bool skip, int width,
                              int height);
 
-// Whether cluster k's every triangle is surely culled as facing away.
-bool cluster_faces_away(const ClusterCull& cc, const TriangleCluster& k);
+// What the cull would do with every triangle of cluster k: drop it as facing away (back),
+// or as holding no pixel center of the view (outside), or kept: not known for every one.
+enum class ClusterFate { kept, back, outside };
+ClusterFate cluster_fate(const ClusterCull& cc, const TriangleCluster& k);
 
 }  // namespace facet::pipeline

@@ -290,8 +290,8 @@ struct ChunkCorners {
   bool paired = true;   // normal index == position index at every corner
 };
 
-// The chunk's triangles [0, n) that are not in a cluster facing away (cluster_cull.hpp),
-// as runs in order; without clusters, one run of all n.
+// The chunk's triangles [0, n) that are not in a cluster skipped whole (cluster_cull.hpp),
+// as runs in order, and how many were skipped, by cause; without clusters, one run of all n.
 struct LiveRuns {
   static constexpr int kMax = int(VertexCache::kStaged / kClusterTriangles) + 2;
   std::uint32_t begin[kMax], end[kMax];
@@ -299,22 +299,30 @@ struct LiveRuns {
   bool whole() const { return count == 1 && begin[0] == 0; }
 };
 
-// `first`: the mesh index of the chunk's triangle 0; n <= VertexCache::kStaged.
-LiveRuns live_runs(const ClusterCull& cc, std::uint32_t first, std::uint32_t n) {
+// `first`: the mesh index of the chunk's triangle 0; n <= VertexCache::kStaged. `outside`:
+// per run, the triangles before it (and after the last) skipped as outside the view, the
+// rest of each gap facing away; filled up to count + 1.
+LiveRuns live_runs(const ClusterCull& cc, std::uint32_t first, std::uint32_t n, std::uint32_t* outside) {
   LiveRuns r;
+  outside[0] = 0;
   if (!cc.skip || n > VertexCache::kStaged) {
     r.begin[0] = 0, r.end[0] = n, r.count = n > 0;
+    outside[1] = 0;
     return r;
   }
   constexpr auto K = std::uint32_t(kClusterTriangles);
   for (std::uint32_t c = first / K; c * K < first + n; ++c) {
-    if (cluster_faces_away(cc, cc.clusters[c])) continue;
     const std::uint32_t lo = std::max(c * K, first) - first, hi = std::min((c + 1) * K, first + n) - first;
+    const ClusterFate fate = cluster_fate(cc, cc.clusters[c]);
+    if (fate != ClusterFate::kept) {
+      if (fate == ClusterFate::outside) outside[r.count] += hi - lo;
+      continue;
+    }
     if (r.count > 0 && r.end[r.count - 1] == lo) {
       r.end[r.count - 1] = hi;
     } else {
       r.begin[r.count] = lo, r.end[r.count] = hi;
-      ++r.count;
+      outside[++r.count] = 0;
     }
   }
   return r;
@@ -909,11 +917,12 @@ std::uint32_t set_up_in_mode(ChunkState c, bool cached, std::uint32_t begin, std
 }
 
 // Triangles [0, n) of `tris` (the chunk's; `first` its first's index in the mesh), as
-// setup_triangles; returns the first not set up. Triangles of clusters facing away are
+// setup_triangles; returns the first not set up. Triangles of clusters skipped whole are
 // counted as culled up to where the set-up stops (the caller redoes the rest).
 std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris, std::uint32_t first,
                           std::uint32_t n, VertexCache& cache, TriangleSink& sink, ChunkCounts& counts) {
-  const LiveRuns runs = live_runs(g.clusters, first, n);
+  std::uint32_t outside[LiveRuns::kMax + 1];
+  const LiveRuns runs = live_runs(g.clusters, first, n, outside);
   const ChunkCorners corners = g.clusters.clusters ? project_cluster_vertices(view, g, first, runs, cache)
                                                    : project_chunk_vertices(view, g, tris, runs, cache);
   FlatLights flat;
@@ -926,18 +935,20 @@ std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, cons
       default: return set_up_in_mode<Shading::phong>(c, corners.cached, begin, end);
     }
   };
-  auto count_skipped = [&](std::uint32_t triangles) {
+  // The gap before run r (r == runs.count: after the last) of `triangles` skipped.
+  auto count_skipped = [&](int r, std::uint32_t triangles) {
     counts.culled += triangles;
-    counts.cause.back_cluster += triangles;
+    counts.cause.outside_cluster += outside[r];
+    counts.cause.back_cluster += triangles - outside[r];
   };
   std::uint32_t next = n, done = 0;
   for (int r = 0; r < runs.count && next == n; ++r) {
-    count_skipped(runs.begin[r] - done);
+    count_skipped(r, runs.begin[r] - done);
     const std::uint32_t stop = set_up(runs.begin[r], runs.end[r]);
     if (stop < runs.end[r]) next = stop;
     done = runs.end[r];
   }
-  if (next == n) count_skipped(n - done);
+  if (next == n) count_skipped(runs.count, n - done);
   flush_flat_lights(view, g, flat, sink);
   return next;
 }

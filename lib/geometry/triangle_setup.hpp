@@ -180,8 +180,11 @@ enum class CullCause { kVisible, kBackFace, kZeroArea, kOffScreen, kBetweenCente
 // Triangles dropped, by cause (FrameStats::culled_*).
 struct CullCounts {
   std::uint64_t back_face = 0, zero_area = 0, off_screen = 0, between_centers = 0;
-  std::uint64_t back_cluster = 0;  // in a cluster facing away, skipped whole (cluster_cull.hpp)
-  std::uint64_t total() const { return back_face + zero_area + off_screen + between_centers + back_cluster; }
+  // In a cluster skipped whole (cluster_cull.hpp): facing away, or outside the view.
+  std::uint64_t back_cluster = 0, outside_cluster = 0;
+  std::uint64_t total() const {
+    return back_face + zero_area + off_screen + between_centers + back_cluster + outside_cluster;
+  }
   // One triangle dropped for `why` (not kVisible).
   void add(CullCause why) {
     switch (why) {
@@ -194,7 +197,7 @@ struct CullCounts {
   }
   CullCounts& operator+=(const CullCounts& o) {
     back_face += o.back_face, zero_area += o.zero_area, off_screen += o.off_screen;
-    between_centers += o.between_centers, back_cluster += o.back_cluster;
+    between_centers += o.between_centers, back_cluster += o.back_cluster, outside_cluster += o.outside_cluster;
     return *this;
   }
 };

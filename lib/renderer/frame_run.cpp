@@ -190,6 +190,7 @@ std::uint32_t FrameRun::splice_wave(std::uint32_t nchunks) {
     stats.culled_off_screen += ch.counts.cause.off_screen;
     stats.culled_between_centers += ch.counts.cause.between_centers;
     stats.culled_back_cluster += ch.counts.cause.back_cluster;
+    stats.culled_outside_cluster += ch.counts.cause.outside_cluster;
     stats.triangles_clipped += ch.counts.clipped;
     stats.triangles_binned += ch.sink.count;
     stats.curved_planar += ch.counts.curved_planar;

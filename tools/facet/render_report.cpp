@@ -25,8 +25,8 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   fast renderer: of triangles_drawn, the sphere patches, drawn with their sphere's
   coverage and depth, back faces at a silhouette included), instances_culled,
   culled_back_face, culled_zero_area, culled_off_screen, culled_between_centers,
-  culled_back_cluster (facing away, in a cluster of 32 skipped whole)
-  (triangles_culled by cause; they add up to it),
+  culled_back_cluster, culled_outside_cluster (facing away, or outside the view, in a
+  cluster of 32 triangles skipped whole) (triangles_culled by cause; they add up to it),
   tiles_rasterized, flushes, fragments_shaded (pixels shaded after the depth test),
   what the fast renderer skipped (RendererSettings::skips; 0 for the reference), per
   tile pass: tiles_whole (a triangle covered the tile), tiles_partial, tiles_empty
@@ -111,6 +111,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["culled_off_screen"] = run.stats.culled_off_screen;
   j["culled_between_centers"] = run.stats.culled_between_centers;
   j["culled_back_cluster"] = run.stats.culled_back_cluster;
+  j["culled_outside_cluster"] = run.stats.culled_outside_cluster;
   j["tiles_rasterized"] = run.stats.tiles_rasterized;
   j["flushes"] = run.stats.flushes;
   j["fragments_shaded"] = run.stats.fragments_shaded;
