@@ -58,6 +58,13 @@ class PreparedScene {
   const Vec3* unit_normals(std::size_t model) const { return unit_normals_.data() + first_normal_[model]; }
   // Model `model`'s clusters: cluster c holds triangles [c, c + 1) * kClusterTriangles.
   const TriangleCluster* clusters(std::size_t model) const { return clusters_.data() + first_cluster_[model]; }
+  // Over model `model`'s clusters: the largest min_half_height of those with a finite
+  // spread (0: none; a frame in which even it is too small for the margin tests none of
+  // them), and the largest |center| + radius (every corner's distance from the origin).
+  struct ClusterSummary {
+    float best_half_height, extent;
+  };
+  const ClusterSummary& cluster_summary(std::size_t model) const { return cluster_summaries_[model]; }
 
  private:
   Scene scene_;
@@ -65,6 +72,7 @@ class PreparedScene {
   std::vector<std::size_t> first_normal_;  // per model: its first entry in unit_normals_
   std::vector<TriangleCluster> clusters_;   // every model's, back to back
   std::vector<std::size_t> first_cluster_;  // per model: its first entry in clusters_
+  std::vector<ClusterSummary> cluster_summaries_;  // per model
 };
 
 }  // namespace facet

@@ -34,15 +34,27 @@ namespace facet::pipeline {
 struct ClusterCull {
   const TriangleCluster* clusters = nullptr;
   bool skip = false;
+  // Which tests can pass for some cluster of the instance (from its bounding ball): the
+  // facing test not when even its model's best half height is too small for the margin
+  // there (a dense mesh far away), the view test not when the ball is inside the view.
+  bool back_possible = false, outside_possible = false;
   double m[3][3], t[3], cof[3][3];
   double sigma_min, sigma_max, kappa;
-  double eta_scale, eta_offset;  // float error of a transformed corner: eta_scale |p| + eta_offset
+  double eta;  // bound on a transformed corner's float error, over the whole model
   double h, half_w, half_h, band_limit;
+  // The view test's four lines x / z = k (left, right) and y / z = k (top, bottom), each
+  // delta_max beyond the outermost pixel centers, and sqrt(1 + k^2).
+  double line_k[4], line_norm[4];
 };
 
-// width x height: the whole frame's (projection and snapping are the frame's).
-ClusterCull cluster_cull_for(const InstanceTransform& xf, const TriangleCluster* clusters, bool skip, int width,
-                             int height);
+// The instance's ball: `center` (camera space) and `radius`, its model's extent and best
+// half height (PreparedScene::ClusterSummary). width x height: the whole frame's
+// (projection and snapping are the frame's).
+struct InstanceBall {
+  double center[3], radius, model_extent, best_half_height;
+};
+ClusterCull cluster_cull_for(const InstanceTransform& xf, const TriangleCluster* clusters, const InstanceBall& ball,
+                             bool skip, int width, int height);
 
 // What the cull would do with every triangle of cluster k: drop it as facing away (back),
 // or as holding no pixel center of the view (outside), or kept: not known for every one.

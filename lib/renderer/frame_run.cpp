@@ -111,9 +111,10 @@ std::uint32_t FrameRun::plan_wave(SceneCursor& at) {
       const std::size_t model = scene_.instances[index].model;
       const Vec3* unit_normals = prepared_ ? prepared_->unit_normals(model) : nullptr;
       const TriangleCluster* clusters = prepared_ ? prepared_->clusters(model) : nullptr;
-      std::optional<InstanceGeometry> g =
-          visible_instance(scene_, index, view_.width, view_.height, unit_normals, m_.settings.skips.instance_cull,
-                           clusters, m_.settings.skips.cluster_cull && view_.shading != Shading::curved);
+      std::optional<InstanceGeometry> g = visible_instance(
+          scene_, index, view_.width, view_.height, unit_normals, m_.settings.skips.instance_cull, clusters,
+          prepared_ ? prepared_->cluster_summary(model) : PreparedScene::ClusterSummary{0, 0},
+          m_.settings.skips.cluster_cull && view_.shading != Shading::curved);
       const bool first_look = index >= at.counted;
       if (first_look) at.counted = index + 1;
       if (!g) {

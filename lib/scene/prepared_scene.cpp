@@ -1,6 +1,8 @@
 // A validated scene with its unit normals, made once (include/facet/prepared_scene.hpp).
 #include "facet/prepared_scene.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <new>
 #include <utility>
 
@@ -24,9 +26,19 @@ Status PreparedScene::prepare(Scene scene, PreparedScene& out) {
     fresh.first_normal_.reserve(scene.models.size());
     fresh.clusters_.reserve(clusters);
     fresh.first_cluster_.reserve(scene.models.size());
+    fresh.cluster_summaries_.reserve(scene.models.size());
     for (const Model& m : scene.models) {
       fresh.first_cluster_.push_back(fresh.clusters_.size());
       append_triangle_clusters(m, fresh.clusters_);
+      ClusterSummary sum{0, 0};
+      for (std::size_t c = fresh.first_cluster_.back(); c < fresh.clusters_.size(); ++c) {
+        const TriangleCluster& k = fresh.clusters_[c];
+        if (k.spread < INFINITY) sum.best_half_height = std::max(sum.best_half_height, k.min_half_height);
+        const double d = std::sqrt(double(k.center[0]) * k.center[0] + double(k.center[1]) * k.center[1] +
+                                   double(k.center[2]) * k.center[2]) + k.radius;
+        sum.extent = std::max(sum.extent, std::nextafter(float(d * (1 + 1e-6)), INFINITY));
+      }
+      fresh.cluster_summaries_.push_back(sum);
       fresh.first_normal_.push_back(fresh.unit_normals_.size());
       for (Vec3 n : m.normals) {
         pipeline::make_unit(n.x, n.y, n.z);
