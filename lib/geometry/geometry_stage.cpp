@@ -296,7 +296,6 @@ struct LiveRuns {
   static constexpr int kMax = int(VertexCache::kStaged / kClusterTriangles) + 2;
   std::uint32_t begin[kMax], end[kMax];
   int count = 0;
-  bool whole() const { return count == 1 && begin[0] == 0; }
 };
 
 // `first`: the mesh index of the chunk's triangle 0; n <= VertexCache::kStaged. `outside`:
@@ -340,38 +339,30 @@ void project_blocks(const ViewSetup& view, const InstanceGeometry& g, std::uint3
   }
 }
 
-// When the live triangles' corners span at most kSlots consecutive positions (meshes
-// generated or stored in strips, like the sphere), projects them up front in blocks of 64
-// (with clusters skipped, only the blocks a live corner is in); triangles then find every
+// Without clusters (a plain Scene or view: every triangle is live): when the chunk's
+// corners span at most kSlots consecutive positions (meshes generated or stored in strips,
+// like the sphere), projects them up front in blocks of 64; triangles then find every
 // corner in the cache. Otherwise corners are projected on first use.
 ChunkCorners project_chunk_vertices(const ViewSetup& view, const InstanceGeometry& g, const Triangle* tris,
-                                    const LiveRuns& runs, VertexCache& cache) {
+                                    std::uint32_t n, VertexCache& cache) {
   ChunkCorners out;
-  if (runs.count == 0) return out;
+  if (n == 0) return out;
   // One accumulator per corner, so the three min/max chains run side by side; "paired"
   // as an OR of differences rather than a chain of compares.
   std::uint32_t lo[3] = {UINT32_MAX, UINT32_MAX, UINT32_MAX}, hi[3] = {0, 0, 0}, unpaired = 0;
-  for (int r = 0; r < runs.count; ++r)
-    for (std::uint32_t t = runs.begin[r]; t < runs.end[r]; ++t) {
-      const Triangle& tri = tris[t];
-      for (int k = 0; k < 3; ++k) {
-        lo[k] = std::min(lo[k], tri.position[k]);
-        hi[k] = std::max(hi[k], tri.position[k]);
-        unpaired |= tri.normal[k] ^ tri.position[k];
-      }
+  for (std::uint32_t t = 0; t < n; ++t) {
+    const Triangle& tri = tris[t];
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], tri.position[k]);
+      hi[k] = std::max(hi[k], tri.position[k]);
+      unpaired |= tri.normal[k] ^ tri.position[k];
     }
+  }
   out.paired = unpaired == 0;
   const std::uint32_t lo_all = std::min({lo[0], lo[1], lo[2]}), hi_all = std::max({hi[0], hi[1], hi[2]});
   if (hi_all - lo_all >= VertexCache::kSlots) return out;
-  std::uint64_t blocks = ~std::uint64_t(0);
-  if (!runs.whole()) {
-    blocks = 0;
-    for (int r = 0; r < runs.count; ++r)
-      for (std::uint32_t t = runs.begin[r]; t < runs.end[r]; ++t)
-        for (std::uint32_t p : tris[t].position) blocks |= std::uint64_t(1) << ((p - lo_all) / 64);
-  }
   // Paired normals are model normals [lo, hi] too (Gouraud transforms them as it lights).
-  project_blocks(view, g, lo_all, hi_all, blocks, out.paired && view.shading != Shading::gouraud, cache);
+  project_blocks(view, g, lo_all, hi_all, ~std::uint64_t(0), out.paired && view.shading != Shading::gouraud, cache);
   out.cached = true;
   return out;
 }
@@ -924,7 +915,7 @@ std::uint32_t setup_chunk(const ViewSetup& view, const InstanceGeometry& g, cons
   std::uint32_t outside[LiveRuns::kMax + 1];
   const LiveRuns runs = live_runs(g.clusters, first, n, outside);
   const ChunkCorners corners = g.clusters.clusters ? project_cluster_vertices(view, g, first, runs, cache)
-                                                   : project_chunk_vertices(view, g, tris, runs, cache);
+                                                   : project_chunk_vertices(view, g, tris, n, cache);
   FlatLights flat;
   const ChunkState c{view, g, tris, cache, sink, counts, flat, corners.cached && corners.paired};
   auto set_up = [&](std::uint32_t begin, std::uint32_t end) {
