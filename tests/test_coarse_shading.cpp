@@ -1,10 +1,11 @@
 // The coarse shading level (ShadingRate::coarse, kQualityCoarse; docs/design.md section 2,
 // "Coarse shading"), against the fastest level, whose arithmetic it shares, on every ISA
-// this CPU has: coverage, depth and ids are the same; a sample pixel (even x and y) is
-// fastest's bit for bit; a pixel whose samples are not all on its own instance, or lie in
-// the next tile, is lit on its own, so it is fastest's too; a pixel whose samples' illuminations lie more than
-// kCoarseSpread apart likewise; and the rest, the means, stay within a bound. Tiles are
-// 64 pixels, so a frame's even pixels are every tile's.
+// this CPU has: coverage, depth and ids are the same; a sample pixel (every 4th column
+// and row of a tile, and the tile's last ones) is fastest's bit for bit; a pixel whose
+// samples are not all on its own instance is lit on its own, so it is fastest's too; a
+// pixel whose two samples' illuminations lie more than kCoarseSpread apart likewise; and
+// the rest, the blends, stay within a bound. Tiles are 64 pixels; the frame's last tiles
+// are partial, with their own last column and row.
 #include <doctest/doctest.h>
 
 #include <cmath>
@@ -50,11 +51,17 @@ FrameBuffers draw(const Scene& scene, Shading mode, int width, int height, Shadi
 
 bool same_color(const FrameBuffers& a, const FrameBuffers& b, int x, int y) { return a.pixel(x, y) == b.pixel(x, y); }
 
-// The sample columns (or rows) a pixel at v reads: its own, or the two beside it.
-void samples_of(int v, int out[2], int& n) {
+// The sample columns (or rows) a pixel at frame coordinate v reads, in a frame `size`
+// pixels long: its own, or the two beside it in its tile (every 4th, and the tile's last).
+void samples_of(int v, int size, int out[2], int& n) {
+  const int t0 = v / kTile * kTile, last = std::min(t0 + kTile, size) - 1;
   n = 0;
-  if (v % 2 == 0) out[n++] = v;
-  else out[n++] = v - 1, out[n++] = v + 1;
+  if ((v - t0) % 4 == 0 || v == last) {
+    out[n++] = v;
+  } else {
+    const int left = t0 + (v - t0) / 4 * 4;
+    out[n++] = left, out[n++] = std::min(left + 4, last);
+  }
 }
 
 struct Findings {
@@ -83,32 +90,28 @@ Findings check_frame(const FrameBuffers& fastest, const FrameBuffers& coarse) {
         k.worst = std::max(k.worst, d);
         k.off_by_8 += d > 8;
       }
-      if (x % 2 == 0 && y % 2 == 0) {
+      int xs[2], ys[2], nx = 0, ny = 0;
+      samples_of(x, w, xs, nx);
+      samples_of(y, h, ys, ny);
+      if (nx * ny == 1) {
         ++k.samples;
         if (!same_color(fastest, coarse, x, y)) FAIL_CHECK("sample pixel (", x, ", ", y, ") is not fastest's");
         continue;
       }
-      int xs[2], ys[2], nx = 0, ny = 0;
-      samples_of(x, xs, nx);
-      samples_of(y, ys, ny);
       const std::uint32_t id = fastest.id_at(x, y);
-      // A sample in the next tile (the pixel is its tile's last column or row) is not at
-      // hand: the pixel is lit on its own, as where a sample lies off its instance.
       bool foreign = false;
       for (int a = 0; a < nx; ++a)
-        for (int b = 0; b < ny; ++b) {
-          const bool in_tile = xs[a] / kTile == x / kTile && ys[b] / kTile == y / kTile && xs[a] < w && ys[b] < h;
-          foreign = foreign || !in_tile || !fastest.covered(xs[a], ys[b]) || fastest.id_at(xs[a], ys[b]) != id;
-        }
+        for (int b = 0; b < ny; ++b)
+          foreign = foreign || !fastest.covered(xs[a], ys[b]) || fastest.id_at(xs[a], ys[b]) != id;
       if (foreign) {
         ++k.foreign;
         if (!same_color(fastest, coarse, x, y))
-          FAIL_CHECK("pixel (", x, ", ", y, ") has a sample off its instance but took the mean");
+          FAIL_CHECK("pixel (", x, ", ", y, ") has a sample off its instance but took the blend");
         continue;
       }
-      // Two samples along one axis (the pixel's other coordinate even): a channel's colors
-      // round m I to the nearest level for a material value m <= 255, so colors more than
-      // 255 spread + 1 apart, neither clamped at 255, mean illuminations more than the
+      // Two samples along one axis (the pixel's other coordinate on a sample): a channel's
+      // colors round m I to the nearest level for a material value m <= 255, so colors more
+      // than 255 spread + 1 apart, neither clamped at 255, mean illuminations more than the
       // spread apart.
       if (nx * ny == 2) {
         const int x0 = xs[0], y0 = ys[0], x1 = nx == 2 ? xs[1] : xs[0], y1 = ny == 2 ? ys[1] : ys[0];
@@ -120,7 +123,7 @@ Findings check_frame(const FrameBuffers& fastest, const FrameBuffers& coarse) {
         if (steep) {
           ++k.steep;
           if (!same_color(fastest, coarse, x, y))
-            FAIL_CHECK("pixel (", x, ", ", y, ") took the mean of samples further apart than the spread");
+            FAIL_CHECK("pixel (", x, ", ", y, ") took the blend of samples further apart than the spread");
           continue;
         }
       }
@@ -158,11 +161,11 @@ TEST_CASE("coarse shading: fastest's samples, fastest's pixels off an instance o
       const FrameBuffers fastest = draw(scene, c.mode, c.width, c.height, kQualityFastest, isa);
       const FrameBuffers coarse = draw(scene, c.mode, c.width, c.height, kQualityCoarse, isa);
       const Findings k = check_frame(fastest, coarse);
-      // Every rule was exercised, and most pixels took the mean (the level does something).
-      CHECK(k.samples > 1000);
+      // Every rule was exercised, and most pixels took the blend (the level does something).
+      CHECK(k.samples > 500);
       CHECK(k.foreign > 50);
       CHECK(k.means > 2 * k.samples);
-      // The means' error against fastest, over the covered pixels' channels.
+      // The blends' error against fastest, over the covered pixels' channels.
       // No bound holds on the largest error: a feature narrower than the samples' spacing
       // (a thin highlight, a sliver of another part of the same instance) can lie between
       // two samples that agree. It stays rare: under 0.1% of the channels are off by more

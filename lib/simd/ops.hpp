@@ -235,43 +235,56 @@ struct XsimdOps {
   static F to_float(I a) { return xsimd::to_float(a); }
   static I to_int(F a) { return xsimd::to_int(a); }  // truncates
 #endif
-  // The even lanes of the concatenation a b: a0 a2 ... b0 b2 ... (pass 2's coarse samples;
-  // xsimd 8.1's zip_lo works within 128-bit halves, so these name the instructions).
-  static F even_lanes(F a, F b) {
+  // Lane l of the result is lane idx[l] of v, idx in [0, lanes) (pass 2's coarse samples
+  // spread over a row's pixels; xsimd 8.1 has no run-time permute, so these name the
+  // instructions; SSE4.2 and NEON move the lanes' bytes).
+  static F permute(F v, I idx) {
 #if defined(__AVX512F__)
-    if constexpr (lanes == 16)
-      return _mm512_permutex2var_ps(a, _mm512_setr_epi32(0, 2, 4, 6, 8, 10, 12, 14, 16, 18, 20, 22, 24, 26, 28, 30), b);
+    if constexpr (lanes == 16) return _mm512_permutexvar_ps(idx, v);
     else
+#endif
+#if defined(__AVX2__)
+    if constexpr (lanes == 8) return _mm256_permutevar8x32_ps(v, idx);
+    else
+#endif
+#if defined(FACET_SIMD_NEON)
+    {
+      const uint32x4_t bytes = vmlaq_n_u32(vdupq_n_u32(0x03020100u), vreinterpretq_u32_s32(idx), 0x04040404u);
+      return vreinterpretq_f32_u8(vqtbl1q_u8(vreinterpretq_u8_f32(v), vreinterpretq_u8_u32(bytes)));
+    }
+#else
+    {
+      const __m128i bytes = _mm_add_epi32(_mm_mullo_epi32(idx, _mm_set1_epi32(0x04040404)), _mm_set1_epi32(0x03020100));
+      return _mm_castsi128_ps(_mm_shuffle_epi8(_mm_castps_si128(v), bytes));
+    }
+#endif
+  }
+  static I permute(I v, I idx) { return as_int(permute(as_float(v), idx)); }
+  // Every fourth lane of the concatenation a b c d: a0 a4 ... b0 b4 ... (pass 2's coarse
+  // samples, every fourth pixel of a row).
+  static F every_fourth(F a, F b, F c, F d) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) {
+      const __m512i pick = _mm512_setr_epi32(0, 4, 8, 12, 16, 20, 24, 28, 0, 4, 8, 12, 16, 20, 24, 28);
+      const __m512 ab = _mm512_permutex2var_ps(a, pick, b), cd = _mm512_permutex2var_ps(c, pick, d);
+      return _mm512_permutex2var_ps(ab, _mm512_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7, 16, 17, 18, 19, 20, 21, 22, 23), cd);
+    } else
 #endif
 #if defined(__AVX2__)
     if constexpr (lanes == 8) {
-      const __m256 t = _mm256_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));  // a0 a2 b0 b2 | a4 a6 b4 b6
-      return _mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(t), _MM_SHUFFLE(3, 1, 2, 0)));
+      const __m256 ab = _mm256_shuffle_ps(a, b, 0), cd = _mm256_shuffle_ps(c, d, 0);  // a0 a0 b0 b0 | a4 a4 b4 b4
+      return _mm256_blend_ps(_mm256_permutevar8x32_ps(ab, _mm256_setr_epi32(0, 4, 2, 6, 0, 4, 2, 6)),
+                             _mm256_permutevar8x32_ps(cd, _mm256_setr_epi32(0, 4, 2, 6, 0, 4, 2, 6)), 0xF0);
     } else
 #endif
 #if defined(FACET_SIMD_NEON)
-    return vuzp1q_f32(a, b);
+    return vuzp1q_f32(vuzp1q_f32(a, b), vuzp1q_f32(c, d));
 #else
-    return _mm_shuffle_ps(a, b, _MM_SHUFFLE(2, 0, 2, 0));
+    return _mm_movelh_ps(_mm_unpacklo_ps(a, b), _mm_unpacklo_ps(c, d));
 #endif
   }
-  // The low halves of a and b interleaved: a0 b0 a1 b1 ...
-  static F interleave_lo(F a, F b) {
-#if defined(__AVX512F__)
-    if constexpr (lanes == 16)
-      return _mm512_permutex2var_ps(a, _mm512_setr_epi32(0, 16, 1, 17, 2, 18, 3, 19, 4, 20, 5, 21, 6, 22, 7, 23), b);
-    else
-#endif
-#if defined(__AVX2__)
-    if constexpr (lanes == 8)
-      return _mm256_permute2f128_ps(_mm256_unpacklo_ps(a, b), _mm256_unpackhi_ps(a, b), 0x20);
-    else
-#endif
-#if defined(FACET_SIMD_NEON)
-    return vzip1q_f32(a, b);
-#else
-    return _mm_unpacklo_ps(a, b);
-#endif
+  static I every_fourth(I a, I b, I c, I d) {
+    return as_int(every_fourth(as_float(a), as_float(b), as_float(c), as_float(d)));
   }
   static I as_int(F a) { return xsimd::bitwise_cast<I>(a); }
   static F as_float(I a) { return xsimd::bitwise_cast<F>(a); }
@@ -376,9 +389,11 @@ struct Lane1Ops {
   static F rsqrt_estimate(F a) { return _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(a.v))); }
   static F rcp_estimate(F a) { return _mm_cvtss_f32(_mm_rcp_ss(_mm_set_ss(a.v))); }
 #endif
-  // One lane: a's (the kernels read b's lanes through their own loads).
-  static F even_lanes(F a, F) { return a; }
-  static F interleave_lo(F a, F) { return a; }
+  // One lane: idx is 0.
+  static F permute(F v, I) { return v; }
+  static I permute(I v, I) { return v; }
+  static F every_fourth(F a, F, F, F) { return a; }
+  static I every_fourth(I a, I, I, I) { return a; }
   static F min(F a, F b) { return a.v < b.v ? a : b; }
   static F max(F a, F b) { return a.v > b.v ? a : b; }
   static F floor(F a) { return std::floor(a.v); }

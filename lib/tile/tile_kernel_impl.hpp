@@ -1078,31 +1078,50 @@ struct TileKernelImpl {
   }
 
   // ShadingRate::coarse, Phong and curved frames with a directed light: the illumination
-  // is computed at the tile's even pixels (2u, 2v) only, the samples, and the other pixels
-  // take the mean of the two or four samples around them (bilinear: a pixel lies halfway
-  // between its samples), times their own material color. The tile's last column and row
-  // (63) have no samples beyond them (the next tile's are not at hand), so they are lit
-  // on their own. A pixel takes the mean only where its samples lie on its own instance
-  // (its winner's id) and their illumination spans at most kCoarseSpread; the others
-  // (silhouettes, seams between instances, steep highlights, a sample without a winner of
-  // this pass) are lit on their own, as at ShadingRate::per_pixel, gathered W at a time
-  // after the tile's rows. A sample is lit exactly as its pixel would be, so the samples'
-  // pixels hold the per-pixel level's bits. Coverage, depth and ids are every level's.
-  // The spread, 8 levels on a white channel: on `spheres` 600x600 4/255 gave 0.064 levels
-  // RMSE from the standard image, 8/255 0.077, 16/255 0.093 and no limit 0.122 (highlights
-  // and terminators blurred), with 4/255 up to 15% slower than 8/255 (1920x1080).
+  // is computed at the samples only, a grid every kCoarseStep pixels along each axis of
+  // the tile (tile coordinates 0, 4, ..., and the tile's last column and row, so that
+  // every pixel lies between samples of its own tile), and a pixel between samples takes
+  // their bilinear blend (linear along a row or column of samples), times its own
+  // material color. A pixel takes the blend only where the samples it reads lie on its
+  // own instance (its winner's id) and each pair of them along an axis lies within
+  // kCoarseSpread; the others (silhouettes, seams between instances, steep highlights, a
+  // sample without a winner of this pass) are lit on their own, as at
+  // ShadingRate::per_pixel, gathered W at a time after the tile's rows. A sample is lit
+  // exactly as its pixel would be (the same gathered path), so the samples' pixels hold
+  // the per-pixel level's bits. Coverage, depth and ids are every level's.
+  // The step, 4: 17 x 17 samples light a full tile, 1/14 of its pixels (a step of 2 lit a
+  // quarter and ran 1.35 to 1.70x the standard level's pass 2, docs/performance.md, "The
+  // coarse level"). The spread, 8 levels on a white channel between two samples 4 pixels
+  // apart (docs/performance.md gives the error it leaves).
+  static constexpr int kCoarseStep = 4;
+  static constexpr int kAxisSamples = T / kCoarseStep + 1;
+  static constexpr int kGridPitch = kAxisSamples + W;  // a row read W + 1 past its last sample
   static constexpr float kCoarseSpread = 8.0f / 255.0f;
 
-  // Pixels i .. i + W - 1 from the samples a (at i, i + 2, ...) and the values b between
-  // them: a0 b0 a1 b1 ...; one lane: a at an even pixel, b at an odd one.
-  [[gnu::always_inline]] static F expand(F a, F b, int i) {
-    if constexpr (W == 1) return (i & 1) ? b : a;
-    else return Ops::interleave_lo(a, b);
+  // The samples along one axis of a tile `size` pixels long: sample k at min(4k, size - 1),
+  // n of them; for each coordinate v, the sample at or before it (`left`) and the next
+  // one's weight (0 on a sample and past the tile's end), and `rel`, left less the left of
+  // the first coordinate of v's vector of W (a lane index into a load from that one).
+  struct SampleAxis {
+    int n = 0;
+    alignas(64) std::int32_t left[T] = {};
+    alignas(64) std::int32_t rel[T] = {};
+    alignas(64) float weight[T] = {};
+  };
+  static constexpr SampleAxis sample_axis(int size) {
+    SampleAxis a;
+    a.n = (size - 1) / kCoarseStep + 1 + ((size - 1) % kCoarseStep != 0 ? 1 : 0);
+    auto pos = [&](int k) { return std::min(kCoarseStep * k, size - 1); };
+    for (int v = 0; v < T; ++v) {
+      int k = v < size ? v / kCoarseStep : a.n - 1;
+      if (v < size && k + 1 < a.n && pos(k + 1) == v) ++k;
+      a.left[v] = k;
+      a.weight[v] = v >= size || pos(k) == v ? 0.0f : float(v - pos(k)) / float(pos(k + 1) - pos(k));
+    }
+    for (int v = 0; v < T; ++v) a.rel[v] = a.left[v] - a.left[v & ~(W - 1)];
+    return a;
   }
-  [[gnu::always_inline]] static I even_lanes(I a, I b) {
-    return Ops::as_int(Ops::even_lanes(Ops::as_float(a), Ops::as_float(b)));
-  }
-  [[gnu::always_inline]] static F even_lanes(F a, F b) { return Ops::even_lanes(a, b); }
+  static constexpr SampleAxis kFullAxis = sample_axis(T);
 
   // Whether two illuminations lie within kCoarseSpread of each other.
   [[gnu::always_inline]] static auto close(F a, F b) {
@@ -1110,71 +1129,121 @@ struct TileKernelImpl {
     return Ops::int_mask(F(kCoarseSpread) >= Ops::max(d, F(0.0f) - d));
   }
 
-  // A sample row over the W pixels from i (even): each pixel's illumination (its sample,
-  // or the mean of the two beside it) and the instance its samples share, kNone where
-  // they differ or lie more than kCoarseSpread apart.
-  struct RowSpan {
-    F light;
-    I id;
+  // A tile's samples: illumination and instance id (kNone: no sample) per grid row, and
+  // each sample row spread over the tile's pixels: each pixel's blend of the two samples
+  // beside it (its own where it lies on one) and the instance they share, kNone where they
+  // differ or lie more than kCoarseSpread apart.
+  struct SampleGrid {
+    alignas(64) float light[kAxisSamples * kGridPitch + W];  // + W: cleared W at a time
+    alignas(64) std::uint32_t id[kAxisSamples * kGridPitch + W];
+    alignas(64) float span_light[kAxisSamples][T];
+    alignas(64) std::uint32_t span_id[kAxisSamples][T];
   };
-  [[gnu::always_inline]] static RowSpan row_span(const float* light, const std::uint32_t* id, int i) {
-    const F a = Ops::load(light + i / 2), b = Ops::load(light + i / 2 + 1);
-    const I ia = Ops::load(id + i / 2), ib = Ops::load(id + i / 2 + 1);
-    const I pair = Ops::select((ia == ib) & close(a, b), ia, I(std::int32_t(kNone)));
-    return {expand(a, (a + b) * F(0.5f), i), Ops::as_int(expand(Ops::as_float(ia), Ops::as_float(pair), i))};
+  static void spread_row(SampleGrid& g, const SampleAxis& ax, int r, int i0, int i1) {
+    const float* light = g.light + r * kGridPitch;
+    const std::uint32_t* id = g.id + r * kGridPitch;
+    for (int i = i0; i <= i1; i += W) {
+      const int base = ax.left[i];
+      const I rel = Ops::load(ax.rel + i);
+      const F wt = Ops::load(ax.weight + i);
+      const F a = Ops::permute(Ops::load(light + base), rel), b = Ops::permute(Ops::load(light + base + 1), rel);
+      const I ia = Ops::permute(Ops::load(id + base), rel), ib = Ops::permute(Ops::load(id + base + 1), rel);
+      const I pair = Ops::select((ia == ib) & close(a, b), ia, I(std::int32_t(kNone)));
+      Ops::store(g.span_light[r] + i, a * (F(1.0f) - wt) + b * wt);
+      Ops::store(g.span_id[r] + i, Ops::select(Ops::int_mask(wt == F(0.0f)), ia, pair));
+    }
   }
 
-  // One row of samples (tile row y, even): illumination and instance id (kNone: no sample)
-  // at sample columns [0, 32), padded with kNone to 32 + W (the tile's last column has no
-  // sample to its right).
-  struct SampleRow {
-    alignas(64) float light[T / 2 + W];
-    alignas(64) std::uint32_t id[T / 2 + W];
-    // The row spread over the tile's pixels (row_span), once for the three rows that read it.
-    alignas(64) float span_light[T];
-    alignas(64) std::uint32_t span_id[T];
-    void spread(int i0, int i1) {
-      for (int i = i0; i <= i1; i += W) {
-        const RowSpan r = row_span(light, id, i);
-        Ops::store(span_light + i, r.light);
-        Ops::store(span_id + i, r.id);
-      }
-    }
-    void clear() {
-      for (int k = 0; k < T / 2 + W; k += W) {
-        Ops::store(light + k, F(0.0f));
-        Ops::store(id + k, I(std::int32_t(kNone)));
-      }
-    }
+  // The illumination of the pixels list[g, g + W) (tile index y T + x; the lanes past n
+  // repeat list[g]): their winners, 1/z and planes gathered. Lit exactly as shade_tile
+  // lights a pixel.
+  struct Listed {
+    I at;
+    IMask in_list;
+    Fetch fetch;
+    F light;
   };
-
   template <ShadingQuality Q, simd::LightKey K>
-  [[gnu::always_inline]] static void light_samples(const TileFrame& f, const TileScratch& scratch,
-                                                   const ShadeContext& c, const float* depth, int oy, int y,
-                                                   SampleRow& out) {
-    out.clear();
-    if (y < scratch.cy0 || y > scratch.cy1 || y >= T) return;
+  [[gnu::always_inline]] static Listed light_listed(const TileFrame& f, const TileScratch& scratch,
+                                                     const ShadeContext& c, const float* depth, int oy,
+                                                     const std::int32_t* list, int g, int n) {
     const I lane = Ops::lane_index();
-    const std::uint32_t* wrow = scratch.winner + y * T;
-    const F view_y(view_y_of(f, oy + y));
-    const int k0 = (scratch.cx0 / 2) & ~(W - 1), k1 = (scratch.cx1 + 1) / 2;
-    for (int k = k0; k <= k1 && k < T / 2; k += W) {
-      // Samples k .. k + W - 1 are the even pixels of [2k, 2k + 2W).
-      const I wv = even_lanes(Ops::load(wrow + 2 * k), Ops::load(wrow + 2 * k + W));
-      const auto valid = wv != I(std::int32_t(kNone));
-      if (!Ops::any(valid)) continue;
-      const Fetch fetch(wv, valid, Ops::count(valid), W == 16 ? wrow[2 * (k + W - 1)] : 0u);
-      const F iz = even_lanes(Ops::load(depth + y * T + 2 * k), Ops::load(depth + y * T + 2 * k + W));
-      auto plane = [&](int p) {
-        const float* row = scratch.plane[p] + y * T + 2 * k;
-        return Ops::as_float(Ops::select(valid, Ops::as_int(even_lanes(Ops::load(row), Ops::load(row + W))), I(0)));
-      };
-      F n[3] = {plane(0), plane(1), plane(2)};
-      const F px = Ops::to_float(I(c.frame_x_ox + 2 * k) + lane + lane);
-      const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
-      const F light = phong_intensity<Q, K>(c, fetch, valid, view_x, view_y, iz, n);
-      Ops::store(out.light + k, Ops::as_float(Ops::select(valid, Ops::as_int(light), I(0))));
-      Ops::store(out.id + k, Ops::select(valid, fetch(c.s.id), I(std::int32_t(kNone))));
+    const auto in_list = I(n) > lane + I(g);
+    const I at_pixel = Ops::select(in_list, Ops::load(list + g), I(list[g]));
+    const I wv = Ops::gather(scratch.winner, at_pixel);
+    const Fetch fetch(wv, in_list, std::min(W, n - g), scratch.winner[list[std::min(g + W, n) - 1]]);
+    const F iz = Ops::gather(depth, at_pixel);
+    F nrm[3];
+    for (int k = 0; k < 3; ++k) nrm[k] = Ops::gather(scratch.plane[k], at_pixel);
+    const I x = at_pixel & I(T - 1), y = at_pixel >> kTileShift;
+    const F view_y0(0.5f * float(f.frame_height) - 0.5f), inv_h(1.0f / float(f.frame_height));
+    const F px = Ops::to_float(I(c.frame_x_ox) + x);
+    const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
+    const F view_y = (view_y0 - Ops::to_float(I(f.frame_y + oy) + y)) * inv_h;
+    return {at_pixel, in_list, fetch, phong_intensity<Q, K>(c, fetch, in_list, view_x, view_y, iz, nrm)};
+  }
+
+  // Lights the grid's samples of rows [r0, r1] that have a winner in this pass; the rest
+  // keep light 0 and id kNone. The samples at x = 4k are lit W to a vector, from a row's
+  // pixels read 4W at a time (every fourth lane); the tile's last column, where it is not
+  // one of them, is listed and lit W samples at a time by light_listed.
+  template <ShadingQuality Q, simd::LightKey K>
+  static void light_samples(const TileFrame& f, const TileScratch& scratch, const ShadeContext& c,
+                            const float* depth, int oy, const SampleAxis& ax, int size_x, int size_y, int r0,
+                            int r1, SampleGrid& g) {
+    const I lane = Ops::lane_index();
+    for (int k = r0 * kGridPitch; k < (r1 + 1) * kGridPitch; k += W) {
+      Ops::store(g.light + k, F(0.0f));
+      Ops::store(g.id + k, I(std::int32_t(kNone)));
+    }
+    const int cx0 = scratch.cx0, cx1 = scratch.cx1;
+    const bool last_listed = (size_x - 1) % kCoarseStep != 0;
+    const int kmin = (cx0 + kCoarseStep - 1) / kCoarseStep;
+    const int kmax = std::min(cx1 / kCoarseStep, ax.n - 1 - (last_listed ? 1 : 0));
+    alignas(64) std::int32_t list[kAxisSamples + W], slot[kAxisSamples + W];
+    int listed = 0;
+    for (int r = r0; r <= r1; ++r) {
+      const int y = std::min(kCoarseStep * r, size_y - 1);
+      if (y < scratch.cy0 || y > scratch.cy1) continue;
+      const std::uint32_t* wrow = scratch.winner + y * T;
+      if (last_listed && size_x - 1 <= cx1 && wrow[size_x - 1] != kNone) {
+        list[listed] = y * T + size_x - 1;
+        slot[listed++] = r * kGridPitch + ax.n - 1;
+      }
+      const F view_y(view_y_of(f, oy + y));
+      for (int k = kmin & ~(W - 1); k <= kmax; k += W) {
+        const int x0 = kCoarseStep * k;
+        auto pick = [&](const auto* row) {
+          return Ops::every_fourth(Ops::load(row + x0), Ops::load(row + x0 + W), Ops::load(row + x0 + 2 * W),
+                                   Ops::load(row + x0 + 3 * W));
+        };
+        const I kk = I(k) + lane;
+        const I wv = pick(wrow);
+        const auto valid = (wv != I(std::int32_t(kNone))) & (kk >= I(kmin)) & (I(kmax) >= kk);
+        if (!Ops::any(valid)) continue;
+        const Fetch fetch(wv, valid, Ops::count(valid), W == 16 ? wrow[x0 + kCoarseStep * (W - 1)] : 0u);
+        const F iz = pick(depth + y * T);
+        auto plane = [&](int p) {
+          return Ops::as_float(Ops::select(valid, Ops::as_int(pick(scratch.plane[p] + y * T)), I(0)));
+        };
+        F n[3] = {plane(0), plane(1), plane(2)};
+        const F px = Ops::to_float(I(c.frame_x_ox + x0) + (lane + lane + lane + lane));
+        const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
+        const F light = phong_intensity<Q, K>(c, fetch, valid, view_x, view_y, iz, n);
+        Ops::store(g.light + r * kGridPitch + k, Ops::as_float(Ops::select(valid, Ops::as_int(light), I(0))));
+        Ops::store(g.id + r * kGridPitch + k, Ops::select(valid, fetch(c.s.id), I(std::int32_t(kNone))));
+      }
+    }
+    for (int s = 0; s < listed; s += W) {
+      const Listed l = light_listed<Q, K>(f, scratch, c, depth, oy, list, s, listed);
+      alignas(64) float light[W];
+      alignas(64) std::int32_t id[W];
+      Ops::store(light, l.light);
+      Ops::store(id, l.fetch(c.s.id));
+      for (int q = 0; q < std::min(W, listed - s); ++q) {
+        g.light[slot[s + q]] = light[q];
+        g.id[slot[s + q]] = std::uint32_t(id[q]);
+      }
     }
   }
 
@@ -1187,26 +1256,29 @@ struct TileKernelImpl {
     const float* depth = f.depth + std::size_t(tile) * T * T;
     const I lane = Ops::lane_index();
     const ShadeContext c = shade_context(f, ox);
-    // Sample rows y and y + 2 for the row pair (y, y + 1) being shaded: rows[(y / 2) % 2]
-    // and the other. One call site lights them all (each is a copy of the lighting code).
-    SampleRow rows[2];
+    // A full tile's axes are constants; a partial tile (the frame's right or bottom edge)
+    // builds its own.
+    SampleAxis partial_x, partial_y;
+    if (at.w < T) partial_x = sample_axis(at.w);
+    if (at.h < T) partial_y = sample_axis(at.h);
+    const SampleAxis& ax = at.w < T ? partial_x : kFullAxis;
+    const SampleAxis& ay = at.h < T ? partial_y : kFullAxis;
+    SampleGrid grid;
     const int i0 = cx0 & ~(W - 1);
-    int lit = (cy0 & ~1) - 2;  // the last sample row lit
+    const int r0 = ay.left[cy0], r1 = std::min(ay.left[cy1] + 1, ay.n - 1);
+    light_samples<Q, K>(f, scratch, c, depth, oy, ax, at.w, at.h, r0, r1, grid);
+    for (int r = r0; r <= r1; ++r) spread_row(grid, ax, r, i0, cx1);
     // Pixels lit on their own (tile index y T + x), gathered after the rows.
     alignas(64) std::int32_t own[T * T + W];
     int owns = 0;
     std::uint64_t shaded = 0;
     for (int j = cy0; j <= cy1; ++j) {
-      const int y_top = j & ~1;
-      while (lit < y_top + 2) {
-        lit += 2;
-        SampleRow& row = rows[(lit >> 1) & 1];
-        light_samples<Q, K>(f, scratch, c, depth, oy, lit, row);
-        row.spread(i0, cx1);
-      }
-      const SampleRow* top = &rows[(y_top >> 1) & 1];
-      const SampleRow* below = &rows[((y_top >> 1) + 1) & 1];
-      const bool odd_row = j & 1;
+      const int r = ay.left[j];
+      const float wy = ay.weight[j];
+      const float* top_light = grid.span_light[r];
+      const std::uint32_t* top_id = grid.span_id[r];
+      const float* below_light = grid.span_light[std::min(r + 1, ay.n - 1)];
+      const std::uint32_t* below_id = grid.span_id[std::min(r + 1, ay.n - 1)];
       const int py = oy + j;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
@@ -1217,13 +1289,13 @@ struct TileKernelImpl {
         const int valid_lanes = Ops::count(valid);
         shaded += std::uint64_t(valid_lanes);
         const Fetch fetch(wv, valid, valid_lanes, W == 16 ? winner[j * T + i + W - 1] : 0u);
-        F light = Ops::load(top->span_light + i);
-        I id = Ops::load(top->span_id + i);
-        if (odd_row) {
-          const F light_below = Ops::load(below->span_light + i);
-          id = Ops::select((id == Ops::load(below->span_id + i)) & close(light, light_below), id,
+        F light = Ops::load(top_light + i);
+        I id = Ops::load(top_id + i);
+        if (wy != 0.0f) {
+          const F light_below = Ops::load(below_light + i);
+          id = Ops::select((id == Ops::load(below_id + i)) & close(light, light_below), id,
                            I(std::int32_t(kNone)));
-          light = (light + light_below) * F(0.5f);
+          light = light * F(1.0f - wy) + light_below * F(wy);
         }
         const auto mean = valid & (id == fetch(c.s.id));
         const int means = Ops::count(mean);
@@ -1231,29 +1303,18 @@ struct TileKernelImpl {
         if (means > 0) store_pixels(f, color_row, id_row, i, w, mean, shade(fetch(c.s.rgba), light), fetch);
       }
     }
-    // The pixels lit on their own, W at a time: their winners, 1/z and planes gathered.
-    const F view_y0(0.5f * float(f.frame_height) - 0.5f), inv_h(1.0f / float(f.frame_height));
+    // The pixels lit on their own, W at a time.
     for (int g = 0; g < owns; g += W) {
-      const auto in_list = I(owns) > lane + I(g);
-      const I at_pixel = Ops::select(in_list, Ops::load(own + g), I(own[g]));
-      const I wv = Ops::gather(winner, at_pixel);
-      const Fetch fetch(wv, in_list, std::min(W, owns - g), winner[own[std::min(g + W, owns) - 1]]);
-      const F iz = Ops::gather(depth, at_pixel);
-      F n[3];
-      for (int k = 0; k < 3; ++k) n[k] = Ops::gather(scratch.plane[k], at_pixel);
-      const I x = at_pixel & I(T - 1), y = at_pixel >> kTileShift;
-      const F px = Ops::to_float(I(c.frame_x_ox) + x);
-      const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
-      const F view_y = (view_y0 - Ops::to_float(I(f.frame_y + oy) + y)) * inv_h;
-      const I rgba = shade(fetch(c.s.rgba), phong_intensity<Q, K>(c, fetch, in_list, view_x, view_y, iz, n));
+      const Listed l = light_listed<Q, K>(f, scratch, c, depth, oy, own, g, owns);
+      const I rgba = shade(l.fetch(c.s.rgba), l.light);
       alignas(64) std::int32_t pix[W], color[W], id[W];
-      Ops::store(pix, at_pixel);
+      Ops::store(pix, l.at);
       Ops::store(color, rgba);
-      if (f.ids) Ops::store(id, fetch(c.s.id));
-      for (int l = 0; l < std::min(W, owns - g); ++l) {
-        const int py = oy + (pix[l] >> kTileShift), px_tile = ox + (pix[l] & (T - 1));
-        reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch)[px_tile] = std::uint32_t(color[l]);
-        if (f.ids) f.ids[py * f.ids_pitch + px_tile] = std::uint32_t(id[l]);
+      if (f.ids) Ops::store(id, l.fetch(c.s.id));
+      for (int q = 0; q < std::min(W, owns - g); ++q) {
+        const int py = oy + (pix[q] >> kTileShift), px_tile = ox + (pix[q] & (T - 1));
+        reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch)[px_tile] = std::uint32_t(color[q]);
+        if (f.ids) f.ids[py * f.ids_pitch + px_tile] = std::uint32_t(id[q]);
       }
     }
     counts.fragments += shaded;
