@@ -65,13 +65,14 @@ inline std::uint32_t material_rgba(const Color8& c) {
   return std::uint32_t(c.r) | std::uint32_t(c.g) << 8 | std::uint32_t(c.b) << 16 | 0xff000000u;
 }
 
-// Record t's material in the store (the arrays of the frame's mode only).
+// Record t's material in the store (the arrays of the frame's mode only). Where the mode
+// lights pixels (planes), alpha carries the instance tag (ShadeStore::rgba).
 inline void store_material(const TriangleMaterial& mat, ShadeStore& s, std::uint32_t t) {
   if (s.specular) {
     s.specular[t] = mat.specular;
     s.specular_cut[t] = mat.specular_cut;
   }
-  s.rgba[t] = mat.rgba;
+  s.rgba[t] = s.planes ? with_instance_tag(mat.rgba, mat.id) : mat.rgba;
   s.id[t] = mat.id;
 }
 

@@ -68,7 +68,8 @@ struct ShadeStore {
   int plane_stride = 0;             // floats per triangle: 2 + 3 * the mode's planes
   float* specular = nullptr;        // exponent or kMatte (-1)
   float* specular_cut = nullptr;    // simd::specular_cut(specular)
-  std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color
+  std::uint32_t* rgba = nullptr;    // flat: the lit color; otherwise the material color,
+                                    // its alpha the instance tag (with_instance_tag)
   std::uint32_t* id = nullptr;      // instance index + 1
   static constexpr int kCurvedFields = 6;
   static constexpr int kCx = 0, kCy = 1, kCz = 2, kR2 = 3, kInvR = 4, kReach2 = 5;
@@ -92,6 +93,15 @@ struct ShadeStore {
   const float* curved_field(int k) const { return curved + std::size_t(k) * curved_stride; }
   float* patch_block(std::uint32_t t) const { return patch + std::size_t(t) * kPatchFloats; }
 };
+
+// A lit record's material color keeps its instance's id in alpha where the id fits (an
+// instance index below 255), else 0: pass 2's coarse rate tests a pixel's instance from
+// the color it fetches anyway, and fetches the id itself only where the tag is 0. Pass 2
+// sets alpha to 255 in every pixel it lights (shade()).
+constexpr std::uint32_t kNoInstanceTag = 0;
+constexpr std::uint32_t with_instance_tag(std::uint32_t rgba, std::uint32_t id) {
+  return (rgba & 0x00ffffffu) | (id < 256 ? id : kNoInstanceTag) << 24;
+}
 
 // Bytes one stored triangle costs (raster record + the shade store arrays the mode reads):
 // flat keeps the color and id only, Gouraud adds the reference point and one plane, Phong

@@ -1138,6 +1138,17 @@ struct TileKernelImpl {
     alignas(64) std::uint32_t id[kAxisSamples * kGridPitch + W];
     alignas(64) float span_light[kAxisSamples][T];
     alignas(64) std::uint32_t span_id[kAxisSamples][T];
+    // Between sample rows r and r + 1: the instance both spans share where they lie
+    // within kCoarseSpread, else kNone; once for the three rows that read it.
+    alignas(64) std::uint32_t band_id[kAxisSamples][T];
+    void band(int r, int i0, int i1) {
+      for (int i = i0; i <= i1; i += W) {
+        const I a = Ops::load(span_id[r] + i);
+        const auto agree = (a == Ops::load(span_id[r + 1] + i)) &
+                           close(Ops::load(span_light[r] + i), Ops::load(span_light[r + 1] + i));
+        Ops::store(band_id[r] + i, Ops::select(agree, a, I(std::int32_t(kNone))));
+      }
+    }
   };
   static void spread_row(SampleGrid& g, const SampleAxis& ax, int r, int i0, int i1) {
     const float* light = g.light + r * kGridPitch;
@@ -1268,6 +1279,7 @@ struct TileKernelImpl {
     const int r0 = ay.left[cy0], r1 = std::min(ay.left[cy1] + 1, ay.n - 1);
     light_samples<Q, K>(f, scratch, c, depth, oy, ax, at.w, at.h, r0, r1, grid);
     for (int r = r0; r <= r1; ++r) spread_row(grid, ax, r, i0, cx1);
+    for (int r = r0; r < r1; ++r) grid.band(r, i0, cx1);
     // Pixels lit on their own (tile index y T + x), gathered after the rows.
     alignas(64) std::int32_t own[T * T + W];
     int owns = 0;
@@ -1278,7 +1290,7 @@ struct TileKernelImpl {
       const float* top_light = grid.span_light[r];
       const std::uint32_t* top_id = grid.span_id[r];
       const float* below_light = grid.span_light[std::min(r + 1, ay.n - 1)];
-      const std::uint32_t* below_id = grid.span_id[std::min(r + 1, ay.n - 1)];
+      const std::uint32_t* band_id = grid.band_id[r];
       const int py = oy + j;
       auto* color_row = reinterpret_cast<std::uint32_t*>(f.color + py * f.color_pitch) + ox;
       std::uint32_t* id_row = f.ids ? f.ids + py * f.ids_pitch + ox : nullptr;
@@ -1290,17 +1302,22 @@ struct TileKernelImpl {
         shaded += std::uint64_t(valid_lanes);
         const Fetch fetch(wv, valid, valid_lanes, W == 16 ? winner[j * T + i + W - 1] : 0u);
         F light = Ops::load(top_light + i);
-        I id = Ops::load(top_id + i);
+        I id;
         if (wy != 0.0f) {
-          const F light_below = Ops::load(below_light + i);
-          id = Ops::select((id == Ops::load(below_id + i)) & close(light, light_below), id,
-                           I(std::int32_t(kNone)));
-          light = light * F(1.0f - wy) + light_below * F(wy);
+          id = Ops::load(band_id + i);
+          light = light * F(1.0f - wy) + Ops::load(below_light + i) * F(wy);
+        } else {
+          id = Ops::load(top_id + i);
         }
-        const auto mean = valid & (id == fetch(c.s.id));
+        // The pixel's instance from its material's tag (with_instance_tag): exact where
+        // the tag is set, and the id fetched where it is not.
+        const I rgba = fetch(c.s.rgba);
+        const I tag = (rgba >> 24) & I(255);
+        auto mean = valid & (id == tag);
+        if (Ops::any(valid & (tag == I(std::int32_t(kNoInstanceTag))))) mean = valid & (id == fetch(c.s.id));
         const int means = Ops::count(mean);
         if (means != valid_lanes) owns += int(Ops::compact(own + owns, I(j * T + i) + lane, valid & ~mean));
-        if (means > 0) store_pixels(f, color_row, id_row, i, w, mean, shade(fetch(c.s.rgba), light), fetch);
+        if (means > 0) store_pixels(f, color_row, id_row, i, w, mean, shade(rgba, light), fetch);
       }
     }
     // The pixels lit on their own, W at a time.
