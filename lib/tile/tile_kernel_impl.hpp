@@ -1006,6 +1006,22 @@ struct TileKernelImpl {
     return (0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + py)) * (1.0f / float(f.frame_height));
   }
 
+  // The Phong (and curved) illumination of the W pixels from (i, j) of the tile, lanes
+  // `valid` (their winners in `fetch`), `iz` their 1/z; the planes read from pass 1's
+  // scratch. Lanes without a winner hold whatever an earlier tile left there: zeroed, so
+  // that no arithmetic runs on stale bits (NaN, denormals).
+  template <ShadingQuality Q, simd::LightKey K>
+  [[gnu::always_inline]] static F light_in_row(const ShadeContext& c, const TileScratch& scratch, const Fetch& fetch,
+                                                IMask valid, F iz, I lane, int j, int i, float view_y) {
+    auto plane = [&](int k) {
+      return Ops::as_float(Ops::select(valid, Ops::as_int(Ops::load(scratch.plane[k] + j * T + i)), I(0)));
+    };
+    const F px = Ops::to_float(I(c.frame_x_ox + i) + lane);
+    const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
+    F n[3] = {plane(0), plane(1), plane(2)};
+    return phong_intensity<Q, K>(c, fetch, valid, view_x, F(view_y), iz, n);
+  }
+
   // Pass 2: shade each pixel whose winner changed, once; write the caller's view. Q picks
   // Phong's approximations (the normal's 1/sqrt, and those of illuminate()) and its rate
   // (ShadingRate::coarse: shade_coarse). K is the frame's light key: the general key is the
@@ -1065,10 +1081,7 @@ struct TileKernelImpl {
           if (mode == Shading::gouraud) {
             rgba = shade(material, plane(0) / iz);
           } else {
-            const F px = Ops::to_float(I(c.frame_x_ox + i) + lane);
-            const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
-            F n[3] = {plane(0), plane(1), plane(2)};
-            rgba = shade(material, phong_intensity<Q, K>(c, fetch, valid, view_x, F(view_y), iz, n));
+            rgba = shade(material, light_in_row<Q, K>(c, scratch, fetch, valid, iz, lane, j, i, view_y));
           }
         }
         store_pixels(f, color_row, id_row, i, w, valid, rgba, fetch);
