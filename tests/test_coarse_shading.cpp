@@ -181,6 +181,37 @@ TEST_CASE("coarse shading: fastest's samples, fastest's pixels off an instance o
   }
 }
 
+TEST_CASE("coarse shading: instances past the color's tag test their ids, with the same rules") {
+  // A lit record's color carries its instance's id where it fits (with_instance_tag);
+  // instances 255 and up carry none, and pass 2 fetches their ids instead. 441 small
+  // spheres: the rules above hold for all, and the untagged ones take blends too.
+  Scene scene = facet::test::builtin_scene("spheres", 15);
+  const Instance sphere = scene.instances.at(0);
+  scene.instances.clear();
+  for (int a = 0; a < 21; ++a)
+    for (int b = 0; b < 21; ++b) {
+      Instance in = sphere;
+      in.position = {-2.0f + 0.2f * float(a), -2.0f + 0.2f * float(b), 5.0f};
+      in.scale = 0.095f;
+      in.specular = (a + b) % 2 ? 10.0f : kMatte;
+      scene.instances.push_back(in);
+    }
+  const FrameBuffers fastest = draw(scene, Shading::phong, 600, 600, kQualityFastest, Isa::automatic);
+  const FrameBuffers coarse = draw(scene, Shading::phong, 600, 600, kQualityCoarse, Isa::automatic);
+  const Findings k = check_frame(fastest, coarse);
+  CHECK(k.foreign > 50);
+  long untagged = 0, untagged_blends = 0;
+  for (int y = 0; y < 600; ++y)
+    for (int x = 0; x < 600; ++x)
+      if (fastest.covered(x, y) && fastest.id_at(x, y) > 255) {
+        ++untagged;
+        untagged_blends += !same_color(fastest, coarse, x, y);
+      }
+  CHECK(untagged > 10000);
+  CHECK(untagged_blends > untagged / 40);
+  MESSAGE("untagged pixels ", untagged, ", of them blends that differ from fastest ", untagged_blends);
+}
+
 TEST_CASE("coarse shading is deterministic across thread counts and runs and changes only Phong and curved") {
   const Scene& scene = facet::test::builtin_scene("spheres", 15);
   for (Shading mode : {Shading::flat, Shading::gouraud, Shading::phong, Shading::curved}) {
