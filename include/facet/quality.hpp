@@ -53,16 +53,17 @@
 // light in float.
 //
 // ShadingRate::coarse (kQualityCoarse: fastest's arithmetic) lights Phong and curved pixels
-// at the even pixels of every tile (every second column of every second row), and gives
-// a pixel between them the mean of its two or four samples where they lie on the pixel's
-// own instance and their lights are within 8/255 of each other; any other pixel (an
-// instance's outline, a sample without a winner, the tile's last column and row, a steep
-// highlight) is lit on its own. Its error is an image's, not a function's: no bound holds
-// on one pixel (a feature narrower than two pixels can lie between two samples that
-// agree), so it is stated as measured, against the standard level's image over the
-// interior (docs/performance.md, "Quality levels"): 0.05 to 0.12 levels RMSE on the
-// built-in scenes (fastest alone: 0.04 to 0.12), largest 16 levels, under 0.003% of pixels
-// off by more than 8; tests/test_coarse_shading.cpp checks the rules pixel by pixel.
+// at a grid of samples only, every 4th column and row of each tile and the tile's last
+// column and row (1/14 of a full tile's pixels), and gives a pixel between them the
+// bilinear blend of its two or four samples where they lie on the pixel's own instance
+// and their lights are within 8/255 of each other; any other pixel (an instance's outline,
+// a sample without a winner, a steep highlight) is lit on its own. Its error is an
+// image's, not a function's: no bound holds on one pixel (a feature narrower than four
+// pixels can lie between two samples that agree), so it is stated as measured, against
+// the standard level's image over the interior (docs/performance.md, "The coarse level"):
+// 0.07 to 0.14 levels RMSE on the built-in scenes (fastest alone: 0.04 to 0.12), largest
+// 26 levels, under 0.004% of pixels off by more than 8; tests/test_coarse_shading.cpp
+// checks the rules pixel by pixel.
 #pragma once
 
 #include <cstdint>
@@ -99,9 +100,9 @@ enum class Recip : std::uint8_t {
 // Where Phong's illumination is evaluated (pass 2 of Phong and curved pixels).
 enum class ShadingRate : std::uint8_t {
   per_pixel,  // at every pixel (default)
-  coarse,     // at every second pixel of every second row, the mean of those samples
-              // between them where the image is smooth (docs/design.md section 2); only
-              // kQualityCoarse has kernels with it
+  coarse,     // at every fourth pixel of every fourth row (and each tile's last), the
+              // blend of those samples between them where the image is smooth
+              // (docs/design.md section 2); only kQualityCoarse has kernels with it
 };
 
 struct ShadingQuality {
