@@ -1099,9 +1099,10 @@ struct TileKernelImpl {
   // own instance (its winner's id) and each pair of them along an axis lies within
   // kCoarseSpread; the others (silhouettes, seams between instances, steep highlights, a
   // sample without a winner of this pass) are lit on their own, as at
-  // ShadingRate::per_pixel, gathered W at a time after the tile's rows. A sample is lit
-  // exactly as its pixel would be (the same gathered path), so the samples' pixels hold
-  // the per-pixel level's bits. Coverage, depth and ids are every level's.
+  // ShadingRate::per_pixel: in their row where a vector has kLitInRow of them, else
+  // gathered W at a time after the tile's rows. A sample is lit exactly as its pixel would
+  // be (the same inputs and phong_intensity), so the samples' pixels hold the per-pixel
+  // level's bits. Coverage, depth and ids are every level's.
   // The step, 4: 17 x 17 samples light a full tile, 1/14 of its pixels (a step of 2 lit a
   // quarter and ran 1.35 to 1.70x the standard level's pass 2, docs/performance.md, "The
   // coarse level"). The spread, 8 levels on a white channel between two samples 4 pixels
@@ -1117,11 +1118,13 @@ struct TileKernelImpl {
   // n of them; for each coordinate v, the sample at or before it (`left`) and the next
   // one's weight (0 on a sample and past the tile's end), and `rel`, left less the left of
   // the first coordinate of v's vector of W (a lane index into a load from that one).
+  // (No initializers: sample_axis sets every member, and a full tile's shading does not
+  // clear a partial tile's axes it never uses.)
   struct SampleAxis {
-    int n = 0;
-    alignas(64) std::int32_t left[T] = {};
-    alignas(64) std::int32_t rel[T] = {};
-    alignas(64) float weight[T] = {};
+    int n;
+    alignas(64) std::int32_t left[T];
+    alignas(64) std::int32_t rel[T];
+    alignas(64) float weight[T];
   };
   static constexpr SampleAxis sample_axis(int size) {
     SampleAxis a;
