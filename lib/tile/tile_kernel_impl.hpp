@@ -1006,10 +1006,21 @@ struct TileKernelImpl {
     return (0.5f * float(f.frame_height) - 0.5f - float(f.frame_y + py)) * (1.0f / float(f.frame_height));
   }
 
-  // The Phong (and curved) illumination of the W pixels from (i, j) of the tile, lanes
-  // `valid` (their winners in `fetch`), `iz` their 1/z; the planes read from pass 1's
-  // scratch. Lanes without a winner hold whatever an earlier tile left there: zeroed, so
-  // that no arithmetic runs on stale bits (NaN, denormals).
+  // The Phong (and curved) illumination of W pixels at frame column `px` and viewport
+  // row `view_y`, lanes `valid` (their winners in `fetch`), `iz` their 1/z and `plane`
+  // pass 1's planes there. Lanes without a winner hold whatever an earlier tile left in
+  // the planes: zeroed, so that no arithmetic runs on stale bits (NaN, denormals).
+  template <ShadingQuality Q, simd::LightKey K>
+  [[gnu::always_inline]] static F light_pixels(const ShadeContext& c, const Fetch& fetch, IMask valid, F iz, I px,
+                                                F view_y, const F plane[3]) {
+    F n[3];
+    for (int k = 0; k < 3; ++k) n[k] = Ops::as_float(Ops::select(valid, Ops::as_int(plane[k]), I(0)));
+    const F view_x = (Ops::to_float(px) + F(c.x_bias)) * F(c.inv_h);
+    return phong_intensity<Q, K>(c, fetch, valid, view_x, view_y, iz, n);
+  }
+  // The W pixels from (i, j) of the tile, their planes loaded from pass 1's scratch. Its
+  // own body rather than a call of light_pixels: through the planes' array GCC 12 laid
+  // out the standard level's pass 2 worse (bench_stages' tile stage 0.81x, same bits).
   template <ShadingQuality Q, simd::LightKey K>
   [[gnu::always_inline]] static F light_in_row(const ShadeContext& c, const TileScratch& scratch, const Fetch& fetch,
                                                 IMask valid, F iz, I lane, int j, int i, float view_y) {
@@ -1121,13 +1132,14 @@ struct TileKernelImpl {
   // (No initializers: sample_axis sets every member, and a full tile's shading does not
   // clear a partial tile's axes it never uses.)
   struct SampleAxis {
-    int n;
+    int size, n;
     alignas(64) std::int32_t left[T];
     alignas(64) std::int32_t rel[T];
     alignas(64) float weight[T];
   };
   static constexpr SampleAxis sample_axis(int size) {
     SampleAxis a;
+    a.size = size;
     a.n = (size - 1) / kCoarseStep + 1 + ((size - 1) % kCoarseStep != 0 ? 1 : 0);
     auto pos = [&](int k) { return std::min(kCoarseStep * k, size - 1); };
     for (int v = 0; v < T; ++v) {
@@ -1159,6 +1171,24 @@ struct TileKernelImpl {
     // Between sample rows r and r + 1: the instance both spans share where they lie
     // within kCoarseSpread, else kNone; once for the three rows that read it.
     alignas(64) std::uint32_t band_id[kAxisSamples][T];
+
+    // Sample row r spread over the tile's columns [i0, i1] (span_light, span_id).
+    void spread(const SampleAxis& ax, int r, int i0, int i1) {
+      const float* row_light = light + r * kGridPitch;
+      const std::uint32_t* row_id = id + r * kGridPitch;
+      for (int i = i0; i <= i1; i += W) {
+        const int base = ax.left[i];
+        const I rel = Ops::load(ax.rel + i);
+        const F wt = Ops::load(ax.weight + i);
+        const F a = Ops::permute(Ops::load(row_light + base), rel);
+        const F b = Ops::permute(Ops::load(row_light + base + 1), rel);
+        const I ia = Ops::permute(Ops::load(row_id + base), rel), ib = Ops::permute(Ops::load(row_id + base + 1), rel);
+        const I pair = Ops::select((ia == ib) & close(a, b), ia, I(std::int32_t(kNone)));
+        Ops::store(span_light[r] + i, a * (F(1.0f) - wt) + b * wt);
+        Ops::store(span_id[r] + i, Ops::select(Ops::int_mask(wt == F(0.0f)), ia, pair));
+      }
+    }
+    // Band r from spans r and r + 1 (band_id).
     void band(int r, int i0, int i1) {
       for (int i = i0; i <= i1; i += W) {
         const I a = Ops::load(span_id[r] + i);
@@ -1168,20 +1198,6 @@ struct TileKernelImpl {
       }
     }
   };
-  static void spread_row(SampleGrid& g, const SampleAxis& ax, int r, int i0, int i1) {
-    const float* light = g.light + r * kGridPitch;
-    const std::uint32_t* id = g.id + r * kGridPitch;
-    for (int i = i0; i <= i1; i += W) {
-      const int base = ax.left[i];
-      const I rel = Ops::load(ax.rel + i);
-      const F wt = Ops::load(ax.weight + i);
-      const F a = Ops::permute(Ops::load(light + base), rel), b = Ops::permute(Ops::load(light + base + 1), rel);
-      const I ia = Ops::permute(Ops::load(id + base), rel), ib = Ops::permute(Ops::load(id + base + 1), rel);
-      const I pair = Ops::select((ia == ib) & close(a, b), ia, I(std::int32_t(kNone)));
-      Ops::store(g.span_light[r] + i, a * (F(1.0f) - wt) + b * wt);
-      Ops::store(g.span_id[r] + i, Ops::select(Ops::int_mask(wt == F(0.0f)), ia, pair));
-    }
-  }
 
   // The illumination of the pixels list[g, g + W) (tile index y T + x; the lanes past n
   // repeat list[g]): their winners, 1/z and planes gathered. Lit exactly as shade_tile
@@ -1202,14 +1218,13 @@ struct TileKernelImpl {
     const I wv = Ops::gather(scratch.winner, at_pixel);
     const Fetch fetch(wv, in_list, std::min(W, n - g), scratch.winner[list[std::min(g + W, n) - 1]]);
     const F iz = Ops::gather(depth, at_pixel);
-    F nrm[3];
-    for (int k = 0; k < 3; ++k) nrm[k] = Ops::gather(scratch.plane[k], at_pixel);
+    F plane[3];
+    for (int k = 0; k < 3; ++k) plane[k] = Ops::gather(scratch.plane[k], at_pixel);
     const I x = at_pixel & I(T - 1), y = at_pixel >> kTileShift;
     const F view_y0(0.5f * float(f.frame_height) - 0.5f), inv_h(1.0f / float(f.frame_height));
-    const F px = Ops::to_float(I(c.frame_x_ox) + x);
-    const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
     const F view_y = (view_y0 - Ops::to_float(I(f.frame_y + oy) + y)) * inv_h;
-    return {at_pixel, in_list, fetch, phong_intensity<Q, K>(c, fetch, in_list, view_x, view_y, iz, nrm)};
+    return {at_pixel, in_list, fetch,
+            light_pixels<Q, K>(c, fetch, in_list, iz, I(c.frame_x_ox) + x, view_y, plane)};
   }
 
   // Lights the grid's samples of rows [r0, r1] that have a winner in this pass; the rest
@@ -1218,25 +1233,26 @@ struct TileKernelImpl {
   // one of them, is listed and lit W samples at a time by light_listed.
   template <ShadingQuality Q, simd::LightKey K>
   static void light_samples(const TileFrame& f, const TileScratch& scratch, const ShadeContext& c,
-                            const float* depth, int oy, const SampleAxis& ax, int size_x, int size_y, int r0,
-                            int r1, SampleGrid& g) {
+                            const float* depth, int oy, const SampleAxis& ax, const SampleAxis& ay, int r0, int r1,
+                            SampleGrid& g) {
     const I lane = Ops::lane_index();
     for (int k = r0 * kGridPitch; k < (r1 + 1) * kGridPitch; k += W) {
       Ops::store(g.light + k, F(0.0f));
       Ops::store(g.id + k, I(std::int32_t(kNone)));
     }
     const int cx0 = scratch.cx0, cx1 = scratch.cx1;
-    const bool last_listed = (size_x - 1) % kCoarseStep != 0;
+    const int last_x = ax.size - 1;
+    const bool last_listed = last_x % kCoarseStep != 0;
     const int kmin = (cx0 + kCoarseStep - 1) / kCoarseStep;
     const int kmax = std::min(cx1 / kCoarseStep, ax.n - 1 - (last_listed ? 1 : 0));
     alignas(64) std::int32_t list[kAxisSamples + W], slot[kAxisSamples + W];
     int listed = 0;
     for (int r = r0; r <= r1; ++r) {
-      const int y = std::min(kCoarseStep * r, size_y - 1);
+      const int y = std::min(kCoarseStep * r, ay.size - 1);
       if (y < scratch.cy0 || y > scratch.cy1) continue;
       const std::uint32_t* wrow = scratch.winner + y * T;
-      if (last_listed && size_x - 1 <= cx1 && wrow[size_x - 1] != kNone) {
-        list[listed] = y * T + size_x - 1;
+      if (last_listed && last_x <= cx1 && wrow[last_x] != kNone) {
+        list[listed] = y * T + last_x;
         slot[listed++] = r * kGridPitch + ax.n - 1;
       }
       const F view_y(view_y_of(f, oy + y));
@@ -1251,14 +1267,10 @@ struct TileKernelImpl {
         const auto valid = (wv != I(std::int32_t(kNone))) & (kk >= I(kmin)) & (I(kmax) >= kk);
         if (!Ops::any(valid)) continue;
         const Fetch fetch(wv, valid, Ops::count(valid), W == 16 ? wrow[x0 + kCoarseStep * (W - 1)] : 0u);
-        const F iz = pick(depth + y * T);
-        auto plane = [&](int p) {
-          return Ops::as_float(Ops::select(valid, Ops::as_int(pick(scratch.plane[p] + y * T)), I(0)));
-        };
-        F n[3] = {plane(0), plane(1), plane(2)};
-        const F px = Ops::to_float(I(c.frame_x_ox + x0) + (lane + lane + lane + lane));
-        const F view_x = (px + F(c.x_bias)) * F(c.inv_h);
-        const F light = phong_intensity<Q, K>(c, fetch, valid, view_x, view_y, iz, n);
+        const F plane[3] = {pick(scratch.plane[0] + y * T), pick(scratch.plane[1] + y * T),
+                            pick(scratch.plane[2] + y * T)};
+        const F light = light_pixels<Q, K>(c, fetch, valid, pick(depth + y * T),
+                                           I(c.frame_x_ox + x0) + (lane + lane + lane + lane), view_y, plane);
         Ops::store(g.light + r * kGridPitch + k, Ops::as_float(Ops::select(valid, Ops::as_int(light), I(0))));
         Ops::store(g.id + r * kGridPitch + k, Ops::select(valid, fetch(c.s.id), I(std::int32_t(kNone))));
       }
@@ -1295,8 +1307,8 @@ struct TileKernelImpl {
     SampleGrid grid;
     const int i0 = cx0 & ~(W - 1);
     const int r0 = ay.left[cy0], r1 = std::min(ay.left[cy1] + 1, ay.n - 1);
-    light_samples<Q, K>(f, scratch, c, depth, oy, ax, at.w, at.h, r0, r1, grid);
-    for (int r = r0; r <= r1; ++r) spread_row(grid, ax, r, i0, cx1);
+    light_samples<Q, K>(f, scratch, c, depth, oy, ax, ay, r0, r1, grid);
+    for (int r = r0; r <= r1; ++r) grid.spread(ax, r, i0, cx1);
     for (int r = r0; r < r1; ++r) grid.band(r, i0, cx1);
     // Pixels lit on their own (tile index y T + x), gathered after the rows.
     alignas(64) std::int32_t own[T * T + W];
