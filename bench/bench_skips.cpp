@@ -105,7 +105,8 @@ constexpr Skip kSkips[] = {{"none", nullptr},
                            {"tile_depth", &SkipSettings::tile_depth},
                            {"covered_clear", &SkipSettings::covered_clear},
                            {"block_depth", &SkipSettings::block_depth},
-                           {"covered_drop", &SkipSettings::covered_drop}};
+                           {"covered_drop", &SkipSettings::covered_drop},
+                           {"depth_in_cache", &SkipSettings::depth_in_cache}};
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0;

@@ -79,7 +79,7 @@ const char* const kRenderKeys[] = {
     "culled_outside_cluster",
     "tiles_rasterized",
     "flushes", "fragments_shaded",
-    "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "tile_pairs_out", "tile_pairs_partial",
+    "tiles_whole", "tiles_partial", "tiles_empty", "clears_skipped", "depth_in_cache", "tile_pairs_out", "tile_pairs_partial",
     "tile_pairs_whole", "blocks_accepted", "blocks_rejected", "triangles_depth_culled",
     "blocks_depth_culled", "triangles_dropped", "fragments_depth_rejected",
     "tiles_unchanged", "pixels_covered", "memory_bytes", "out"};

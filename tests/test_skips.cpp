@@ -7,6 +7,8 @@
 //     tile by hierarchical depth, back to front rejects none; a closed sphere far away
 //     faces about half its triangles away; causes add up to triangles_culled;
 //   - view_cleared leaves the background to the caller, and a covered tile's clear is skipped;
+//   - a frame without a depth view keeps its tiles' depth in cache (depth_in_cache) unless
+//     it flushes: the same color and ids as with one, frame after frame;
 //   - a block's hierarchical depth and the drop of a tile's earlier triangles give the same
 //     pixels on every ISA built (the 8x8 blocks of scalar and SSE4.2 take partial
 //     rectangles too), across flushes, with the counts the overdraw scenes must produce.
@@ -146,13 +148,16 @@ RendererSettings settings_for(int threads, const SkipSettings& skips) {
 // Color, 1/z and ids, into buffers pre-filled with a pattern that no render writes, so
 // that a pixel a skipped clear forgets shows. Of the scene prepared (PreparedScene), so
 // that the clusters' skip runs too.
-FrameBuffers render(Renderer& r, const Scene& scene, Shading mode, FrameStats* stats = nullptr) {
+// `depth_view`: false passes no depth view (SkipSettings::depth_in_cache applies).
+FrameBuffers render(Renderer& r, const Scene& scene, Shading mode, FrameStats* stats = nullptr,
+                    bool depth_view = true) {
   FrameBuffers fb(scene.width, scene.height);
   fb.fill(0x5A, -7.0f, 0xDEADBEEF);
   PreparedScene prepared;
   const Status ready = PreparedScene::prepare(scene, prepared);
   REQUIRE_MESSAGE(ready.ok(), "prepare(", scene.name, "): ", describe(ready));
-  const Status st = r.render(prepared, mode, fb.color_view(), fb.depth_view(), fb.id_view(), stats);
+  const Status st =
+      r.render(prepared, mode, fb.color_view(), depth_view ? fb.depth_view() : DepthView{}, fb.id_view(), stats);
   REQUIRE_MESSAGE(st.ok(), "render(", scene.name, ", ", name(mode), "): ", describe(st));
   return fb;
 }
@@ -174,7 +179,8 @@ std::vector<SkipCase> skips_off() {
   s.covered_clear = false, out.push_back({"covered_clear", s}), s = {};
   s.block_depth = false, out.push_back({"block_depth", s}), s = {};
   s.covered_drop = false, out.push_back({"covered_drop", s}), s = {};
-  s = SkipSettings{false, false, false, false, false, false, false, false, false};
+  s.depth_in_cache = false, out.push_back({"depth_in_cache", s}), s = {};
+  s = SkipSettings{false, false, false, false, false, false, false, false, false, false};
   out.push_back({"all", s});
   return out;
 }
@@ -454,5 +460,43 @@ TEST_CASE("view_cleared: tiles are not cleared, only their depth") {
     // A view not so cleared keeps what it held where nothing is drawn.
     const FrameBuffers stale = render(*precleared, scene, mode);
     CHECK(stale.alpha(0, 0) == 0x5A);
+  }
+}
+
+TEST_CASE("depth in cache: without a depth view, frames drawn in one pass keep each tile's depth in its scratch") {
+  // The same color and ids as a frame with a depth view (whose depth goes through the
+  // renderer's buffer to the resolve), on one renderer alternating the two, so that a
+  // tile's depth left over from an earlier tile or frame would show; frames that flush
+  // keep their depth in the renderer's buffer.
+  const std::vector<Scene> all = scenes();
+  RendererSettings flushing = settings_for(2, {});
+  flushing.bin_budget_bytes = std::size_t(32) << 10;
+  for (std::unique_ptr<Renderer> probe; !Renderer::create(flushing, probe).ok();) flushing.bin_budget_bytes *= 2;
+  SkipSettings off;
+  off.depth_in_cache = false;
+  for (const RendererSettings& settings : {settings_for(2, {}), settings_for(1, {}), flushing, settings_for(2, off)}) {
+    auto r = make_renderer(settings);
+    int flushed = 0;
+    for (const Scene& scene : all) {
+      for (Shading mode : kModes) {
+        INFO(scene.name, ", ", name(mode), ", ", settings.threads, " threads, budget ", settings.bin_budget_bytes,
+             ", depth_in_cache ", settings.skips.depth_in_cache);
+        FrameStats with_stats, without_stats, again_stats;
+        const FrameBuffers without = render(*r, scene, mode, &without_stats, false);
+        const FrameBuffers with = render(*r, scene, mode, &with_stats);
+        const FrameBuffers again = render(*r, scene, mode, &again_stats, false);
+        CHECK(without.color == with.color);
+        CHECK(without.ids == with.ids);
+        CHECK(again.color == with.color);
+        CHECK(with_stats.depth_in_cache == 0);
+        const bool cached = settings.skips.depth_in_cache && without_stats.flushes == 0;
+        CHECK(without_stats.depth_in_cache == std::uint64_t(cached));
+        CHECK(again_stats.depth_in_cache == without_stats.depth_in_cache);
+        CHECK(without_stats.fragments_shaded == with_stats.fragments_shaded);
+        flushed += without_stats.flushes > 0;
+      }
+    }
+    // The small budget flushes some scenes (there the depth stays in the renderer's buffer).
+    if (settings.bin_budget_bytes == flushing.bin_budget_bytes) CHECK(flushed > 0);
   }
 }

@@ -69,6 +69,10 @@ struct SkipSettings {
   // smallest 1/z over it is above every earlier one's largest: pass 1 starts there
   // (FrameStats::triangles_dropped).
   bool covered_drop = true;
+  // A frame drawn in one pass (no flush) without a depth view keeps each tile's depth in
+  // the tile task's scratch, in cache, for the tile's two passes: the renderer's frame-sized
+  // depth buffer is neither cleared nor written (FrameStats::depth_in_cache).
+  bool depth_in_cache = true;
 };
 
 struct RendererSettings {
@@ -179,6 +183,7 @@ struct FrameStats {
   std::uint64_t tiles_partial = 0;       // tiles with binned triangles, none covering the tile
   std::uint64_t tiles_empty = 0;         // tiles nothing was binned to all frame: only cleared
   std::uint64_t clears_skipped = 0;      // tiles not cleared: covered whole (or view_cleared)
+  std::uint64_t depth_in_cache = 0;      // 1: the tiles' depth stayed in their scratch (SkipSettings::depth_in_cache)
   std::uint64_t tile_pairs_out = 0;      // (triangle, tile) pairs whose rectangle the edges reject
   std::uint64_t tile_pairs_partial = 0;  // pairs rasterized with at least one edge stepped
   std::uint64_t tile_pairs_whole = 0;    // pairs inside all three edges over their rectangle

@@ -229,7 +229,7 @@ void FrameRun::bin_serially(std::uint32_t first, std::uint32_t end, std::uint32_
     while ((resume = m_.bins.bin(m_.store.raster[index], index, resume)) != TileBins::kNone) run_tiles(false);
 }
 
-void FrameRun::run_tiles(bool final_pass) {
+void FrameRun::run_tiles(bool final_pass, bool depth_view) {
   if (!final_pass && m_.bins.empty()) return;
   const auto t0 = Clock::now();
   // Unchanged tiles: only a frame drawn in one pass hashes its tiles. A flush splits a
@@ -249,6 +249,10 @@ void FrameRun::run_tiles(bool final_pass) {
   // the curved kernel's pixels there without its sphere code (docs/design.md section 2).
   // Meshes from the wild fall back almost everywhere (docs/performance.md, "Curved shading").
   TileFrame as_phong = tiles_;
+  // The only pass of the frame, and no resolve reads the depth: no tile's depth outlives
+  // its two passes.
+  as_phong.depth_in_scratch = m_.settings.skips.depth_in_cache && final_pass && passes_ == 0 && !depth_view;
+  stats.depth_in_cache = as_phong.depth_in_scratch;
   if (tiles_.shading == Shading::curved && stats.curved_planar + stats.curved_misfit == stats.triangles_binned)
     as_phong.shading = Shading::phong;
   const TileKernel tile_kernel =
@@ -299,7 +303,7 @@ void FrameRun::run_tiles(bool final_pass) {
 }
 
 void FrameRun::finish(const ColorView& color, const DepthView& depth) {
-  run_tiles(true);
+  run_tiles(true, depth.given());
   stats.flushes = passes_ - 1;
   const ResolveSource src{m_.depth.data(), drawn_.pixels, drawn_.pitch_bytes, kTileSize, tiles_.tiles_x, tiles_.frame_x,
                             tiles_.frame_y};

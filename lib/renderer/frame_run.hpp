@@ -70,7 +70,9 @@ class FrameRun {
   // nothing covered are cleared too), then empty bins. With keep_unchanged_tiles, the
   // final pass of a frame that did not flush hashes each tile's input first and leaves
   // the tiles whose hash the previous frame had alone.
-  void run_tiles(bool final_pass);
+  // `depth_view`: the final pass's caller wants the depth (then it goes to the renderer's
+  // depth buffer for the resolve).
+  void run_tiles(bool final_pass, bool depth_view = false);
 
   Renderer::Impl& m_;
   const SceneParts& scene_;

@@ -60,7 +60,7 @@ struct TileKernelImpl {
     }
   }
 
-  // Both passes with the scratch on the stack (64 KiB, no allocation): the renderer's entry.
+  // Both passes with the scratch on the stack (80 KiB, no allocation): the renderer's entry.
   // Q is the shading quality (facet/quality.hpp): pass 2 only, one build per setting.
   // K: the frame's light key (shading/light_key.hpp), pass 2 only.
   template <ShadingQuality Q, simd::LightKey K = simd::kGeneralLightKey>
@@ -136,11 +136,11 @@ struct TileKernelImpl {
   template <int kPlanes>
   static void rasterize_planes(const TileFrame& f, int tile, TileScratch& s) {
     TilePlace at = tile_origin_and_size(f, tile);
-    float* depth = f.depth + std::size_t(tile) * T * T;
+    float* depth = s.depth = f.depth_in_scratch ? s.own_depth : f.depth + std::size_t(tile) * T * T;
     TileCounts& tc = s.counts;
     tc = TileCounts{};
     const bool fresh = f.tile_epoch[tile] != f.epoch;
-    if (fresh) {
+    if (fresh || f.depth_in_scratch) {
       std::memset(depth, 0, sizeof(float) * T * T);
       if (f.tile_far) f.tile_far[tile] = 0.0f;
       f.tile_epoch[tile] = f.epoch;
@@ -1059,7 +1059,7 @@ struct TileKernelImpl {
     const std::uint32_t* winner = scratch.winner;
     const TilePlace at = tile_origin_and_size(f, tile);
     const int ox = at.ox, oy = at.oy, w = at.w;
-    const float* depth = f.depth + std::size_t(tile) * T * T;
+    const float* depth = scratch.depth;
     const I lane = Ops::lane_index();
     const ShadeContext c = shade_context(f, ox);
     std::uint64_t shaded = 0;
@@ -1294,7 +1294,7 @@ struct TileKernelImpl {
     const std::uint32_t* winner = scratch.winner;
     const TilePlace at = tile_origin_and_size(f, tile);
     const int ox = at.ox, oy = at.oy, w = at.w;
-    const float* depth = f.depth + std::size_t(tile) * T * T;
+    const float* depth = scratch.depth;
     const I lane = Ops::lane_index();
     const ShadeContext c = shade_context(f, ox);
     // A full tile's axes are constants; a partial tile (the frame's right or bottom edge)

@@ -44,6 +44,10 @@ struct TileFrame {
   // SkipSettings, as the tile stage reads them (make_tile_frame: all on).
   bool accepted_rectangle, block_level, block_depth, covered_drop, covered_clear;
   bool view_cleared;          // RendererSettings::view_cleared: clear depth only
+  // The frame is drawn in one pass and nothing reads its depth afterwards (no depth view):
+  // each tile's 1/z lives in its TileScratch, in cache, for that tile's two passes, and
+  // `depth` is neither cleared nor written (make_tile_frame: false).
+  bool depth_in_scratch = false;
 };
 
 // What one tile pass did (FrameStats' tile counters): pass 1 counts into
@@ -76,10 +80,14 @@ struct TileCounts {
 // n/z; flat: none). Only pixels with a winner are defined: the arrays are never cleared.
 // With small triangles pass 2 would otherwise gather ref_x, ref_y and 3 coefficients per
 // plane per vector (up to 11 gathers); pass 1 evaluates them from broadcasts instead.
+// `depth`: the tile's 1/z, set by pass 1: its slot of TileFrame::depth, or `own_depth`
+// when TileFrame::depth_in_scratch.
 struct TileScratch {
   static constexpr std::uint32_t kNoWinner = 0xffffffffu;
   alignas(64) std::uint32_t winner[kTileSize * kTileSize];
   alignas(64) float plane[ShadeStore::kPlanes][kTileSize * kTileSize];
+  alignas(64) float own_depth[kTileSize * kTileSize];
+  float* depth;
   int cx0, cx1, cy0, cy1;
   TileCounts counts;  // pass 1's counts (fragments stays 0)
 };

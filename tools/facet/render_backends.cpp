@@ -64,7 +64,7 @@ const char* const kQualityHelp =
 
 const char* const kSkipNames[kSkipCount] = {"instance_cull", "cluster_cull", "small_triangle_cull",
                                             "accepted_rectangle", "block_level", "tile_depth", "covered_clear",
-                                            "block_depth", "covered_drop", "all"};
+                                            "block_depth", "covered_drop", "depth_in_cache", "all"};
 
 namespace {
 
@@ -165,7 +165,8 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
     SkipSettings& k = settings.skips;
     bool* const fields[kSkipCount - 1] = {&k.instance_cull, &k.cluster_cull,  &k.small_triangle_cull,
                                           &k.accepted_rectangle, &k.block_level, &k.tile_depth,
-                                          &k.covered_clear, &k.block_depth, &k.covered_drop};
+                                          &k.covered_clear, &k.block_depth, &k.covered_drop,
+                                          &k.depth_in_cache};
     bool known = false;
     for (int i = 0; i < kSkipCount; ++i) {
       if (skip != kSkipNames[i]) continue;
@@ -180,7 +181,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
       return Status::error(StatusCode::invalid_argument,
                            "unknown skip '" + skip +
                                "' (expected instance_cull, cluster_cull, small_triangle_cull, accepted_rectangle, "
-                               "block_level, tile_depth, covered_clear, block_depth, covered_drop or all)");
+                               "block_level, tile_depth, covered_clear, block_depth, covered_drop, depth_in_cache or all)");
   }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {

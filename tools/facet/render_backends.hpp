@@ -57,7 +57,7 @@ Status parse_isa(const std::string& name, Isa& out);
 Status parse_tasking(const std::string& name, Tasking& out);
 
 // The names --no-skip takes: each field of SkipSettings, and `all`.
-inline constexpr int kSkipCount = 10;  // the SkipSettings fields, then "all"
+inline constexpr int kSkipCount = 11;  // the SkipSettings fields, then "all"
 extern const char* const kSkipNames[kSkipCount];
 
 // What --quality says about the levels, for the help texts.

@@ -31,6 +31,7 @@ const char* const kRenderJsonKeys = R"(With --json, stdout is one JSON object wi
   what the fast renderer skipped (RendererSettings::skips; 0 for the reference), per
   tile pass: tiles_whole (a triangle covered the tile), tiles_partial, tiles_empty
   (nothing binned: only cleared), clears_skipped (tiles covered whole: not cleared),
+  depth_in_cache (1: the tiles' depth stayed in cache, never written to memory),
   tile_pairs_out, tile_pairs_partial, tile_pairs_whole ((triangle, tile) pairs outside
   an edge, crossing one, inside all three), blocks_accepted, blocks_rejected (8x8
   blocks), triangles_depth_culled (pairs rejected by the tile's hierarchical depth),
@@ -119,6 +120,7 @@ nlohmann::ordered_json to_json(const RenderRun& run) {
   j["tiles_partial"] = run.stats.tiles_partial;
   j["tiles_empty"] = run.stats.tiles_empty;
   j["clears_skipped"] = run.stats.clears_skipped;
+  j["depth_in_cache"] = run.stats.depth_in_cache;
   j["tile_pairs_out"] = run.stats.tile_pairs_out;
   j["tile_pairs_partial"] = run.stats.tile_pairs_partial;
   j["tile_pairs_whole"] = run.stats.tile_pairs_whole;
