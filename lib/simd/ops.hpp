@@ -345,6 +345,20 @@ struct XsimdOps {
   }
   template <class M>
   static bool all(M m) { return xsimd::all(m); }
+  // v's lanes where m holds into p, the other lanes' memory left as it is. AVX-512 stores
+  // under the mask and never reads p: pass 2's stores into the caller's view, whose lines
+  // are often not in cache, would otherwise wait on that load (27% of Gouraud's pass 2 at
+  // 3840x2160). The others store whole vectors when every lane is set.
+  static void store_where(std::uint32_t* p, typename I::batch_bool_type m, I v) {
+#if defined(__AVX512F__)
+    if constexpr (lanes == 16) {
+      _mm512_mask_storeu_epi32(p, __mmask16(m), v);
+      return;
+    }
+#endif
+    if (xsimd::all(m)) store(p, v);
+    else store(p, select(m, v, load(p)));
+  }
   static I lane_index() {
     alignas(64) std::int32_t v[lanes];
     for (int i = 0; i < lanes; ++i) v[i] = i;
@@ -371,6 +385,9 @@ struct Lane1Ops {
   static void store(float* p, F v) { *p = v.v; }
   static void store(std::int32_t* p, I v) { *p = v.v; }
   static void store(std::uint32_t* p, I v) { *p = std::uint32_t(v.v); }
+  static void store_where(std::uint32_t* p, Lane1Bool m, I v) {
+    if (m.v) *p = std::uint32_t(v.v);
+  }
   static F gather(const float* p, I idx) { return p[idx.v]; }
   static I gather(const std::uint32_t* p, I idx) { return std::int32_t(p[idx.v]); }
   static Lane1Bool int_mask(Lane1Bool m) { return m; }

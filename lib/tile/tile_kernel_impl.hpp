@@ -976,8 +976,8 @@ struct TileKernelImpl {
                                                   std::uint32_t* id_row, int i, int w,
                                                   IMask valid, I rgba, const Fetch& fetch) {
     if (i + W <= w) {
-      Ops::store(color_row + i, Ops::select(valid, rgba, Ops::load(color_row + i)));
-      if (id_row) Ops::store(id_row + i, Ops::select(valid, fetch(f.store.id), Ops::load(id_row + i)));
+      Ops::store_where(color_row + i, valid, rgba);
+      if (id_row) Ops::store_where(id_row + i, valid, fetch(f.store.id));
     } else {
       alignas(64) std::uint32_t c[W], v[W], id[W];
       Ops::store(c, rgba);
