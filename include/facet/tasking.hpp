@@ -28,10 +28,11 @@ enum class Tasking : std::uint8_t {
 // loop's iterations from inside the jobs, and job j is the only one using facet's
 // per-thread scratch slot j. `run` must not call back into the renderer. It is called from
 // the thread that called Renderer::render(), never concurrently with itself.
-// Stack: a job's frames take up to about 70 KiB of the stack of the thread running it (the
-// tile stage keeps its 64 KiB per-tile scratch there; a geometry job about 55 KiB), as
-// does render() on the calling thread with Tasking::none. Threads with small stacks (some
-// RTOS and embedded pools default to 16-64 KiB) need more (docs/design.md section 4, "Stack use").
+// Stack: a job's frames take up to about 90 KiB of the stack of the thread running it (the
+// tile stage keeps its 80 KiB per-tile scratch there, and 40 KiB more at the coarse
+// shading level; a geometry job about 55 KiB), as does render() on the calling thread with
+// Tasking::none. Threads with small stacks (some RTOS and embedded pools default to 16-64
+// KiB) need more (docs/design.md section 4, "Stack use").
 struct CallerPool {
   using Job = void (*)(void* context, int job);
   void (*run)(void* user, int jobs, Job job, void* context) = nullptr;
