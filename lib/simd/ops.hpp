@@ -347,8 +347,9 @@ struct XsimdOps {
   static bool all(M m) { return xsimd::all(m); }
   // v's lanes where m holds into p, the other lanes' memory left as it is. AVX-512 stores
   // under the mask and never reads p: pass 2's stores into the caller's view, whose lines
-  // are often not in cache, would otherwise wait on that load (27% of Gouraud's pass 2 at
-  // 3840x2160). The others store whole vectors when every lane is set.
+  // are often not in cache, otherwise waited on that load (the blend after it took 27% of
+  // the samples of Gouraud's pass 2 at 3840x2160; without the load, Gouraud and flat
+  // frames ran 1.02-1.06x). The others store whole vectors when every lane is set.
   static void store_where(std::uint32_t* p, typename I::batch_bool_type m, I v) {
 #if defined(__AVX512F__)
     if constexpr (lanes == 16) {
