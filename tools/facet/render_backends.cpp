@@ -82,6 +82,8 @@ constexpr Tasking kTaskings[] = {Tasking::automatic, Tasking::onetbb, Tasking::s
 
 }  // namespace
 
+std::string skip_names_listed() { return listed(std::vector<std::string>(kSkipNames, kSkipNames + kSkipCount)); }
+
 std::vector<std::string> isa_names() {
   std::vector<std::string> names{"auto"};
   for (Isa isa : kIsas) names.push_back(to_string(isa));
@@ -179,9 +181,7 @@ Status make_backend(const std::string& name, int threads, const std::string& isa
     }
     if (!known)
       return Status::error(StatusCode::invalid_argument,
-                           "unknown skip '" + skip +
-                               "' (expected instance_cull, cluster_cull, small_triangle_cull, accepted_rectangle, "
-                               "block_level, tile_depth, covered_clear, block_depth, covered_drop, depth_in_cache or all)");
+                           "unknown skip '" + skip + "' (expected " + skip_names_listed() + ")");
   }
   std::unique_ptr<Renderer> renderer;
   if (Status s = Renderer::create(settings, renderer); !s.ok()) {

@@ -59,6 +59,8 @@ Status parse_tasking(const std::string& name, Tasking& out);
 // The names --no-skip takes: each field of SkipSettings, and `all`.
 inline constexpr int kSkipCount = 11;  // the SkipSettings fields, then "all"
 extern const char* const kSkipNames[kSkipCount];
+// kSkipNames as "a, b or all", for help and error texts.
+std::string skip_names_listed();
 
 // What --quality says about the levels, for the help texts.
 extern const char* const kQualityHelp;

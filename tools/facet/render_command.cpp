@@ -194,8 +194,8 @@ Command add_render_command(CLI::App& parent) {
       ->check(CLI::Range(1, int(kMaxBinBudgetBytes >> 20)).description(""));
   app->add_option("--no-skip", options->no_skip,
                   "turn a skip of the fast renderer off (RendererSettings::skips; same pixels, for measuring "
-                  "its saving): instance_cull, cluster_cull, small_triangle_cull, accepted_rectangle, block_level, "
-                  "tile_depth, covered_clear, block_depth, covered_drop, depth_in_cache or all; repeatable")
+                  "its saving): " +
+                      skip_names_listed() + "; repeatable")
       ->type_name("NAME")
       ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + kSkipCount)).description(""));
   app->add_flag("--keep-unchanged-tiles", options->keep_unchanged_tiles,
