@@ -14,7 +14,8 @@
 // Four ways through a rectangle, all giving the same pixels: a rectangle inside one vector
 // (rasterize_one_vector); every edge accepted (inside a big triangle): depth test only; a
 // rectangle of at least kBlockMinPixels: the block level (rasterize_blocks: blocks
-// rejected, accepted or tested per pixel); otherwise per pixel row by row.
+// rejected, accepted or tested per pixel); otherwise per pixel row by row (a rectangle of
+// at most two vectors by fewer than kBranchlessRows rows without branches on coverage).
 #pragma once
 
 #include <algorithm>
@@ -78,6 +79,10 @@ struct TileKernelImpl {
   // (not measured on their own), take it for whole 64x64 rectangles only
   // (docs/performance.md, "Block level threshold").
   static constexpr int kBlockMinPixels = W <= 4 ? 1024 : T * T;
+  // Rectangles at most two vectors wide and shorter than this take the row path without
+  // its per-vector skips (rasterize_rectangle): taller ones are big enough triangles that
+  // half their box's vectors are empty, and the skips pay.
+  static constexpr int kBranchlessRows = 16;
 
   // Pass 1: coverage and depth, triangles in submission order, and the winners' attribute
   // planes (as many as the shading mode reads: flat pays nothing).
@@ -447,6 +452,11 @@ struct TileKernelImpl {
       for (int j = y0; j <= y1; ++j) rejected += sp.template row<false>(j, xs, x1, row_z(j));
     } else if (f.block_level && ((x1 - x0 + 1) * (y1 - y0 + 1) >= kBlockMinPixels || (bounded && ed.all_accepted()))) {
       rejected += rasterize_blocks(sp, x0, x1, y0, y1, row_z, tc, BlockDepth::of(r, tt));
+    } else if (x1 - xs < 2 * W && y1 - y0 < kBranchlessRows) {
+      // Small rectangles: every vector of the box is tested and stored, without the
+      // skips of empty and hidden vectors, whose branches on coverage mispredict on
+      // triangles a few vectors in size (docs/performance.md, "Branchless small spans").
+      for (int j = y0; j <= y1; ++j) rejected += sp.template row<true, true, false>(j, xs, x1, row_z(j));
     } else {
       for (int j = y0; j <= y1; ++j) rejected += sp.template row<true>(j, xs, x1, row_z(j));
     }
@@ -602,8 +612,10 @@ struct TileKernelImpl {
     // (at xs) has 1/z `z_row`. kEdges false: every pixel of the span is known inside all
     // three edges (a trivially accepted block): the depth test only, no edge math.
     // kMasked false: every vector lies inside [x0, x1] as well (no column mask either).
+    // kSkipEmpty false: no vector is skipped for covering no pixel or hiding all it covers
+    // (its stores then write back what they read): no branch on coverage.
     // Returns the covered pixels that failed the depth test.
-    template <bool kEdges, bool kMasked = true>
+    template <bool kEdges, bool kMasked = true, bool kSkipEmpty = true>
     std::uint32_t row(int j, int i_begin, int i_end, float z_row) const {
       // Everything in locals first: the depth and winner stores are int32 stores, which
       // the compiler must otherwise assume may change this struct's ints and the edge
@@ -649,7 +661,7 @@ struct TileKernelImpl {
           const I e1 = I(std::int32_t(std::uint32_t(r1) + std::uint32_t(a1) * std::uint32_t(di))) + l1;
           const I e2 = I(std::int32_t(std::uint32_t(r2) + std::uint32_t(a2) * std::uint32_t(di))) + l2;
           inside = ((e0 | e1 | e2) >= I(0)) & inside;
-          if (!Ops::any(inside)) continue;
+          if (kSkipEmpty && !Ops::any(inside)) continue;
         }
         const F z = Ops::fma(dz, lf + F(float(di)), zr);
         const I zb = Ops::as_int(z);  // 1/z > 0: float order == int order of the bits
@@ -657,7 +669,7 @@ struct TileKernelImpl {
         const I d = Ops::load(dp);
         const auto pass = inside & (zb > d);
         rejected += std::uint32_t(Ops::count(inside) - Ops::count(pass));
-        if (!Ops::any(pass)) continue;  // hidden (a sphere patch's mesh behind its patch): no stores
+        if (kSkipEmpty && !Ops::any(pass)) continue;  // hidden (a sphere patch's mesh behind its patch): no stores
         Ops::store(dp, Ops::select(pass, zb, d));
         std::uint32_t* wp = wrow + i;
         Ops::store(wp, Ops::select(pass, id, Ops::load(wp)));
