@@ -6,7 +6,10 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
+#include <cstring>
+#include <memory>
 #include <new>
+#include <type_traits>
 #include <utility>
 
 #include "facet/allocator.hpp"
@@ -66,13 +69,23 @@ class Buffer {
   // n copies of `value`.
   void assign(const Heap& heap, std::size_t n, const T& value) {
     allocate(heap, n);
-    for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T(value);
+    if constexpr (std::is_trivially_copyable_v<T>) {
+      std::uninitialized_fill_n(data_, n, value);  // a vectorized fill, not a call per element
+    } else {
+      for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T(value);
+    }
     size_ = n;
   }
   // n value-initialized elements (zeroed for plain structs).
   void assign(const Heap& heap, std::size_t n) {
     allocate(heap, n);
-    for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T();
+    if constexpr (std::is_trivial_v<T>) {
+      // Value-initializing a trivial type zeroes it: one memset. The loop of placement news
+      // compiled to a byte loop for the 64 MiB store (about a third of Renderer::create).
+      if (n > 0) std::memset(static_cast<void*>(data_), 0, n * sizeof(T));
+    } else {
+      for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T();
+    }
     size_ = n;
   }
   void reset() noexcept {
