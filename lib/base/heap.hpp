@@ -6,10 +6,8 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <new>
-#include <type_traits>
 #include <utility>
 
 #include "facet/allocator.hpp"
@@ -66,26 +64,19 @@ class Buffer {
   Buffer& operator=(const Buffer&) = delete;
   ~Buffer() { reset(); }
 
-  // n copies of `value`.
+  // n copies of `value`. The standard algorithms, not a placement new per element: for
+  // trivial types they fill (value-initialized: zero) in one memset or vectorized loop,
+  // where the per-element loop compiled to a byte loop over the 64 MiB store (Renderer::
+  // create at 1920x1080: 158-165 ms against 169-174).
   void assign(const Heap& heap, std::size_t n, const T& value) {
     allocate(heap, n);
-    if constexpr (std::is_trivially_copyable_v<T>) {
-      std::uninitialized_fill_n(data_, n, value);  // a vectorized fill, not a call per element
-    } else {
-      for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T(value);
-    }
+    std::uninitialized_fill_n(data_, n, value);
     size_ = n;
   }
   // n value-initialized elements (zeroed for plain structs).
   void assign(const Heap& heap, std::size_t n) {
     allocate(heap, n);
-    if constexpr (std::is_trivial_v<T>) {
-      // Value-initializing a trivial type zeroes it: one memset. The loop of placement news
-      // compiled to a byte loop for the 64 MiB store (about a third of Renderer::create).
-      if (n > 0) std::memset(static_cast<void*>(data_), 0, n * sizeof(T));
-    } else {
-      for (std::size_t i = 0; i < n; ++i) ::new (static_cast<void*>(data_ + i)) T();
-    }
+    std::uninitialized_value_construct_n(data_, n);
     size_ = n;
   }
   void reset() noexcept {

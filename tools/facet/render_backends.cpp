@@ -82,7 +82,8 @@ constexpr Tasking kTaskings[] = {Tasking::automatic, Tasking::onetbb, Tasking::s
 
 }  // namespace
 
-std::string skip_names_listed() { return listed(std::vector<std::string>(kSkipNames, kSkipNames + kSkipCount)); }
+std::vector<std::string> skip_names() { return {kSkipNames, kSkipNames + kSkipCount}; }
+std::string skip_names_listed() { return listed(skip_names()); }
 
 std::vector<std::string> isa_names() {
   std::vector<std::string> names{"auto"};

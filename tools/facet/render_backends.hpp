@@ -59,7 +59,8 @@ Status parse_tasking(const std::string& name, Tasking& out);
 // The names --no-skip takes: each field of SkipSettings, and `all`.
 inline constexpr int kSkipCount = 11;  // the SkipSettings fields, then "all"
 extern const char* const kSkipNames[kSkipCount];
-// kSkipNames as "a, b or all", for help and error texts.
+// kSkipNames as a list (for CLI11's IsMember), and as "a, b or all" for help and error texts.
+std::vector<std::string> skip_names();
 std::string skip_names_listed();
 
 // What --quality says about the levels, for the help texts.

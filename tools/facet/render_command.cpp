@@ -197,7 +197,7 @@ Command add_render_command(CLI::App& parent) {
                   "its saving): " +
                       skip_names_listed() + "; repeatable")
       ->type_name("NAME")
-      ->check(CLI::IsMember(std::vector<std::string>(kSkipNames, kSkipNames + kSkipCount)).description(""));
+      ->check(CLI::IsMember(skip_names()).description(""));
   app->add_flag("--keep-unchanged-tiles", options->keep_unchanged_tiles,
                 "fast renderer: a tile whose input equals the previous frame's is left as it is "
                 "(RendererSettings::keep_unchanged_tiles; same pixels; with --frames, every frame after the "
